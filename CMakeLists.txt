@@ -1,0 +1,55 @@
+# CMake build: the same static library, `reschunk` program and test binary as the Makefile.
+#   cmake -B build-cmake -DRESCHUNK_NATIVE=ON -DRESCHUNK_WERROR=OFF && cmake --build build-cmake -j
+#   ctest --test-dir build-cmake
+cmake_minimum_required(VERSION 3.20)
+project(reschunk CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3")
+
+option(RESCHUNK_NATIVE "compile with -march=native" ON)
+option(RESCHUNK_WERROR "treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(RESCHUNK_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(RESCHUNK_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Threads REQUIRED)
+
+file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(FILTER LIB_SOURCES EXCLUDE REGEX "/src/app/")
+file(GLOB_RECURSE APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+
+# Files allowed to contract a*b+c into FMA (docs/numerics.md).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/gemm_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
+
+add_library(reschunk_lib STATIC ${LIB_SOURCES})
+set_target_properties(reschunk_lib PROPERTIES OUTPUT_NAME reschunk)
+target_include_directories(reschunk_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(reschunk_lib PUBLIC Threads::Threads)
+
+add_executable(reschunk ${APP_SOURCES})
+target_link_libraries(reschunk PRIVATE reschunk_lib)
+
+find_package(GTest)
+if(GTest_FOUND)
+  enable_testing()
+  add_executable(reschunk_tests ${TEST_SOURCES})
+  target_include_directories(reschunk_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(reschunk_tests PRIVATE reschunk_lib GTest::gtest GTest::gtest_main)
+  add_test(NAME reschunk_tests COMMAND reschunk_tests)
+  set_tests_properties(reschunk_tests PROPERTIES ENVIRONMENT
+    "RESCHUNK_BIN=$<TARGET_FILE:reschunk>;RESCHUNK_SOURCE=${CMAKE_SOURCE_DIR}")
+else()
+  message(WARNING "GoogleTest not found (Debian: apt-get install libgtest-dev): tests not built")
+endif()

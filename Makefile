@@ -1,0 +1,83 @@
+# Build with GNU make: static library, the `reschunk` program and the test binary.
+# The CMake build (CMakeLists.txt) builds the same three things from the same file lists.
+#
+#   make              library + build/reschunk
+#   make test         everything above + build/reschunk_tests, then runs the whole suite
+#   make demo         build, then run the built-in demo job
+#   NATIVE=0          portable build (no -march=native)
+#   WERROR=1          warnings are errors (CI)
+#   DEBUG=1           -O0 -g with sanitizers
+BUILD   ?= build
+NATIVE  ?= 1
+WERROR  ?= 0
+DEBUG   ?= 0
+CXX     ?= g++
+
+WARN     := -Wall -Wextra -Wpedantic
+CXXFLAGS := -std=c++20 $(WARN) -Isrc -ffp-contract=off -MMD -MP
+ifeq ($(DEBUG),1)
+  CXXFLAGS += -O0 -g -fsanitize=address,undefined
+  LDFLAGS  += -fsanitize=address,undefined
+else
+  CXXFLAGS += -O3
+endif
+ifeq ($(NATIVE),1)
+  CXXFLAGS += -march=native
+endif
+ifeq ($(WERROR),1)
+  CXXFLAGS += -Werror
+endif
+LDLIBS += -pthread
+
+# Files whose inner loops are allowed to contract a*b+c into FMA (docs/numerics.md).
+FMA_SOURCES := src/core/gemm_kernel.cpp
+
+LIB_SOURCES  := $(sort $(shell find src -name '*.cpp' ! -path 'src/app/*'))
+APP_SOURCES  := $(sort $(shell find src/app -name '*.cpp'))
+TEST_SOURCES := $(sort $(shell find tests -name '*.cpp'))
+
+LIB_OBJECTS  := $(LIB_SOURCES:%.cpp=$(BUILD)/obj/%.o)
+APP_OBJECTS  := $(APP_SOURCES:%.cpp=$(BUILD)/obj/%.o)
+TEST_OBJECTS := $(TEST_SOURCES:%.cpp=$(BUILD)/obj/%.o)
+
+LIB   := $(BUILD)/libreschunk.a
+APP   := $(BUILD)/reschunk
+TESTS := $(BUILD)/reschunk_tests
+
+GTEST_LIBS := -lgtest -lgtest_main
+
+.PHONY: all test demo clean bench
+all: $(APP)
+
+$(BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast,) -c $< -o $@
+
+$(BUILD)/obj/tests/%.o: CXXFLAGS += -Itests
+
+$(LIB): $(LIB_OBJECTS)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(APP): $(APP_OBJECTS) $(LIB)
+	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
+
+$(TESTS): $(TEST_OBJECTS) $(LIB)
+	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(GTEST_LIBS) $(LDLIBS)
+
+# The whole default suite. Data tests skip (with a message) unless data are unpacked; see README.
+test: $(APP) $(TESTS)
+	cd $(BUILD) && RESCHUNK_BIN=$(abspath $(APP)) RESCHUNK_SOURCE=$(CURDIR) ./reschunk_tests
+
+demo: $(APP)
+	$(APP) demo
+
+bench: $(APP)
+	$(APP) bench gemm
+	$(APP) bench train
+	$(APP) bench infer --batch 1
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(LIB_OBJECTS:.o=.d) $(APP_OBJECTS:.o=.d) $(TEST_OBJECTS:.o=.d)

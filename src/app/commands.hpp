@@ -1,0 +1,23 @@
+// The reschunk subcommands. Each takes the words after its name and returns the exit status;
+// bad input is reported by throwing rc::Error (main prints it and exits with status 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rc::app {
+
+using Args = std::vector<std::string>;
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const Args& args);
+};
+
+// The table main() dispatches on (commands.cpp). Add a command: declare it here, list it there.
+const std::vector<Command>& commands();
+
+int cmd_bench(const Args& args);        // bench_command.cpp
+
+}  // namespace rc::app

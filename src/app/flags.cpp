@@ -1,0 +1,130 @@
+// Implementation of the shared flag parser (see flags.hpp).
+#include "app/flags.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/thread_pool.hpp"
+
+namespace rc::app {
+
+void Flags::add(const std::string& name, const std::string& help, std::optional<std::string> def) {
+  specs_[name] = Spec{help, std::move(def), false};
+  order_.push_back(name);
+}
+
+void Flags::add_bool(const std::string& name, const std::string& help) {
+  specs_[name] = Spec{help, std::nullopt, true};
+  order_.push_back(name);
+}
+
+void Flags::add_positional(const std::string& name, const std::string& help, bool required) {
+  positional_.emplace_back(name, required);
+  positional_help_[name] = help;
+}
+
+bool Flags::parse(const std::vector<std::string>& args) {
+  size_t next_positional = 0;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << help();
+      return false;
+    }
+    if (arg.rfind("--", 0) == 0) {
+      std::string name = arg.substr(2);
+      std::optional<std::string> value;
+      if (auto eq = name.find('='); eq != std::string::npos) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      }
+      auto it = specs_.find(name);
+      if (it == specs_.end()) fail(command_ + ": unknown flag --" + name + " (see --help)");
+      if (it->second.is_bool) {
+        if (value) fail(command_ + ": flag --" + name + " takes no value");
+        values_[name] = "1";
+        continue;
+      }
+      if (!value) {
+        if (i + 1 >= args.size()) fail(command_ + ": flag --" + name + " needs a value");
+        value = args[++i];
+      }
+      values_[name] = *value;
+      continue;
+    }
+    if (next_positional >= positional_.size()) fail(command_ + ": unexpected argument '" + arg + "' (see --help)");
+    values_[positional_[next_positional++].first] = arg;
+  }
+  for (size_t p = next_positional; p < positional_.size(); ++p) {
+    if (positional_[p].second) fail(command_ + ": missing argument " + positional_[p].first + " (see --help)");
+  }
+  return true;
+}
+
+bool Flags::has(const std::string& name) const {
+  if (values_.count(name)) return true;
+  auto it = specs_.find(name);
+  return it != specs_.end() && it->second.def.has_value();
+}
+
+std::string Flags::str(const std::string& name) const {
+  if (auto it = values_.find(name); it != values_.end()) return it->second;
+  auto spec = specs_.find(name);
+  if (spec != specs_.end() && spec->second.def) return *spec->second.def;
+  fail(command_ + ": missing required flag --" + name + " (see --help)");
+}
+
+int64_t Flags::integer(const std::string& name) const {
+  const std::string text = str(name);
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE) {
+    fail(command_ + ": --" + name + " expects an integer, got '" + text + "'");
+  }
+  return v;
+}
+
+double Flags::number(const std::string& name) const {
+  const std::string text = str(name);
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
+    fail(command_ + ": --" + name + " expects a finite number, got '" + text + "'");
+  }
+  return v;
+}
+
+bool Flags::flag(const std::string& name) const { return values_.count(name) != 0; }
+
+std::string Flags::help() const {
+  std::ostringstream out;
+  out << "usage: " << command_;
+  for (const auto& [name, required] : positional_) out << (required ? " " : " [") << name << (required ? "" : "]");
+  out << " [flags]\n";
+  for (const auto& [name, required] : positional_) out << "  " << name << "\n      " << positional_help_.at(name) << "\n";
+  for (const auto& name : order_) {
+    const Spec& s = specs_.at(name);
+    out << "  --" << name << (s.is_bool ? "" : " VALUE") << "\n      " << s.help;
+    if (s.def) out << " (default: " << *s.def << ")";
+    out << "\n";
+  }
+  return out.str();
+}
+
+void apply_thread_flag(const Flags& flags) {
+  if (flags.has("threads")) {
+    const int64_t n = flags.integer("threads");
+    if (n < 1 || n > 1024) fail("--threads must be between 1 and 1024, got " + std::to_string(n));
+    core::set_num_threads(static_cast<int>(n));
+  } else {
+    core::set_num_threads(core::default_num_threads());
+  }
+}
+
+}  // namespace rc::app

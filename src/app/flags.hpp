@@ -1,0 +1,55 @@
+// A tiny command-line flag parser shared by every subcommand.
+//
+// Flags are "--name value" or "--name=value"; boolean flags are "--name". Every flag a
+// subcommand accepts is declared first, so an unknown flag, a missing value or a malformed
+// number is an rc::Error naming the flag and what was expected.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rc::app {
+
+class Flags {
+ public:
+  // `command` is used in error messages ("reschunk eval: ...").
+  explicit Flags(std::string command) : command_(std::move(command)) {}
+
+  // Declarations: name without dashes, help text, default (empty = required/absent).
+  void add(const std::string& name, const std::string& help, std::optional<std::string> def = std::nullopt);
+  void add_bool(const std::string& name, const std::string& help);
+  // Positional arguments (in order), for commands like `crosscheck BUNDLE`.
+  void add_positional(const std::string& name, const std::string& help, bool required = true);
+
+  // Parses args (the words after the subcommand). Returns false if --help was given (the help
+  // text has then been printed to stdout).
+  bool parse(const std::vector<std::string>& args);
+
+  bool has(const std::string& name) const;             // given or defaulted
+  std::string str(const std::string& name) const;      // throws if absent
+  int64_t integer(const std::string& name) const;      // throws naming the flag if not an int
+  double number(const std::string& name) const;        // finite double
+  bool flag(const std::string& name) const;            // boolean flags
+  std::string help() const;
+
+ private:
+  struct Spec {
+    std::string help;
+    std::optional<std::string> def;
+    bool is_bool = false;
+  };
+  std::string command_;
+  std::map<std::string, Spec> specs_;
+  std::vector<std::string> order_;
+  std::vector<std::pair<std::string, bool>> positional_;   // name, required
+  std::map<std::string, std::string> positional_help_;
+  std::map<std::string, std::string> values_;
+};
+
+// Applies --threads (if the command declared it) else RESCHUNK_THREADS / hardware default.
+void apply_thread_flag(const Flags& flags);
+
+}  // namespace rc::app

@@ -1,0 +1,102 @@
+// Var: a tensor value on the autodiff tape, and the tape itself.
+//
+// Reverse mode: every differentiable op computes its output and, when gradients are enabled and
+// an input requires a gradient, records a backward closure on the current thread's Tape.
+// Creation order is a topological order, so Tape::backward() simply runs the closures in reverse
+// (iteratively, no recursion: a chain of 10^5 nodes is fine). Each closure reads its output's
+// gradient and accumulates into its inputs' gradients.
+//
+// Leaves made with requires_grad = true are parameters: their gradients accumulate over
+// backward() calls until zero_grad(). Intermediate values live as long as the tape (or a Var)
+// holds them; backward() clears the tape.
+// NoGradGuard turns recording off (inference): ops then only compute values.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "core/tensor.hpp"
+
+namespace rc::ad {
+
+using core::Shape;
+using core::Tensor;
+
+struct Node {
+  Tensor value;
+  Tensor grad;                 // shape {0} until the first accumulation
+  bool requires_grad = false;
+  const char* op = "leaf";     // name of the op that produced it (for error messages)
+
+  bool has_grad() const { return grad.numel() != 0 || (value.numel() == 0 && grad.shape() == value.shape()); }
+  // grad += g (allocating zeros first if needed); g must have value's shape.
+  void accumulate_grad(const Tensor& g);
+  // grad += g, moving g in when there is no gradient yet (avoids a copy).
+  void accumulate_grad(Tensor&& g);
+  // Returns grad, allocated as zeros if absent (for kernels that accumulate in place).
+  Tensor& grad_buffer();
+};
+
+class Var {
+ public:
+  Var() = default;
+  explicit Var(Tensor value, bool requires_grad = false);
+  static Var from_node(std::shared_ptr<Node> node);
+
+  bool defined() const { return node_ != nullptr; }
+  const Tensor& value() const;
+  Tensor& mutable_value();           // for optimisers and loaders; not recorded
+  const Shape& shape() const { return value().shape(); }
+  int64_t dim(int axis) const { return value().dim(axis); }
+  int ndim() const { return value().ndim(); }
+  int64_t numel() const { return value().numel(); }
+  bool requires_grad() const;
+  void set_requires_grad(bool on);
+  bool has_grad() const;
+  const Tensor& grad() const;        // throws rc::Error if no gradient has reached this Var
+  Tensor& grad_buffer();             // allocates zeros if absent
+  void zero_grad();                  // drops the gradient (has_grad() becomes false)
+  const std::shared_ptr<Node>& node() const { return node_; }
+
+ private:
+  std::shared_ptr<Node> node_;
+};
+
+class Tape {
+ public:
+  using BackwardFn = std::function<void()>;
+  void record(BackwardFn fn) { entries_.push_back(std::move(fn)); }
+  // Seeds d(root)/d(root) = 1 (root must hold one value, or `seed` gives its gradient), runs
+  // every recorded closure in reverse order, then clears the tape.
+  void backward(const Var& root);
+  void backward(const Var& root, const Tensor& seed);
+  void clear() { entries_.clear(); }
+  size_t size() const { return entries_.size(); }
+
+ private:
+  std::vector<BackwardFn> entries_;
+};
+
+Tape& tape();               // the current thread's tape
+bool grad_enabled();        // false inside a NoGradGuard
+
+class NoGradGuard {
+ public:
+  NoGradGuard();
+  ~NoGradGuard();
+  NoGradGuard(const NoGradGuard&) = delete;
+  NoGradGuard& operator=(const NoGradGuard&) = delete;
+
+ private:
+  bool previous_;
+};
+
+// Helpers for op implementations: should this op record (grad on and some input needs grad)?
+bool needs_grad(std::initializer_list<const Var*> inputs);
+// A new non-leaf Var holding `value`, marked as requiring grad iff `requires`.
+Var make_result(Tensor value, bool requires, const char* op);
+
+void backward(const Var& root);   // tape().backward(root)
+
+}  // namespace rc::ad

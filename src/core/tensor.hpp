@@ -1,0 +1,83 @@
+// Tensor: an N-dimensional float32 array, row-major (the last index varies fastest), contiguous.
+//
+// Ownership is plain value semantics: a Tensor owns its std::vector<float>; copying a Tensor
+// copies the data, moving it does not. There are no views and no strides: every operation that
+// changes the layout (transpose, slice, ...) produces a new contiguous Tensor. This keeps every
+// kernel a simple loop over contiguous memory, which is what the GEMM and a port want.
+// IntTensor is the same for int64 values (labels, indices, tns "i64").
+// See docs/tensor.md.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace rc::core {
+
+using Shape = std::vector<int64_t>;
+
+int64_t shape_numel(const Shape& shape);         // product of dims (1 for a scalar, shape {})
+std::string shape_str(const Shape& shape);       // "[2, 3, 4]"
+// Resolves a possibly negative axis (-1 = last) against ndim; throws naming `op` if out of range.
+int normalize_axis(int axis, int ndim, const char* op);
+
+class Tensor {
+ public:
+  Tensor() = default;                            // scalar-less empty tensor: shape {0}
+  explicit Tensor(Shape shape, float fill = 0.0f);
+  Tensor(Shape shape, std::vector<float> values);  // throws if sizes differ
+
+  static Tensor scalar(float value) { return Tensor(Shape{}, value); }
+  static Tensor zeros_like(const Tensor& t) { return Tensor(t.shape(), 0.0f); }
+
+  const Shape& shape() const { return shape_; }
+  int ndim() const { return static_cast<int>(shape_.size()); }
+  int64_t dim(int axis) const;                   // negative axes count from the end
+  int64_t numel() const { return static_cast<int64_t>(data_.size()); }
+
+  float* data() { return data_.data(); }
+  const float* data() const { return data_.data(); }
+  std::vector<float>& values() { return data_; }
+  const std::vector<float>& values() const { return data_; }
+  float& operator[](int64_t flat_index) { return data_[static_cast<size_t>(flat_index)]; }
+  float operator[](int64_t flat_index) const { return data_[static_cast<size_t>(flat_index)]; }
+  float item() const;                            // the single value of a 1-element tensor
+
+  // Same data, new shape with the same element count (one dim may be -1). Copies.
+  Tensor reshaped(const Shape& new_shape) const;
+  // In-place shape change (no copy); throws if the element count differs.
+  void reshape_inplace(const Shape& new_shape);
+
+  void fill(float value);
+
+ private:
+  Shape shape_{0};
+  std::vector<float> data_;
+};
+
+class IntTensor {
+ public:
+  IntTensor() = default;
+  explicit IntTensor(Shape shape, int64_t fill = 0);
+  IntTensor(Shape shape, std::vector<int64_t> values);
+
+  const Shape& shape() const { return shape_; }
+  int ndim() const { return static_cast<int>(shape_.size()); }
+  int64_t numel() const { return static_cast<int64_t>(data_.size()); }
+  int64_t* data() { return data_.data(); }
+  const int64_t* data() const { return data_.data(); }
+  std::vector<int64_t>& values() { return data_; }
+  const std::vector<int64_t>& values() const { return data_; }
+  int64_t& operator[](int64_t i) { return data_[static_cast<size_t>(i)]; }
+  int64_t operator[](int64_t i) const { return data_[static_cast<size_t>(i)]; }
+
+ private:
+  Shape shape_{0};
+  std::vector<int64_t> data_;
+};
+
+// Throws rc::Error "<op>: shape mismatch: [..] vs [..]" unless a and b are equal.
+void check_same_shape(const Shape& a, const Shape& b, const char* op);
+
+}  // namespace rc::core
