@@ -1,0 +1,66 @@
+// BVH (Biovision hierarchy) reader and its forward kinematics (skeletons.md "BVH skeletons").
+//
+// A small parser over a position-tracking cursor produces flat arrays: joints in file order
+// (parents before children), each with OFFSET and a channel list (0, 3 or 6 channels, any
+// order); End Sites are kept separately as offset-only leaves. Every error names
+// file:line:col and says what was expected and what was found. FK: R_j = R_par * R_local,
+// p_j = p_par + R_par * t_j, t_j = OFFSET + position channels, Euler degrees composed in listed
+// order (column vectors). Does not write BVH files and does not retarget.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motion/rotation.hpp"
+
+namespace rc::motion {
+
+enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+const char* channel_name(BvhChannel c);
+
+struct BvhJoint {
+  std::string name;
+  int parent = -1;                   // index into BvhFile::joints, -1 for the root
+  Vec3 offset{0.0, 0.0, 0.0};
+  std::vector<BvhChannel> channels;  // in file order
+  int first_channel = 0;             // column of channels[0] in a motion line
+};
+
+struct BvhEndSite {
+  int parent = 0;  // the joint it ends
+  Vec3 offset{0.0, 0.0, 0.0};
+};
+
+struct BvhFile {
+  std::vector<BvhJoint> joints;
+  std::vector<BvhEndSite> end_sites;
+  int64_t frames = 0;
+  double frame_time = 0.0;      // seconds per frame
+  int64_t channels_per_frame = 0;
+  std::vector<double> motion;   // frames x channels_per_frame, row-major, as in the file
+  std::string source;
+
+  const double* frame(int64_t f) const;  // RC_ASSERT on range
+  int find(const std::string& name) const;  // joint index, -1 if absent
+};
+
+BvhFile read_bvh(const std::string& path);
+// Parses text already in memory; `name` is used in error messages.
+BvhFile parse_bvh(const std::string& text, const std::string& name);
+
+// Local rotation of joint j at frame f (its rotation channels composed in listed order; identity
+// for a joint without rotation channels) and local translation (OFFSET + position channels).
+Mat3 bvh_local_rotation(const BvhFile& bvh, int joint, int64_t frame);
+Vec3 bvh_local_translation(const BvhFile& bvh, int joint, int64_t frame);
+
+// World positions of all joints (End Sites excluded) at frame f, root translation included.
+std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame);
+// Same, also returning world rotations (one per joint).
+std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame, std::vector<Mat3>* world_rotations);
+
+// `reschunk fk --bvh`: CSV with header frame,joint,x,y,z, one row per frame and joint (joint =
+// joint name), %.17g, written to a temporary file renamed into place.
+void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path);
+
+}  // namespace rc::motion

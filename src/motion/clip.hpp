@@ -1,0 +1,52 @@
+// A motion clip: frames x joints local rotations (exponential maps, radians) plus a root
+// translation per frame, a frame rate and the skeleton. Built from the expmap text files
+// (H3.6M 99 / CMU 117 values, 50 Hz), BVH (Euler channels converted to expmap) or CSV, and
+// written back as expmap text or CSV. For H3.6M the stored root channels are per-frame deltas
+// (data/README.md); a Clip keeps them as stored and does not integrate them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motion/bvh.hpp"
+#include "motion/csv_motion.hpp"
+#include "motion/expmap_text.hpp"
+#include "motion/rotation.hpp"
+#include "motion/skeleton.hpp"
+
+namespace rc::motion {
+
+struct Clip {
+  Skeleton skeleton;
+  double fps = 50.0;
+  int64_t frames = 0;
+  std::vector<Vec3> root_position;  // frames
+  std::vector<Vec3> rotations;      // frames x num_joints, expmap of joint j at [f*J + j]
+
+  int num_joints() const { return skeleton.num_joints(); }
+  const Vec3& rotation(int64_t frame, int joint) const;
+  // One frame as 3*num_joints doubles (joint j at 3j), the layout fk_expmap() takes.
+  std::vector<double> frame_rotations(int64_t frame) const;
+};
+
+enum class ClipFormat { Auto, ExpmapText, Bvh, Csv };
+
+// Expmap text: 99 values -> H3.6M skeleton, 117 -> CMU skeleton, anything else is an rc::Error.
+Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
+// BVH: skeleton = the BVH joints (End Sites dropped), fps = 1 / Frame Time, root_position = the
+// root's local translation (OFFSET + position channels), rotations = expmap of each joint's
+// local rotation matrix (Euler channels composed in listed order).
+Clip clip_from_bvh(const BvhFile& bvh);
+// CSV columns: root_x,root_y,root_z, then <joint>_rx,<joint>_ry,<joint>_rz per joint, in order.
+// Joint names equal to the H3.6M or CMU skeleton's select that skeleton; other names give a
+// names-only skeleton (every parent -1, zero offsets), which FK cannot use.
+Clip clip_from_csv(const CsvTable& table, double fps = 50.0);
+// Format by extension (.txt expmap, .bvh, .csv) unless given.
+Clip load_clip(const std::string& path, ClipFormat format = ClipFormat::Auto);
+
+ExpmapSequence clip_to_expmap(const Clip& clip);  // root_position then rotations per frame
+CsvTable clip_to_csv(const Clip& clip);
+std::vector<std::string> clip_csv_columns(const Skeleton& s);
+
+}  // namespace rc::motion

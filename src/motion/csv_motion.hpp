@@ -1,0 +1,27 @@
+// A plain CSV table format for motion: a header row of column names, then one frame per row of
+// comma-separated numbers written with %.17g (lossless round trip). Errors (ragged rows, bad or
+// duplicate header names, non-numeric, NaN/Inf) name file and line. Column naming for clips is
+// defined in clip.hpp / docs/motion_formats.md. Does not quote fields (names cannot contain
+// commas, quotes or spaces).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rc::motion {
+
+struct CsvTable {
+  std::vector<std::string> columns;
+  int64_t rows = 0;
+  std::vector<double> data;  // rows x columns.size(), row-major
+
+  int find(const std::string& column) const;  // -1 if absent
+};
+
+CsvTable read_csv_motion(const std::string& path);
+CsvTable parse_csv_motion(const std::string& text, const std::string& name);
+void write_csv_motion(const std::string& path, const CsvTable& table);  // temp file + rename
+std::string format_csv_motion(const CsvTable& table);
+
+}  // namespace rc::motion

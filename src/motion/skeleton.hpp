@@ -1,0 +1,29 @@
+// The two fixed skeletons of the benchmark datasets: H3.6M (32 joints, offsets in mm,
+// protocols.md 3b) and CMU Mocap (38 joints, offsets = 70 x protocols.md 4), with the joint
+// subsets ResChunk models (skeletons.md). A Skeleton is flat arrays: parents before children.
+// Does not read skeletons from files (see bvh.hpp) and holds no motion.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "motion/rotation.hpp"
+
+namespace rc::motion {
+
+struct Skeleton {
+  std::vector<std::string> names;
+  std::vector<int> parents;   // parents[j] < j, -1 for the root (checked by validate())
+  std::vector<Vec3> offsets;  // bone vector from the parent, in the parent's frame
+
+  int num_joints() const { return static_cast<int>(parents.size()); }
+  int find(const std::string& name) const;  // index of a joint name, -1 if absent
+  void validate() const;                    // rc::Error on inconsistent sizes or parent order
+};
+
+const Skeleton& h36m_skeleton();  // 32 joints, offsets in mm (protocols.md 3b)
+const Skeleton& cmu_skeleton();   // 38 joints, offsets = 70 x values of protocols.md 4
+const std::vector<int>& h36m_used_joints();  // the 21 ResChunk joints
+const std::vector<int>& cmu_used_joints();   // the 24 ResChunk joints
+
+}  // namespace rc::motion
