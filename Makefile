@@ -13,6 +13,11 @@ WERROR  ?= 0
 DEBUG   ?= 0
 CXX     ?= g++
 
+# Build in parallel on all cores unless the caller chose -j.
+ifeq (,$(filter -j%,$(MAKEFLAGS)))
+  MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
+endif
+
 WARN     := -Wall -Wextra -Wpedantic
 CXXFLAGS := -std=c++20 $(WARN) -Isrc -ffp-contract=off -MMD -MP
 ifeq ($(DEBUG),1)
