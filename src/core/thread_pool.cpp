@@ -1,0 +1,198 @@
+// The fixed std::thread pool behind parallel_for (contract: thread_pool.hpp).
+//
+// One global pool of (num_threads - 1) workers; the calling thread works too. A call cuts [0, n)
+// into chunks whose boundaries depend only on (n, grain, thread count); which thread runs which
+// chunk is dynamic, which is harmless because callers keep every index's result independent of
+// the cut. Nested calls, calls while another thread holds the pool, and 1-thread pools run inline.
+// Not done here: work stealing, priorities, thread affinity.
+#include "core/thread_pool.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <condition_variable>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace rc::core {
+namespace {
+
+constexpr int kMaxThreads = 1024;
+
+// One parallel_for call. Shared with the workers through a shared_ptr so a worker that wakes up
+// late only sees an exhausted chunk counter, never a dangling job.
+struct Job {
+  const std::function<void(int64_t, int64_t)>* fn = nullptr;
+  int64_t n = 0;
+  int64_t chunks = 0;
+  std::atomic<int64_t> next{0};   // next chunk to claim
+  std::atomic<int64_t> done{0};   // chunks finished (run or skipped)
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+};
+
+thread_local bool t_inside_pool = false;
+
+// Claims and runs chunks until none are left. Chunk c covers [n*c/chunks, n*(c+1)/chunks).
+void run_chunks(Job& job) {
+  for (;;) {
+    const int64_t c = job.next.fetch_add(1);
+    if (c >= job.chunks) return;
+    if (!job.failed.load()) {
+      const int64_t begin = job.n * c / job.chunks;
+      const int64_t end = job.n * (c + 1) / job.chunks;
+      try {
+        (*job.fn)(begin, end);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(job.error_mutex);
+        if (!job.error) job.error = std::current_exception();
+        job.failed.store(true);
+      }
+    }
+    job.done.fetch_add(1);
+  }
+}
+
+class Pool {
+ public:
+  explicit Pool(int threads) : threads_(threads) {
+    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  int threads() const { return threads_; }
+
+  // Runs the job with the workers; returns when every chunk is done. Caller holds `busy`.
+  void run(const std::shared_ptr<Job>& job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      current_ = job;
+      ++generation_;
+    }
+    wake_.notify_all();
+    t_inside_pool = true;
+    run_chunks(*job);
+    t_inside_pool = false;
+    std::unique_lock<std::mutex> lock(mutex_);
+    finished_.wait(lock, [&] { return job->done.load() == job->chunks; });
+    current_.reset();
+  }
+
+  std::mutex busy;   // held by the thread whose job the pool is running
+
+ private:
+  void worker_loop() {
+    t_inside_pool = true;
+    uint64_t seen = 0;
+    for (;;) {
+      std::shared_ptr<Job> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+        job = current_;
+      }
+      if (!job) continue;
+      run_chunks(*job);
+      if (job->done.load() == job->chunks) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        finished_.notify_all();
+      }
+    }
+  }
+
+  int threads_;
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, finished_;
+  uint64_t generation_ = 0;
+  bool stop_ = false;
+  std::shared_ptr<Job> current_;
+};
+
+std::mutex g_pool_mutex;        // guards g_pool replacement
+std::shared_ptr<Pool> g_pool;   // created on first use; a replaced pool lives until its last user is done
+
+std::shared_ptr<Pool> pool() {
+  std::lock_guard<std::mutex> lock(g_pool_mutex);
+  if (!g_pool) g_pool = std::make_shared<Pool>(default_num_threads());
+  return g_pool;
+}
+
+}  // namespace
+
+void set_num_threads(int n) {
+  if (n < 1 || n > kMaxThreads) {
+    fail("set_num_threads: thread count must be in [1, " + std::to_string(kMaxThreads) + "], got " +
+         std::to_string(n));
+  }
+  if (t_inside_pool) fail("set_num_threads: cannot change the thread count inside parallel_for");
+  std::lock_guard<std::mutex> lock(g_pool_mutex);
+  if (g_pool && g_pool->threads() == n) return;
+  g_pool = std::make_shared<Pool>(n);
+}
+
+int num_threads() { return pool()->threads(); }
+
+int default_num_threads() {
+  const char* env = std::getenv("RESCHUNK_THREADS");
+  if (env != nullptr && *env != '\0') {
+    errno = 0;
+    char* end = nullptr;
+    const long v = std::strtol(env, &end, 10);
+    if (errno != 0 || end == env || *end != '\0' || v < 1 || v > kMaxThreads) {
+      fail(std::string("RESCHUNK_THREADS: expected an integer in [1, ") + std::to_string(kMaxThreads) +
+           "], got '" + env + "'");
+    }
+    return static_cast<int>(v);
+  }
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw == 0 ? 1 : static_cast<int>(std::min<unsigned>(hw, kMaxThreads));
+}
+
+void parallel_for(int64_t n, int64_t grain, const std::function<void(int64_t, int64_t)>& fn) {
+  if (n <= 0) return;
+  if (grain < 1) grain = 1;
+  if (t_inside_pool) {   // nested: the outer call already uses every thread
+    fn(0, n);
+    return;
+  }
+  const std::shared_ptr<Pool> holder = pool();
+  Pool& p = *holder;
+  const int64_t chunks = std::min<int64_t>(p.threads(), std::max<int64_t>(1, n / grain));
+  if (chunks <= 1) {
+    fn(0, n);
+    return;
+  }
+  std::unique_lock<std::mutex> busy(p.busy, std::try_to_lock);
+  if (!busy.owns_lock()) {   // another thread is using the pool: run here, same results
+    fn(0, n);
+    return;
+  }
+  auto job = std::make_shared<Job>();
+  job->fn = &fn;
+  job->n = n;
+  job->chunks = chunks;
+  p.run(job);
+  if (job->error) std::rethrow_exception(job->error);
+}
+
+}  // namespace rc::core

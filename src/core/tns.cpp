@@ -1,0 +1,348 @@
+// tns v1 reader and writer (format: docs/tns.md; contract: tns.hpp).
+//
+// The reader loads the whole file into one buffer and walks it with a cursor that counts lines,
+// parsing numbers in place with std::from_chars (no stream extraction per token), so a 16 MB
+// bundle parses in a fraction of a second. Every malformed input becomes an rc::Error naming the
+// file, the line and what was expected. The writer prints f32 with %.9g (exact round trip) and
+// renames a finished temporary file into place.
+#include "core/tns.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <system_error>
+
+#include "core/error.hpp"
+
+namespace rc::core {
+namespace {
+
+constexpr int kMaxNdim = 64;
+
+bool valid_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char ch : s) {
+    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
+                    ch == '_' || ch == '.' || ch == ':' || ch == '/' || ch == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+inline bool is_space(char ch) {
+  return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' || ch == '\f';
+}
+
+// A cursor over the text after line 1. Comment lines (first non-blank character '#') are
+// skipped and collected; tokens are maximal runs of non-blank characters.
+class Cursor {
+ public:
+  Cursor(const char* begin, const char* end, int64_t line, const std::string& source,
+         std::vector<std::string>* comments)
+      : p_(begin), end_(end), line_(line), source_(source), comments_(comments) {}
+
+  // Moves to the next token; returns false at the end of the text.
+  bool skip_to_token() {
+    for (;;) {
+      while (p_ < end_ && is_space(*p_) && *p_ != '\n') ++p_;
+      if (p_ >= end_) return false;
+      if (*p_ == '\n') {
+        ++p_;
+        ++line_;
+        at_line_start_ = true;
+        continue;
+      }
+      if (*p_ == '#' && at_line_start_) {
+        const char* q = p_ + 1;
+        while (q < end_ && *q != '\n') ++q;
+        std::string text(p_ + 1, q);
+        if (!text.empty() && text.back() == '\r') text.pop_back();
+        if (!text.empty() && text.front() == ' ') text.erase(0, 1);
+        if (comments_) comments_->push_back(std::move(text));
+        p_ = q;
+        continue;
+      }
+      return true;
+    }
+  }
+
+  // The next token as [begin, end); fails with `what` as the expectation at the end of the text.
+  std::pair<const char*, const char*> token(const std::string& what) {
+    if (!skip_to_token()) error("unexpected end of file, expected " + what);
+    const char* b = p_;
+    while (p_ < end_ && !is_space(*p_)) ++p_;
+    at_line_start_ = false;
+    token_line_ = line_;
+    return {b, p_};
+  }
+
+  int64_t integer(const std::string& what) {
+    auto [b, e] = token(what);
+    const char* s = (b < e && *b == '+') ? b + 1 : b;
+    int64_t v = 0;
+    const auto r = std::from_chars(s, e, v);
+    if (r.ec == std::errc::result_out_of_range) error(what + " out of the int64 range: '" + std::string(b, e) + "'");
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + what + ", found '" + std::string(b, e) + "'");
+    return v;
+  }
+
+  float real(const std::string& what) {
+    auto [b, e] = token(what);
+    const char* s = (b < e && *b == '+') ? b + 1 : b;
+    float v = 0.0f;
+    const auto r = std::from_chars(s, e, v);
+    if (r.ec == std::errc::result_out_of_range) {
+      error(what + " is outside the float32 range: '" + std::string(b, e) + "'");
+    }
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + what + ", found '" + std::string(b, e) + "'");
+    return v;
+  }
+
+  // Upper bound on the tokens left: each needs a character and a separator.
+  int64_t max_tokens_left() const { return (end_ - p_ + 1) / 2; }
+
+  [[noreturn]] void error(const std::string& message) const {
+    fail(source_ + ":" + std::to_string(token_line_ ? token_line_ : line_) + ": " + message);
+  }
+  void mark_line() { token_line_ = 0; }
+
+ private:
+  const char* p_;
+  const char* end_;
+  int64_t line_;
+  int64_t token_line_ = 0;
+  bool at_line_start_ = true;
+  const std::string& source_;
+  std::vector<std::string>* comments_;
+};
+
+void format_f32(std::string& out, float v) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(v));
+  out.append(buf, static_cast<size_t>(n));
+}
+
+void format_i64(std::string& out, int64_t v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+template <typename T, typename Fmt>
+void format_entry(std::string& out, const std::string& name, const char* dtype, const T& t, Fmt fmt) {
+  out += name;
+  out += ' ';
+  out += dtype;
+  out += ' ';
+  out += std::to_string(t.shape().size());
+  for (const int64_t d : t.shape()) {
+    out += ' ';
+    out += std::to_string(d);
+  }
+  out += '\n';
+  const int64_t n = t.numel();
+  for (int64_t i = 0; i < n; ++i) {
+    fmt(out, t.data()[i]);
+    out += ((i % 8) == 7 || i + 1 == n) ? '\n' : ' ';
+  }
+}
+
+}  // namespace
+
+bool Bundle::has(const std::string& name) const { return entries_.count(name) != 0; }
+
+bool Bundle::has_f32(const std::string& name) const {
+  auto it = entries_.find(name);
+  return it != entries_.end() && std::holds_alternative<Tensor>(it->second);
+}
+
+bool Bundle::has_i64(const std::string& name) const {
+  auto it = entries_.find(name);
+  return it != entries_.end() && std::holds_alternative<IntTensor>(it->second);
+}
+
+const Bundle::Entry& Bundle::entry(const std::string& name) const {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) {
+    fail((source.empty() ? std::string("bundle") : source) + ": no tensor named '" + name + "'");
+  }
+  return it->second;
+}
+
+const Tensor& Bundle::f32(const std::string& name) const {
+  const Entry& e = entry(name);
+  if (!std::holds_alternative<Tensor>(e)) {
+    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is i64, expected f32");
+  }
+  return std::get<Tensor>(e);
+}
+
+const IntTensor& Bundle::i64(const std::string& name) const {
+  const Entry& e = entry(name);
+  if (!std::holds_alternative<IntTensor>(e)) {
+    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is f32, expected i64");
+  }
+  return std::get<IntTensor>(e);
+}
+
+int64_t Bundle::i64_scalar(const std::string& name) const {
+  const IntTensor& t = i64(name);
+  if (t.numel() != 1) {
+    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
+         shape_str(t.shape()) + ", expected a single value");
+  }
+  return t[0];
+}
+
+float Bundle::f32_scalar(const std::string& name) const {
+  const Tensor& t = f32(name);
+  if (t.numel() != 1) {
+    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
+         shape_str(t.shape()) + ", expected a single value");
+  }
+  return t[0];
+}
+
+void Bundle::set(const std::string& name, Tensor t) {
+  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
+  if (!entries_.count(name)) order_.push_back(name);
+  entries_[name] = std::move(t);
+}
+
+void Bundle::set(const std::string& name, IntTensor t) {
+  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
+  if (!entries_.count(name)) order_.push_back(name);
+  entries_[name] = std::move(t);
+}
+
+Bundle parse_tns(const std::string& text, const std::string& source_name) {
+  Bundle bundle;
+  bundle.source = source_name;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+
+  // Line 1: exactly "tns 1" (trailing blanks and a CR tolerated).
+  const char* eol = begin;
+  while (eol < end && *eol != '\n') ++eol;
+  std::string first(begin, eol);
+  while (!first.empty() && is_space(first.back())) first.pop_back();
+  if (first != "tns 1") {
+    if (first.rfind("tns ", 0) == 0) {
+      fail(source_name + ":1: unsupported tns version '" + first.substr(4) + "' (this reader knows version 1)");
+    }
+    fail(source_name + ":1: expected the first line to be \"tns 1\", found \"" + first.substr(0, 40) + "\"");
+  }
+  Cursor cur(eol < end ? eol + 1 : end, end, 2, source_name, &bundle.comments);
+
+  while (cur.skip_to_token()) {
+    auto [nb, ne] = cur.token("a tensor name");
+    const std::string name(nb, ne);
+    if (!valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found '" + name + "'");
+    if (bundle.has(name)) cur.error("duplicate tensor name '" + name + "'");
+    auto [db, de] = cur.token("a dtype (f32 or i64) for '" + name + "'");
+    const std::string dtype(db, de);
+    if (dtype != "f32" && dtype != "i64") {
+      cur.error("unknown dtype '" + dtype + "' for '" + name + "' (expected f32 or i64)");
+    }
+    const int64_t ndim = cur.integer("the number of dimensions of '" + name + "'");
+    if (ndim < 0 || ndim > kMaxNdim) {
+      cur.error("'" + name + "': number of dimensions must be in [0, " + std::to_string(kMaxNdim) + "], got " +
+                std::to_string(ndim));
+    }
+    Shape shape;
+    int64_t count = 1;
+    bool overflow = false;
+    for (int64_t d = 0; d < ndim; ++d) {
+      const int64_t dim = cur.integer("dimension " + std::to_string(d) + " of '" + name + "'");
+      if (dim < 0) cur.error("'" + name + "': dimension " + std::to_string(d) + " is negative (" + std::to_string(dim) + ")");
+      shape.push_back(dim);
+      if (dim != 0 && count > std::numeric_limits<int64_t>::max() / dim) overflow = true;
+      else count *= dim;
+    }
+    for (const int64_t dim : shape) if (dim == 0) { count = 0; overflow = false; }
+    // Refuse absurd sizes before allocating: the file cannot hold more values than tokens left.
+    if (overflow || count > cur.max_tokens_left()) {
+      cur.error("'" + name + "' declares shape " + shape_str(shape) + " but the file cannot hold that many values"
+                " (truncated file or corrupt header)");
+    }
+    const std::string what = "a value of '" + name + "' " + shape_str(shape);
+    if (dtype == "f32") {
+      std::vector<float> values(static_cast<size_t>(count));
+      for (int64_t i = 0; i < count; ++i) {
+        values[static_cast<size_t>(i)] =
+            cur.real(what + " (value " + std::to_string(i) + " of " + std::to_string(count) + ")");
+      }
+      bundle.set(name, Tensor(shape, std::move(values)));
+    } else {
+      std::vector<int64_t> values(static_cast<size_t>(count));
+      for (int64_t i = 0; i < count; ++i) {
+        values[static_cast<size_t>(i)] =
+            cur.integer(what + " (value " + std::to_string(i) + " of " + std::to_string(count) + ")");
+      }
+      bundle.set(name, IntTensor(shape, std::move(values)));
+    }
+    cur.mark_line();
+  }
+  return bundle;
+}
+
+Bundle read_tns(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path + ": cannot open tns file for reading");
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) fail(path + ": cannot determine the file size");
+  text.resize(static_cast<size_t>(size));
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && !in.read(text.data(), size)) fail(path + ": read error");
+  return parse_tns(text, path);
+}
+
+std::string format_tns(const Bundle& bundle) {
+  std::string out = "tns 1\n";
+  for (const std::string& c : bundle.comments) {
+    if (c.find('\n') != std::string::npos || c.find('\r') != std::string::npos) {
+      fail("format_tns: a comment must be a single line");
+    }
+    out += c.empty() ? "#\n" : "# " + c + "\n";
+  }
+  for (const std::string& name : bundle.names()) {
+    const Bundle::Entry& e = bundle.entry(name);
+    if (const Tensor* t = std::get_if<Tensor>(&e)) {
+      format_entry(out, name, "f32", *t, format_f32);
+    } else {
+      format_entry(out, name, "i64", std::get<IntTensor>(e), format_i64);
+    }
+  }
+  return out;
+}
+
+void write_tns(const std::string& path, const Bundle& bundle) {
+  const std::string text = format_tns(bundle);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail(path + ": cannot open temporary file '" + tmp + "' for writing");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      fail(path + ": write error (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignore;
+    std::filesystem::remove(tmp, ignore);
+    fail(path + ": cannot rename temporary file into place: " + ec.message());
+  }
+}
+
+}  // namespace rc::core
