@@ -48,6 +48,8 @@ struct BvhFile {
 BvhFile read_bvh(const std::string& path);
 // Parses text already in memory; `name` is used in error messages.
 BvhFile parse_bvh(const std::string& text, const std::string& name);
+// With allow_nonfinite, NaN/Inf motion values are kept (for `reschunk inspect`).
+BvhFile parse_bvh(const std::string& text, const std::string& name, bool allow_nonfinite);
 
 // Local rotation of joint j at frame f (its rotation channels composed in listed order; identity
 // for a joint without rotation channels) and local translation (OFFSET + position channels).

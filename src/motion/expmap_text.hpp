@@ -23,6 +23,11 @@ struct ExpmapSequence {
 // first line's count). Empty file, wrong counts, non-numeric tokens, NaN/Inf, empty fields
 // (e.g. a trailing comma) are rc::Error naming file and line. CRLF line ends are accepted.
 ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values);
+// Same; with allow_nonfinite, NaN/Inf tokens are kept (for `reschunk inspect`), other text is
+// still refused.
+ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values, bool allow_nonfinite);
+// Parses text already in memory; `name` stands for the file in messages.
+ExpmapSequence parse_expmap_text(const std::string& text, const std::string& name, int64_t expected_values);
 // Writes with %.17g (round-trips exactly) to a temporary file renamed into place.
 void write_expmap_text(const std::string& path, const ExpmapSequence& seq);
 // Keeps frames 0, step, 2 step, ... (Python x[0::step]); step >= 1.
