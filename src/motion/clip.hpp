@@ -34,9 +34,11 @@ enum class ClipFormat { Auto, ExpmapText, Bvh, Csv };
 
 // Expmap text: 99 values -> H3.6M skeleton, 117 -> CMU skeleton, anything else is an rc::Error.
 Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
-// BVH: skeleton = the BVH joints (End Sites dropped), fps = 1 / Frame Time, root_position = the
-// root's local translation (OFFSET + position channels), rotations = expmap of each joint's
-// local rotation matrix (Euler channels composed in listed order).
+// BVH: skeleton = the BVH joints (End Sites dropped; constant non-root position channels folded
+// into the offsets, varying ones refused), fps = 1 / Frame Time, root_position = the root's
+// position channels (its OFFSET stays in skeleton.offsets[0]), rotations in the field's
+// row-vector convention: exp(r_j) = R_local^T, R_local = Euler channels composed in listed
+// order. So fk_expmap(clip) gives the same positions as bvh_fk(bvh).
 Clip clip_from_bvh(const BvhFile& bvh);
 // CSV columns: root_x,root_y,root_z, then <joint>_rx,<joint>_ry,<joint>_rz per joint, in order.
 // Joint names equal to the H3.6M or CMU skeleton's select that skeleton; other names give a

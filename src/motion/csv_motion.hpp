@@ -21,6 +21,8 @@ struct CsvTable {
 
 CsvTable read_csv_motion(const std::string& path);
 CsvTable parse_csv_motion(const std::string& text, const std::string& name);
+// With allow_nonfinite, NaN/Inf fields are kept (for `reschunk inspect`).
+CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool allow_nonfinite);
 void write_csv_motion(const std::string& path, const CsvTable& table);  // temp file + rename
 std::string format_csv_motion(const CsvTable& table);
 

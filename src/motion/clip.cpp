@@ -1,0 +1,210 @@
+// Clip construction from the three motion formats and conversion back (see clip.hpp).
+// BVH local rotations are stored in the field's row-vector convention, exp(r_j) = R_local^T, so
+// fk_expmap() on a BVH clip reproduces bvh_fk() (for files whose only position channels are on
+// the root or constant).
+#include "motion/clip.hpp"
+
+#include <cctype>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace rc::motion {
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (size_t i = 0; i < suffix.size(); ++i) {
+    const char a = static_cast<char>(std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])));
+    if (a != suffix[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const Vec3& Clip::rotation(int64_t frame, int joint) const {
+  RC_ASSERT(frame >= 0 && frame < frames && joint >= 0 && joint < num_joints(), "Clip::rotation: index out of range");
+  return rotations[static_cast<size_t>(frame * num_joints() + joint)];
+}
+
+std::vector<double> Clip::frame_rotations(int64_t frame) const {
+  const int j = num_joints();
+  std::vector<double> out(static_cast<size_t>(3 * j));
+  for (int k = 0; k < j; ++k)
+    for (int c = 0; c < 3; ++c) out[static_cast<size_t>(3 * k + c)] = rotation(frame, k)[static_cast<size_t>(c)];
+  return out;
+}
+
+Clip clip_from_expmap(const ExpmapSequence& seq, double fps) {
+  Clip c;
+  if (seq.values_per_frame == 99) {
+    c.skeleton = h36m_skeleton();
+  } else if (seq.values_per_frame == 117) {
+    c.skeleton = cmu_skeleton();
+  } else {
+    rc::fail(seq.source + ": " + std::to_string(seq.values_per_frame) +
+             " values per frame, expected 99 (H3.6M, 32 joints) or 117 (CMU, 38 joints)");
+  }
+  if (!(fps > 0.0) || !std::isfinite(fps)) rc::fail(seq.source + ": frame rate must be finite and > 0");
+  c.fps = fps;
+  c.frames = seq.frames;
+  const int j = c.num_joints();
+  c.root_position.reserve(static_cast<size_t>(seq.frames));
+  c.rotations.reserve(static_cast<size_t>(seq.frames * j));
+  for (int64_t f = 0; f < seq.frames; ++f) {
+    const double* v = seq.frame(f);
+    c.root_position.push_back({v[0], v[1], v[2]});
+    for (int k = 0; k < j; ++k) c.rotations.push_back({v[3 + 3 * k], v[4 + 3 * k], v[5 + 3 * k]});
+  }
+  return c;
+}
+
+Clip clip_from_bvh(const BvhFile& bvh) {
+  if (bvh.joints.empty()) rc::fail(bvh.source + ": BVH has no joints");
+  Clip c;
+  c.fps = 1.0 / bvh.frame_time;
+  c.frames = bvh.frames;
+  for (size_t j = 0; j < bvh.joints.size(); ++j) {
+    const BvhJoint& bj = bvh.joints[j];
+    if (j > 0 && bj.parent < 0) rc::fail(bvh.source + ": joint '" + bj.name + "' is a second ROOT; a clip holds one root");
+    Vec3 offset = bj.offset;
+    // Non-root position channels can only be kept if constant: they are folded into the offset.
+    for (size_t k = 0; k < bj.channels.size(); ++k) {
+      const int axis = static_cast<int>(bj.channels[k]);
+      if (j == 0 || axis > 2) continue;
+      const int col = bj.first_channel + static_cast<int>(k);
+      const double v0 = bvh.frames > 0 ? bvh.frame(0)[col] : 0.0;
+      for (int64_t f = 1; f < bvh.frames; ++f)
+        if (bvh.frame(f)[col] != v0)
+          rc::fail(bvh.source + ": joint '" + bj.name + "' has a varying " + channel_name(bj.channels[k]) +
+                   " channel (frame " + std::to_string(f) + "); a clip holds a translation only for the root");
+      offset[static_cast<size_t>(axis)] += v0;
+    }
+    c.skeleton.names.push_back(bj.name);
+    c.skeleton.parents.push_back(bj.parent);
+    c.skeleton.offsets.push_back(offset);
+  }
+  c.skeleton.validate();
+  const int nj = c.num_joints();
+  c.root_position.reserve(static_cast<size_t>(bvh.frames));
+  c.rotations.reserve(static_cast<size_t>(bvh.frames * nj));
+  for (int64_t f = 0; f < bvh.frames; ++f) {
+    const Vec3 t = bvh_local_translation(bvh, 0, f);
+    const Vec3& o = bvh.joints[0].offset;
+    c.root_position.push_back({t[0] - o[0], t[1] - o[1], t[2] - o[2]});  // position channels only
+    for (int j = 0; j < nj; ++j) c.rotations.push_back(rotmat_to_expmap(transpose(bvh_local_rotation(bvh, j, f))));
+  }
+  return c;
+}
+
+std::vector<std::string> clip_csv_columns(const Skeleton& s) {
+  std::vector<std::string> cols = {"root_x", "root_y", "root_z"};
+  for (const std::string& n : s.names) {
+    cols.push_back(n + "_rx");
+    cols.push_back(n + "_ry");
+    cols.push_back(n + "_rz");
+  }
+  return cols;
+}
+
+Clip clip_from_csv(const CsvTable& t, double fps) {
+  const size_t nc = t.columns.size();
+  if (nc < 6 || nc % 3 != 0)
+    rc::fail("csv clip: " + std::to_string(nc) + " columns, expected root_x,root_y,root_z then 3 per joint");
+  const char* root[3] = {"root_x", "root_y", "root_z"};
+  for (int k = 0; k < 3; ++k)
+    if (t.columns[static_cast<size_t>(k)] != root[k])
+      rc::fail("csv clip: column " + std::to_string(k + 1) + " is '" + t.columns[static_cast<size_t>(k)] + "', expected '" + root[k] + "'");
+  std::vector<std::string> names;
+  for (size_t i = 3; i < nc; i += 3) {
+    const std::string& a = t.columns[i];
+    if (a.size() < 4 || !ends_with(a, "_rx"))
+      rc::fail("csv clip: column " + std::to_string(i + 1) + " is '" + a + "', expected <joint>_rx");
+    const std::string name = a.substr(0, a.size() - 3);
+    for (int k = 1; k < 3; ++k) {
+      const std::string want = name + (k == 1 ? "_ry" : "_rz");
+      if (t.columns[i + static_cast<size_t>(k)] != want)
+        rc::fail("csv clip: column " + std::to_string(i + 1 + static_cast<size_t>(k)) + " is '" + t.columns[i + static_cast<size_t>(k)] +
+                 "', expected '" + want + "'");
+    }
+    names.push_back(name);
+  }
+  Clip c;
+  if (names == h36m_skeleton().names) {
+    c.skeleton = h36m_skeleton();
+  } else if (names == cmu_skeleton().names) {
+    c.skeleton = cmu_skeleton();
+  } else {
+    c.skeleton.names = names;
+    c.skeleton.parents.assign(names.size(), -1);
+    c.skeleton.offsets.assign(names.size(), Vec3{0.0, 0.0, 0.0});
+  }
+  if (!(fps > 0.0) || !std::isfinite(fps)) rc::fail("csv clip: frame rate must be finite and > 0");
+  c.fps = fps;
+  c.frames = t.rows;
+  for (int64_t r = 0; r < t.rows; ++r) {
+    const double* v = t.data.data() + static_cast<size_t>(r) * nc;
+    c.root_position.push_back({v[0], v[1], v[2]});
+    for (size_t k = 3; k < nc; k += 3) c.rotations.push_back({v[k], v[k + 1], v[k + 2]});
+  }
+  return c;
+}
+
+Clip load_clip(const std::string& path, ClipFormat format) {
+  if (format == ClipFormat::Auto) {
+    if (ends_with(path, ".bvh")) {
+      format = ClipFormat::Bvh;
+    } else if (ends_with(path, ".csv")) {
+      format = ClipFormat::Csv;
+    } else if (ends_with(path, ".txt")) {
+      format = ClipFormat::ExpmapText;
+    } else {
+      rc::fail(path + ": cannot tell the format from the extension, expected .txt (expmap text), .bvh or .csv");
+    }
+  }
+  switch (format) {
+    case ClipFormat::Bvh: return clip_from_bvh(read_bvh(path));
+    case ClipFormat::Csv: {
+      try {
+        return clip_from_csv(read_csv_motion(path));
+      } catch (const rc::Error& e) {
+        const std::string msg = e.what();
+        if (msg.rfind(path, 0) == 0) throw;
+        rc::fail(path + ": " + msg);
+      }
+    }
+    case ClipFormat::ExpmapText:
+    case ClipFormat::Auto: break;
+  }
+  return clip_from_expmap(read_expmap_text(path, 0));
+}
+
+ExpmapSequence clip_to_expmap(const Clip& clip) {
+  ExpmapSequence s;
+  const int j = clip.num_joints();
+  s.frames = clip.frames;
+  s.values_per_frame = 3 + 3 * static_cast<int64_t>(j);
+  s.data.reserve(static_cast<size_t>(s.frames * s.values_per_frame));
+  for (int64_t f = 0; f < clip.frames; ++f) {
+    const Vec3& r = clip.root_position[static_cast<size_t>(f)];
+    s.data.insert(s.data.end(), r.begin(), r.end());
+    for (int k = 0; k < j; ++k) {
+      const Vec3& q = clip.rotation(f, k);
+      s.data.insert(s.data.end(), q.begin(), q.end());
+    }
+  }
+  return s;
+}
+
+CsvTable clip_to_csv(const Clip& clip) {
+  CsvTable t;
+  t.columns = clip_csv_columns(clip.skeleton);
+  const ExpmapSequence s = clip_to_expmap(clip);
+  t.rows = s.frames;
+  t.data = s.data;
+  return t;
+}
+
+}  // namespace rc::motion
