@@ -1,25 +1,54 @@
-// GEMM entry points (contract: gemm.hpp): argument checks, the naive reference and the threaded
-// driver. The blocked, packed micro-kernel lives in gemm_kernel.cpp.
-// Provisional driver: row-parallel, each C element summed over k = 0..K-1 in order.
+// GEMM entry points (contract: gemm.hpp): argument checks, the naive reference, and the
+// cache-blocked driver that packs A and B into panels for the micro-kernel (gemm_kernel.cpp).
+//
+// Blocking (Goto/BLIS style): C is cut into macro tiles of up to kMC x kNC; the threads share
+// out the tiles (of all batch items) and nothing else. K is cut into fixed blocks of kKC, so
+// every C element is  sum over K blocks in ascending order, each block an ascending-p chain
+// from the micro-kernel. Edge tiles are zero-padded to the register block and computed by the
+// same kernel, so an element's arithmetic never depends on where its tile lies, on the tile
+// size or on the thread count.
 #include "core/gemm.hpp"
 
 #include <algorithm>
+#include <cstddef>
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/gemm_kernel.hpp"
 #include "core/thread_pool.hpp"
 
 namespace rc::core {
 namespace {
 
+using detail::kGemmMR;
+using detail::kGemmNR;
+
+constexpr int64_t kKC = 256;                 // K block: fixes the summation order (see above)
+constexpr int64_t kMC = 16 * kGemmMR;        // rows of A packed per macro tile (L2)
+constexpr int64_t kNC = 8 * kGemmNR;         // columns of B packed per macro tile
+
 void check_args(const GemmArgs& g, const char* who) {
-  if (g.m < 0 || g.n < 0 || g.k < 0) fail(std::string(who) + ": negative dimension");
-  const int64_t a_cols = g.trans_a ? g.m : g.k;
-  const int64_t b_cols = g.trans_b ? g.k : g.n;
-  if (g.lda < a_cols && (g.trans_a ? g.k : g.m) > 0) fail(std::string(who) + ": lda too small");
-  if (g.ldb < b_cols && (g.trans_b ? g.n : g.k) > 0) fail(std::string(who) + ": ldb too small");
-  if (g.ldc < g.n && g.m > 0) fail(std::string(who) + ": ldc too small");
+  const std::string w(who);
+  if (g.m < 0 || g.n < 0 || g.k < 0) {
+    fail(w + ": negative dimension (m=" + std::to_string(g.m) + " n=" + std::to_string(g.n) +
+         " k=" + std::to_string(g.k) + ")");
+  }
+  const int64_t a_rows = g.trans_a ? g.k : g.m, a_cols = g.trans_a ? g.m : g.k;
+  const int64_t b_rows = g.trans_b ? g.n : g.k, b_cols = g.trans_b ? g.k : g.n;
+  if (a_rows > 0 && a_cols > 0) {
+    if (g.a == nullptr) fail(w + ": A is null");
+    if (g.lda < a_cols) fail(w + ": lda=" + std::to_string(g.lda) + " is smaller than A's row length " + std::to_string(a_cols));
+  }
+  if (b_rows > 0 && b_cols > 0) {
+    if (g.b == nullptr) fail(w + ": B is null");
+    if (g.ldb < b_cols) fail(w + ": ldb=" + std::to_string(g.ldb) + " is smaller than B's row length " + std::to_string(b_cols));
+  }
+  if (g.m > 0 && g.n > 0) {
+    if (g.c == nullptr) fail(w + ": C is null");
+    if (g.ldc < g.n) fail(w + ": ldc=" + std::to_string(g.ldc) + " is smaller than n=" + std::to_string(g.n));
+  }
 }
 
 inline float a_at(const GemmArgs& g, int64_t i, int64_t p) {
@@ -29,19 +58,173 @@ inline float b_at(const GemmArgs& g, int64_t p, int64_t j) {
   return g.trans_b ? g.b[j * g.ldb + p] : g.b[p * g.ldb + j];
 }
 
-void gemm_rows(const GemmArgs& g, int64_t row0, int64_t row1) {
-  std::vector<float> acc(static_cast<size_t>(g.n));
-  for (int64_t i = row0; i < row1; ++i) {
-    std::fill(acc.begin(), acc.end(), 0.0f);
-    for (int64_t p = 0; p < g.k; ++p) {
-      const float a = a_at(g, i, p);
-      for (int64_t j = 0; j < g.n; ++j) acc[static_cast<size_t>(j)] += a * b_at(g, p, j);
+// 64-byte aligned scratch owned by each thread, grown on demand (never shrunk).
+float* scratch(std::vector<float>& buf, int64_t floats) {
+  const size_t need = static_cast<size_t>(floats) + 16;
+  if (buf.size() < need) buf.assign(need, 0.0f);
+  auto addr = reinterpret_cast<std::uintptr_t>(buf.data());
+  return buf.data() + ((64 - (addr & 63)) & 63) / sizeof(float);
+}
+
+// Packs op(A)[i0 .. i0+mc, p0 .. p0+kc) as ceil(mc/MR) panels of kc x MR (zero rows past mc).
+void pack_a(const GemmArgs& g, int64_t i0, int64_t mc, int64_t p0, int64_t kc, float* dst) {
+  for (int64_t r = 0; r < mc; r += kGemmMR) {
+    const int64_t rows = std::min<int64_t>(kGemmMR, mc - r);
+    float* panel = dst + r * kc;
+    if (g.trans_a) {   // op(A)(i, p) = a[p*lda + i]: MR consecutive floats per p
+      for (int64_t p = 0; p < kc; ++p) {
+        const float* src = g.a + (p0 + p) * g.lda + i0 + r;
+        float* out = panel + p * kGemmMR;
+        for (int64_t i = 0; i < rows; ++i) out[i] = src[i];
+        for (int64_t i = rows; i < kGemmMR; ++i) out[i] = 0.0f;
+      }
+    } else {           // op(A)(i, p) = a[i*lda + p]: one row at a time
+      for (int64_t i = 0; i < rows; ++i) {
+        const float* src = g.a + (i0 + r + i) * g.lda + p0;
+        for (int64_t p = 0; p < kc; ++p) panel[p * kGemmMR + i] = src[p];
+      }
+      for (int64_t i = rows; i < kGemmMR; ++i) {
+        for (int64_t p = 0; p < kc; ++p) panel[p * kGemmMR + i] = 0.0f;
+      }
     }
+  }
+}
+
+// Packs op(B)[p0 .. p0+kc, j0 .. j0+nc) as ceil(nc/NR) panels of kc x NR (zero columns past nc).
+void pack_b(const GemmArgs& g, int64_t p0, int64_t kc, int64_t j0, int64_t nc, float* dst) {
+  for (int64_t c = 0; c < nc; c += kGemmNR) {
+    const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
+    float* panel = dst + c * kc;
+    if (!g.trans_b) {  // op(B)(p, j) = b[p*ldb + j]: NR consecutive floats per p
+      for (int64_t p = 0; p < kc; ++p) {
+        const float* src = g.b + (p0 + p) * g.ldb + j0 + c;
+        float* out = panel + p * kGemmNR;
+        if (cols == kGemmNR) {
+          std::memcpy(out, src, sizeof(float) * kGemmNR);
+        } else {
+          for (int64_t j = 0; j < cols; ++j) out[j] = src[j];
+          for (int64_t j = cols; j < kGemmNR; ++j) out[j] = 0.0f;
+        }
+      }
+    } else {           // op(B)(p, j) = b[j*ldb + p]: one stored row per column
+      for (int64_t j = 0; j < cols; ++j) {
+        const float* src = g.b + (j0 + c + j) * g.ldb + p0;
+        for (int64_t p = 0; p < kc; ++p) panel[p * kGemmNR + j] = src[p];
+      }
+      for (int64_t j = cols; j < kGemmNR; ++j) {
+        for (int64_t p = 0; p < kc; ++p) panel[p * kGemmNR + j] = 0.0f;
+      }
+    }
+  }
+}
+
+// C = beta*C (or 0) when K == 0, with the same formula as the naive loop.
+void scale_only(const GemmArgs& g) {
+  for (int64_t i = 0; i < g.m; ++i) {
     float* c = g.c + i * g.ldc;
     for (int64_t j = 0; j < g.n; ++j) {
-      const float s = g.alpha * acc[static_cast<size_t>(j)];
+      const float s = g.alpha * 0.0f;
       c[j] = g.beta == 0.0f ? s : s + g.beta * c[j];
     }
+  }
+}
+
+struct Scratch {
+  std::vector<float> a, b;
+};
+
+// One macro tile: rows [i0, i0+mc), columns [j0, j0+nc) of C.
+void compute_tile(const GemmArgs& g, int64_t i0, int64_t mc, int64_t j0, int64_t nc, Scratch& s) {
+  const int64_t kc_max = std::min(kKC, g.k);
+  const int64_t mc_pad = (mc + kGemmMR - 1) / kGemmMR * kGemmMR;
+  const int64_t nc_pad = (nc + kGemmNR - 1) / kGemmNR * kGemmNR;
+  float* apack = scratch(s.a, mc_pad * kc_max);
+  float* bpack = scratch(s.b, nc_pad * kc_max);
+  alignas(64) float edge[kGemmMR * kGemmNR];
+  for (int64_t p0 = 0; p0 < g.k; p0 += kKC) {
+    const int64_t kc = std::min(kKC, g.k - p0);
+    const bool first = p0 == 0;
+    pack_b(g, p0, kc, j0, nc, bpack);
+    pack_a(g, i0, mc, p0, kc, apack);
+    for (int64_t c = 0; c < nc; c += kGemmNR) {
+      const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
+      const float* bp = bpack + c * kc;
+      for (int64_t r = 0; r < mc; r += kGemmMR) {
+        const int64_t rows = std::min<int64_t>(kGemmMR, mc - r);
+        const float* ap = apack + r * kc;
+        float* cblk = g.c + (i0 + r) * g.ldc + j0 + c;
+        if (rows == kGemmMR && cols == kGemmNR) {
+          detail::gemm_micro_kernel(kc, ap, bp, cblk, g.ldc, g.alpha, g.beta, first);
+          continue;
+        }
+        // Edge block: same kernel on a full-size copy, only the valid part is read and written.
+        const bool reads_c = !first || g.beta != 0.0f;
+        for (int64_t i = 0; i < kGemmMR; ++i) {
+          for (int64_t j = 0; j < kGemmNR; ++j) {
+            edge[i * kGemmNR + j] = (reads_c && i < rows && j < cols) ? cblk[i * g.ldc + j] : 0.0f;
+          }
+        }
+        detail::gemm_micro_kernel(kc, ap, bp, edge, kGemmNR, g.alpha, g.beta, first);
+        for (int64_t i = 0; i < rows; ++i) {
+          for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
+        }
+      }
+    }
+  }
+}
+
+// Tile sizes for an m x n product spread over `tiles_wanted` tiles at least. Tile sizes only
+// change speed (see the file comment), so they may depend on the thread count.
+void choose_tiles(int64_t m, int64_t n, int64_t tiles_wanted, int64_t& mc, int64_t& nc) {
+  mc = std::min<int64_t>(kMC, (m + kGemmMR - 1) / kGemmMR * kGemmMR);
+  nc = std::min<int64_t>(kNC, (n + kGemmNR - 1) / kGemmNR * kGemmNR);
+  auto count = [&] { return ((m + mc - 1) / mc) * ((n + nc - 1) / nc); };
+  while (count() < tiles_wanted) {
+    if (nc > kGemmNR && (nc >= mc || mc <= kGemmMR)) {
+      nc = std::max<int64_t>(kGemmNR, (nc / 2 + kGemmNR - 1) / kGemmNR * kGemmNR);
+    } else if (mc > kGemmMR) {
+      mc = std::max<int64_t>(kGemmMR, (mc / 2 + kGemmMR - 1) / kGemmMR * kGemmMR);
+    } else {
+      break;
+    }
+  }
+}
+
+void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t stride_b, int64_t stride_c) {
+  if (g.m == 0 || g.n == 0 || count == 0) return;
+  if (g.k == 0) {
+    for (int64_t b = 0; b < count; ++b) {
+      GemmArgs gi = g;
+      gi.c = g.c + b * stride_c;
+      scale_only(gi);
+    }
+    return;
+  }
+  const int threads = num_threads();
+  const double flops = 2.0 * static_cast<double>(g.m) * static_cast<double>(g.n) *
+                       static_cast<double>(g.k) * static_cast<double>(count);
+  const bool parallel = threads > 1 && flops > 2e5;
+  int64_t mc = 0, nc = 0;
+  const int64_t per_item_wanted = parallel ? (2 * threads + count - 1) / count : 1;
+  choose_tiles(g.m, g.n, per_item_wanted, mc, nc);
+  const int64_t tiles_m = (g.m + mc - 1) / mc, tiles_n = (g.n + nc - 1) / nc;
+  const int64_t per_item = tiles_m * tiles_n;
+  auto body = [&](int64_t t0, int64_t t1) {
+    thread_local Scratch s;
+    for (int64_t t = t0; t < t1; ++t) {
+      const int64_t item = t / per_item, tile = t % per_item;
+      GemmArgs gi = g;
+      gi.a = g.a + item * stride_a;
+      gi.b = g.b + item * stride_b;
+      gi.c = g.c + item * stride_c;
+      const int64_t i0 = (tile / tiles_n) * mc, j0 = (tile % tiles_n) * nc;
+      compute_tile(gi, i0, std::min(mc, g.m - i0), j0, std::min(nc, g.n - j0), s);
+    }
+  };
+  if (parallel) {
+    parallel_for(count * per_item, 1, body);
+  } else {
+    body(0, count * per_item);
   }
 }
 
@@ -60,30 +243,21 @@ void gemm_naive(const GemmArgs& g) {
   }
 }
 
-void gemm(const GemmArgs& g) {
-  check_args(g, "gemm");
-  if (g.m == 0 || g.n == 0) return;
-  parallel_for(g.m, 8, [&](int64_t r0, int64_t r1) { gemm_rows(g, r0, r1); });
+void gemm(const GemmArgs& args) {
+  check_args(args, "gemm");
+  run_batched(args, 1, 0, 0, 0);
 }
 
 void gemm_batched(const GemmArgs& args, int64_t count, int64_t stride_a, int64_t stride_b,
                   int64_t stride_c) {
   check_args(args, "gemm_batched");
-  if (count < 0) fail("gemm_batched: negative batch count");
-  if (args.m == 0 || args.n == 0 || count == 0) return;
-  parallel_for(count * args.m, 8, [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1;) {
-      const int64_t item = r / args.m;
-      const int64_t row = r % args.m;
-      const int64_t row_end = std::min<int64_t>(args.m, row + (r1 - r));
-      GemmArgs g = args;
-      g.a = args.a + item * stride_a;
-      g.b = args.b + item * stride_b;
-      g.c = args.c + item * stride_c;
-      gemm_rows(g, row, row_end);
-      r += row_end - row;
-    }
-  });
+  if (count < 0) fail("gemm_batched: negative batch count " + std::to_string(count));
+  if (count > 1 && stride_c < args.m * args.ldc && args.m > 0 && args.n > 0) {
+    fail("gemm_batched: stride_c=" + std::to_string(stride_c) + " makes the C matrices overlap (need >= m*ldc = " +
+         std::to_string(args.m * args.ldc) + ")");
+  }
+  if (stride_a < 0 || stride_b < 0) fail("gemm_batched: negative operand stride");
+  run_batched(args, count, stride_a, stride_b, stride_c);
 }
 
 }  // namespace rc::core

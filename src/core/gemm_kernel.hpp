@@ -1,0 +1,30 @@
+// Internal interface between the GEMM driver (gemm.cpp) and its micro-kernel (gemm_kernel.cpp).
+//
+// The micro-kernel computes one kMR x kNR block of C from packed panels:
+//   acc[i][j] = sum_{p = 0..kc-1} a_panel[p*kMR + i] * b_panel[p*kNR + j]   (p ascending)
+//   first block of K:  C = alpha*acc (beta == 0)  or  alpha*acc + beta*C
+//   later blocks:      C = C + alpha*acc
+// Register-block sizes follow the vector width the compiler targets (AVX-512: 16 floats per
+// register, AVX: 8, otherwise 4); they change speed, never which products are summed in which
+// order. Not part of the public API.
+#pragma once
+
+#include <cstdint>
+
+namespace rc::core::detail {
+
+#if defined(__AVX512F__)
+inline constexpr int kGemmMR = 9;    // 18 zmm accumulators + 2 B vectors + 1 broadcast
+inline constexpr int kGemmNR = 32;
+#elif defined(__AVX__)
+inline constexpr int kGemmMR = 6;    // 12 ymm accumulators + 2 B vectors + 1 broadcast
+inline constexpr int kGemmNR = 16;
+#else
+inline constexpr int kGemmMR = 6;    // 12 xmm accumulators (SSE2 baseline)
+inline constexpr int kGemmNR = 8;
+#endif
+
+void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, float* c, int64_t ldc,
+                       float alpha, float beta, bool first);
+
+}  // namespace rc::core::detail
