@@ -94,8 +94,8 @@ class NoGradGuard {
 
 // Helpers for op implementations: should this op record (grad on and some input needs grad)?
 bool needs_grad(std::initializer_list<const Var*> inputs);
-// A new non-leaf Var holding `value`, marked as requiring grad iff `requires`.
-Var make_result(Tensor value, bool requires, const char* op);
+// A new non-leaf Var holding `value`, marked as requiring grad iff `requires_grad`.
+Var make_result(Tensor value, bool requires_grad, const char* op);
 
 void backward(const Var& root);   // tape().backward(root)
 

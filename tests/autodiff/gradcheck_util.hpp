@@ -1,0 +1,43 @@
+// Shared helpers for the autodiff tests: a gradcheck assertion that prints the worst element,
+// and seeded random inputs. RESCHUNK_GRADCHECK_VERBOSE=1 prints every check's worst element.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "autodiff/gradcheck.hpp"
+#include "autodiff/ops.hpp"
+
+namespace rc::ad::testing {
+
+inline ::testing::AssertionResult grad_ok(const GradcheckFn& f, const std::vector<Tensor>& inputs,
+                                          const GradcheckOptions& options = {}) {
+  const GradcheckResult r = gradcheck(f, inputs, options);
+  if (std::getenv("RESCHUNK_GRADCHECK_VERBOSE")) std::fprintf(stderr, "%s\n", r.message.c_str());
+  if (r.ok) return ::testing::AssertionSuccess() << r.message;
+  return ::testing::AssertionFailure() << r.message;
+}
+
+// Uniform in [lo, hi), from a per-test seed.
+inline Tensor rand(const Shape& shape, uint64_t seed, float lo = -1.0f, float hi = 1.0f) {
+  core::Rng rng(seed);
+  return uniform_tensor(shape, rng, lo, hi);
+}
+
+// Values in [lo, hi) with |x| >= gap (keeps inputs away from a kink at 0).
+inline Tensor rand_away_from_zero(const Shape& shape, uint64_t seed, float lo, float hi, float gap) {
+  Tensor t = rand(shape, seed, lo, hi);
+  for (int64_t i = 0; i < t.numel(); ++i)
+    if (t[i] > -gap && t[i] < gap) t[i] = t[i] < 0.0f ? -gap - 0.1f : gap + 0.1f;
+  return t;
+}
+
+inline void expect_values(const Tensor& t, const std::vector<float>& expected, float tol) {
+  ASSERT_EQ(t.numel(), static_cast<int64_t>(expected.size()));
+  for (size_t i = 0; i < expected.size(); ++i)
+    EXPECT_NEAR(t[static_cast<int64_t>(i)], expected[i], tol) << "at flat index " << i;
+}
+
+}  // namespace rc::ad::testing
