@@ -6,6 +6,8 @@ namespace rc::app {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"bench", "measure GEMM, training-step and inference speed", cmd_bench},
+      {"eval", "score a model on a test protocol (tables + JSON)", cmd_eval},
+      {"render", "draw ground-truth and predicted skeletons as SVG", cmd_render},
   };
   return table;
 }

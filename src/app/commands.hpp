@@ -19,5 +19,7 @@ struct Command {
 const std::vector<Command>& commands();
 
 int cmd_bench(const Args& args);        // bench_command.cpp
+int cmd_eval(const Args& args);         // eval_command.cpp
+int cmd_render(const Args& args);       // render_command.cpp
 
 }  // namespace rc::app
