@@ -32,7 +32,7 @@ ExpmapSequence parse(const std::string& text, const std::string& path, int64_t e
   ExpmapSequence seq;
   seq.source = path;
   seq.values_per_frame = expected_values;
-  if (trim(text).empty()) rc::fail(path + ": empty file, expected one frame per line");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) rc::fail(path + ": empty file, expected one frame per line");
   std::string_view all(text);
   size_t pos = 0;
   int64_t line_no = 0;
