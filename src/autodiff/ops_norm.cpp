@@ -62,7 +62,6 @@ Var batch_norm1d(const Var& x, const Var& weight, const Var& bias, BatchNormBuff
   if (training) {
     float* rm = buffers.running_mean.data();
     float* rv = buffers.running_var.data();
-    const double m = momentum;
     for_col_blocks(n, c, [&](int64_t c0, int64_t c1) {
       const size_t w = static_cast<size_t>(c1 - c0);
       std::vector<double> s(w, 0.0), ss(w, 0.0);
@@ -78,8 +77,11 @@ Var batch_norm1d(const Var& x, const Var& weight, const Var& bias, BatchNormBuff
         const double mu = s[static_cast<size_t>(j - c0)], var_sum = ss[static_cast<size_t>(j - c0)];
         mean_f[static_cast<size_t>(j)] = static_cast<float>(mu);
         inv_std[static_cast<size_t>(j)] = static_cast<float>(1.0 / std::sqrt(var_sum / static_cast<double>(n) + eps));
-        rm[j] = static_cast<float>((1.0 - m) * rm[j] + m * mu);
-        rv[j] = static_cast<float>((1.0 - m) * rv[j] + m * (var_sum / static_cast<double>(n - 1)));
+        // float32 arithmetic in torch's order, so the buffers match torch bit for bit.
+        const float mu_f = static_cast<float>(mu);
+        const float unbiased = static_cast<float>(var_sum / static_cast<double>(n - 1));
+        rm[j] = momentum * mu_f + (1.0f - momentum) * rm[j];
+        rv[j] = momentum * unbiased + (1.0f - momentum) * rv[j];
       }
     });
     buffers.num_batches_tracked += 1;
