@@ -174,6 +174,8 @@ class Parser {
       } else if (t.text == "}") {
         if (!have_offset) cur_.fail_tok(t, "OFFSET in joint '" + j.name + "'");
         return;
+      } else if (t.text == "MOTION" || t.text == "ROOT") {
+        cur_.fail_tok(t, "'}' closing joint '" + j.name + "' (opened at line " + std::to_string(keyword.line) + ")");
       } else if (t.text.empty()) {
         cur_.fail_at(t.line, t.col, "unexpected end of file: expected '}' closing joint '" + j.name + "' (opened at line " +
                                         std::to_string(keyword.line) + ")");

@@ -1,0 +1,377 @@
+// Tests for src/motion/bvh.cpp: small fixture files (rotation orders, 0/3/6 channels, a root
+// without channels, position channels between rotations, scientific notation, CRLF), every
+// error class with file:line:col, and the real CMU / mocapdata.com files (counts from
+// MANIFEST.txt and data/README.md, the scale of scaled_131_01 found from the offsets).
+#include "motion/bvh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "motion/temp_dir.hpp"
+#include "support/paths.hpp"
+
+namespace rc::motion {
+namespace {
+
+using rc::testing::fails_with;
+using rc::testing::TempDir;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Mat3 rx(double a) { return {1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)}; }
+Mat3 ry(double a) { return {std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)}; }
+Mat3 rz(double a) { return {std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1}; }
+
+double dist(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+const char* kSmall =
+    "HIERARCHY\n"
+    "ROOT Hips\n"
+    "{\n"
+    "  OFFSET 1 2 3\n"
+    "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "  JOINT Chest\n"
+    "  {\n"
+    "    OFFSET 0 10 0\n"
+    "    CHANNELS 3 Xrotation Yrotation Zrotation\n"
+    "    JOINT Neck\n"
+    "    {\n"
+    "      OFFSET 0 5 0\n"
+    "      CHANNELS 0\n"
+    "      End Site\n"
+    "      {\n"
+    "        OFFSET 0 1 0\n"
+    "      }\n"
+    "    }\n"
+    "  }\n"
+    "  JOINT Leg\n"
+    "  {\n"
+    "    OFFSET 2 0 0\n"
+    "    End Site\n"
+    "    {\n"
+    "      OFFSET 0 -4 0\n"
+    "    }\n"
+    "  }\n"
+    "}\n"
+    "MOTION\n"
+    "Frames: 2\n"
+    "Frame Time: 0.04\n"
+    "0 0 0 0 0 0 0 0 0\n"
+    "10 20 30 90 0 0 0 0 90\n";
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST(Bvh, SmallFileStructure) {
+  const BvhFile b = parse_bvh(kSmall, "small.bvh");
+  ASSERT_EQ(b.joints.size(), 4u);
+  EXPECT_EQ(b.joints[0].name, "Hips");
+  EXPECT_EQ(b.joints[1].name, "Chest");
+  EXPECT_EQ(b.joints[2].name, "Neck");
+  EXPECT_EQ(b.joints[3].name, "Leg");
+  EXPECT_EQ(b.joints[0].parent, -1);
+  EXPECT_EQ(b.joints[1].parent, 0);
+  EXPECT_EQ(b.joints[2].parent, 1);
+  EXPECT_EQ(b.joints[3].parent, 0);
+  EXPECT_EQ(b.joints[0].offset, (Vec3{1, 2, 3}));
+  EXPECT_EQ(b.joints[0].channels.size(), 6u);
+  EXPECT_EQ(b.joints[0].channels[3], BvhChannel::Zrotation);
+  EXPECT_EQ(b.joints[1].first_channel, 6);
+  EXPECT_EQ(b.joints[2].channels.size(), 0u);
+  EXPECT_EQ(b.joints[3].channels.size(), 0u);  // no CHANNELS line at all
+  ASSERT_EQ(b.end_sites.size(), 2u);
+  EXPECT_EQ(b.end_sites[0].parent, 2);
+  EXPECT_EQ(b.end_sites[0].offset, (Vec3{0, 1, 0}));
+  EXPECT_EQ(b.end_sites[1].parent, 3);
+  EXPECT_EQ(b.frames, 2);
+  EXPECT_EQ(b.channels_per_frame, 9);
+  EXPECT_DOUBLE_EQ(b.frame_time, 0.04);
+  EXPECT_EQ(b.frame(1)[3], 90.0);
+  EXPECT_EQ(b.find("Leg"), 3);
+  EXPECT_EQ(b.find("Site"), -1);
+}
+
+TEST(Bvh, SmallFileForwardKinematicsByHand) {
+  const BvhFile b = parse_bvh(kSmall, "small.bvh");
+  // Frame 0: cumulative offsets.
+  const std::vector<Vec3> p0 = bvh_fk(b, 0);
+  ASSERT_EQ(p0.size(), 4u);  // End Sites excluded
+  EXPECT_EQ(p0[0], (Vec3{1, 2, 3}));
+  EXPECT_EQ(p0[1], (Vec3{1, 12, 3}));
+  EXPECT_EQ(p0[2], (Vec3{1, 17, 3}));
+  EXPECT_EQ(p0[3], (Vec3{3, 2, 3}));
+  // Frame 1: root at offset + (10,20,30), turned 90 deg about z ((x,y,z) -> (-y,x,z)); the chest
+  // adds another 90 about z (its Zrotation), so the neck bone points along -y.
+  std::vector<Mat3> w;
+  const std::vector<Vec3> p1 = bvh_fk(b, 1, &w);
+  EXPECT_LT(dist(p1[0], {11, 22, 33}), 1e-12);
+  EXPECT_LT(dist(p1[1], {1, 22, 33}), 1e-12);
+  EXPECT_LT(dist(p1[2], {1, 17, 33}), 1e-12);
+  EXPECT_LT(dist(p1[3], {11, 24, 33}), 1e-12);
+  const Mat3 rz180{-1, 0, 0, 0, -1, 0, 0, 0, 1};
+  for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(w[2][i], rz180[i], 1e-15);
+  EXPECT_LT(dist(bvh_local_translation(b, 0, 1), {11, 22, 33}), 0.0 + 1e-15);
+}
+
+TEST(Bvh, ScientificNotationAndCrlfGiveTheSameFile) {
+  std::string s = replace_all(kSmall, "10 20 30 90 0 0 0 0 90", "1.0e+01 2E1 3.0E+001 9e1 0.0 -0e0 0 0 +90.0");
+  s = replace_all(s, "\n", "\r\n");
+  s = replace_all(s, "  ", "\t");
+  const BvhFile a = parse_bvh(kSmall, "lf.bvh");
+  const BvhFile b = parse_bvh(s, "crlf.bvh");
+  EXPECT_EQ(a.motion, b.motion);
+  EXPECT_EQ(a.frame_time, b.frame_time);
+  for (size_t j = 0; j < a.joints.size(); ++j) {
+    EXPECT_EQ(a.joints[j].name, b.joints[j].name);
+    EXPECT_EQ(a.joints[j].offset, b.joints[j].offset);
+    EXPECT_EQ(a.joints[j].channels, b.joints[j].channels);
+  }
+  // No final newline is accepted; trailing blank lines too.
+  EXPECT_EQ(parse_bvh(std::string(kSmall).substr(0, std::string(kSmall).size() - 1), "x").frames, 2);
+  EXPECT_EQ(parse_bvh(std::string(kSmall) + "\n\n  \n", "x").frames, 2);
+}
+
+std::string one_joint_file(const std::string& channels, const std::string& values) {
+  return "HIERARCHY\nROOT Root\n{\n OFFSET 0 0 0\n CHANNELS 0\n JOINT A\n {\n  OFFSET 0.5 0 0\n  CHANNELS " + channels +
+         "\n  JOINT B\n  {\n   OFFSET 1 2 3\n   End Site\n   {\n    OFFSET 0 0 1\n   }\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n" +
+         values + "\n";
+}
+
+TEST(Bvh, EveryRotationOrderComposesInListedOrder) {
+  const double a = 30, b = -45, c = 60;  // first, second, third listed channel (degrees)
+  struct Case {
+    const char* order;
+    Mat3 expected;
+  };
+  const Case cases[] = {
+      {"Xrotation Yrotation Zrotation", mat_mul(mat_mul(rx(a * kDeg), ry(b * kDeg)), rz(c * kDeg))},
+      {"Xrotation Zrotation Yrotation", mat_mul(mat_mul(rx(a * kDeg), rz(b * kDeg)), ry(c * kDeg))},
+      {"Yrotation Xrotation Zrotation", mat_mul(mat_mul(ry(a * kDeg), rx(b * kDeg)), rz(c * kDeg))},
+      {"Yrotation Zrotation Xrotation", mat_mul(mat_mul(ry(a * kDeg), rz(b * kDeg)), rx(c * kDeg))},
+      {"Zrotation Xrotation Yrotation", mat_mul(mat_mul(rz(a * kDeg), rx(b * kDeg)), ry(c * kDeg))},
+      {"Zrotation Yrotation Xrotation", mat_mul(mat_mul(rz(a * kDeg), ry(b * kDeg)), rx(c * kDeg))},
+  };
+  for (const Case& k : cases) {
+    const BvhFile f = parse_bvh(one_joint_file(std::string("3 ") + k.order, "30 -45 60"), k.order);
+    const Mat3 r = bvh_local_rotation(f, 1, 0);
+    for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(r[i], k.expected[i], 1e-15) << k.order;
+    const Vec3 d = mat_vec(k.expected, {1, 2, 3});
+    EXPECT_LT(dist(bvh_fk(f, 0)[2], {0.5 + d[0], d[1], d[2]}), 1e-14) << k.order;
+  }
+}
+
+TEST(Bvh, SixChannelsInAnyOrderAndPartialChannelSets) {
+  // Position channels between rotation channels: translation = OFFSET + (X, Y, Z) positions,
+  // rotation = the rotation channels in listed order (here Rz(90) Rx(90)).
+  const BvhFile f = parse_bvh(one_joint_file("6 Zrotation Xposition Yposition Xrotation Zposition Yrotation", "90 1 2 90 3 0"), "six.bvh");
+  EXPECT_EQ(bvh_local_translation(f, 1, 0), (Vec3{1.5, 2, 3}));
+  const Mat3 want = mat_mul(rz(90 * kDeg), rx(90 * kDeg));
+  const Mat3 r = bvh_local_rotation(f, 1, 0);
+  for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(r[i], want[i], 1e-15);
+  // Rz(90) Rx(90) maps x -> y, y -> z, z -> x: the bone (1,2,3) becomes (3,1,2).
+  EXPECT_LT(dist(bvh_fk(f, 0)[2], {1.5 + 3, 2 + 1, 3 + 2}), 1e-14);
+  // A single rotation channel.
+  const BvhFile g = parse_bvh(one_joint_file("1 Yrotation", "90"), "one.bvh");
+  EXPECT_LT(dist(bvh_fk(g, 0)[2], {0.5 + 3, 2, -1}), 1e-14);
+}
+
+TEST(Bvh, ErrorsNameFileLineAndColumn) {
+  const std::string base = kSmall;
+  auto with = [&](const std::string& from, const std::string& to) {
+    EXPECT_NE(base.find(from), std::string::npos) << from;
+    return replace_all(base, from, to);
+  };
+  // Non-numeric token, with exact position: line 4, column 12 is the 'a'.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("OFFSET 1 2 3", "OFFSET 1 a 3"), "t.bvh"); },
+                         {"t.bvh:4:12:", "expected a finite number", "found 'a'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("OFFSET 0 10 0", "OFFSET 0 nan 0"), "t.bvh"); }, {"t.bvh:8:14:", "'nan'"}));
+  // Missing field: a joint without OFFSET.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("    OFFSET 2 0 0\n", ""), "t.bvh"); }, {"t.bvh:22:", "OFFSET of joint 'Leg'"}));
+  // Extra field: four OFFSET components.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("OFFSET 0 5 0", "OFFSET 0 5 0 7"), "t.bvh"); }, {"t.bvh:12:20:", "found '7'"}));
+  // Wrong channel counts.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("CHANNELS 3 Xrotation Yrotation Zrotation", "CHANNELS 3 Xrotation Yrotation"), "t.bvh"); },
+                         {"t.bvh:10:", "channel 3 of 3", "found 'JOINT'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("CHANNELS 0", "CHANNELS 7"), "t.bvh"); }, {"t.bvh:13:16:", "channel count from 0 to 6"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("CHANNELS 0", "CHANNELS x"), "t.bvh"); }, {"t.bvh:13:16:", "channel count"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Xrotation Yrotation Zrotation", "Xrotation Xrotation Zrotation"), "t.bvh"); },
+                         {"t.bvh:9:", "duplicate"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Xrotation Yrotation Zrotation", "Xrotation Wrotation Zrotation"), "t.bvh"); },
+                         {"t.bvh:9:", "found 'Wrotation'"}));
+  // Motion lines with too few / too many values, and NaN / Inf in motion.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("10 20 30 90 0 0 0 0 90", "10 20 30 90 0 0 0 0"), "t.bvh"); },
+                         {"t.bvh:33:", "expected 9 values on motion line 2, found 8"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("10 20 30 90 0 0 0 0 90", "10 20 30 90 0 0 0 0 90 1"), "t.bvh"); },
+                         {"t.bvh:33:24:", "found more", "'1'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("10 20 30 90 0 0 0 0 90", "10 20 30 90 0 nan 0 0 90"), "t.bvh"); },
+                         {"t.bvh:33:15:", "channel 6", "'nan'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("10 20 30 90 0 0 0 0 90", "10 20 inf 90 0 0 0 0 90"), "t.bvh"); }, {"t.bvh:33:7:", "'inf'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("10 20 30 90 0 0 0 0 90", "10 20 3O 90 0 0 0 0 90"), "t.bvh"); }, {"t.bvh:33:7:", "'3O'"}));
+  // Truncated files: fewer frames than announced, or the hierarchy cut short.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frames: 2", "Frames: 3"), "t.bvh"); }, {"t.bvh:34:1:", "expected 3 frames", "found 2"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(base.substr(0, base.find("  JOINT Leg")), "t.bvh"); },
+                         {"t.bvh:20:1:", "unexpected end of file", "closing joint 'Hips'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(base.substr(0, base.find("Frame Time")), "t.bvh"); }, {"t.bvh:", "'Frame Time:'", "end of file"}));
+  // More frames in the file than announced.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frames: 2", "Frames: 1"), "t.bvh"); }, {"t.bvh:33:1:", "end of file after 1 frames", "'10'"}));
+  // Absurd frame counts are refused before allocating.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frames: 2", "Frames: 4000000000000000000"), "t.bvh"); },
+                         {"t.bvh:30:9:", "cannot fit", "truncated file or wrong frame count"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frames: 2", "Frames: -1"), "t.bvh"); }, {"t.bvh:30:9:", "frame count"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frames: 2", "Frames: 2.5"), "t.bvh"); }, {"t.bvh:30:9:", "frame count"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frame Time: 0.04", "Frame Time: 0"), "t.bvh"); }, {"t.bvh:31:13:", "frame time"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("Frame Time: 0.04", "Frame Time: 0.04 5"), "t.bvh"); }, {"t.bvh:31:18:", "end of line"}));
+  // Unbalanced braces.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("}\nMOTION", "}\n}\nMOTION"), "t.bvh"); }, {"t.bvh:29:1:", "'ROOT' or 'MOTION'", "found '}'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("  JOINT Chest\n  {\n", "  JOINT Chest\n"), "t.bvh"); }, {"t.bvh:7:", "expected '{'", "'OFFSET'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("      }\n    }\n  }\n", "      }\n    }\n"), "t.bvh"); },
+                         {"t.bvh:28:1:", "'}' closing joint 'Hips' (opened at line 2)", "found 'MOTION'"}));
+  // Header problems.
+  EXPECT_TRUE(fails_with([&] { parse_bvh("HIERARCH\n", "t.bvh"); }, {"t.bvh:1:1:", "expected 'HIERARCHY'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh("", "t.bvh"); }, {"t.bvh:1:1:", "found end of file"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh("HIERARCHY\nMOTION\n", "t.bvh"); }, {"t.bvh:2:1:", "'ROOT'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh("HIERARCHY\nROOT\n{\n", "t.bvh"); }, {"t.bvh:2:5:", "joint name"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(with("End Site\n      {\n        OFFSET 0 1 0\n      }", "End Site\n      {\n      }"), "t.bvh"); },
+                         {"t.bvh:16:7:", "OFFSET in End Site"}));
+  EXPECT_TRUE(fails_with([&] { read_bvh("/nonexistent/x.bvh"); }, {"/nonexistent/x.bvh", "cannot open"}));
+  // No channels at all.
+  EXPECT_TRUE(fails_with([&] { parse_bvh("HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n}\nMOTION\nFrames: 0\nFrame Time: 1\n", "t.bvh"); },
+                         {"t.bvh:", "no channels"}));
+}
+
+TEST(Bvh, LenientModeKeepsNonFiniteMotion) {
+  const std::string s = replace_all(kSmall, "10 20 30 90 0 0 0 0 90", "10 20 30 90 0 nan 0 0 inf");
+  const BvhFile b = parse_bvh(s, "x.bvh", true);
+  EXPECT_TRUE(std::isnan(b.frame(1)[5]));
+  EXPECT_TRUE(std::isinf(b.frame(1)[8]));
+}
+
+TEST(Bvh, PositionsCsv) {
+  TempDir t;
+  const BvhFile b = parse_bvh(kSmall, "small.bvh");
+  const std::string out = t.file("pos.csv");
+  write_bvh_positions_csv(b, out);
+  std::istringstream ss(rc::testing::read_all(out));
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(ss, line)) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u + 2 * 4);
+  EXPECT_EQ(lines[0], "frame,joint,x,y,z");
+  EXPECT_EQ(lines[1], "0,Hips,1,2,3");
+  EXPECT_EQ(lines[4], "0,Leg,3,2,3");
+  EXPECT_EQ(lines[5].substr(0, 7), "1,Hips,");
+  EXPECT_THROW(write_bvh_positions_csv(b, t.file("missing_dir/p.csv")), rc::Error);
+}
+
+// ---- real files ----
+
+std::string bvh_dir() { return rc::testing::shared_dir() + "/data/bvh"; }
+
+TEST(BvhReal, Cmu131Files) {
+  const std::string p1 = bvh_dir() + "/131_01.bvh";
+  RC_REQUIRE_PATH(p1);
+  const BvhFile a = read_bvh(p1);
+  EXPECT_EQ(a.joints.size(), 31u);
+  EXPECT_EQ(a.end_sites.size(), 7u);
+  EXPECT_EQ(a.channels_per_frame, 96);
+  EXPECT_EQ(a.frames, 994);  // MANIFEST.txt
+  EXPECT_DOUBLE_EQ(a.frame_time, 0.0083333);
+  EXPECT_EQ(a.joints[0].name, "Hips");
+  EXPECT_EQ(a.joints[0].channels,
+            (std::vector<BvhChannel>{BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition, BvhChannel::Zrotation,
+                                     BvhChannel::Yrotation, BvhChannel::Xrotation}));
+  const int ls = a.find("LeftShoulder");
+  ASSERT_GE(ls, 0);
+  EXPECT_EQ(a.joints[static_cast<size_t>(ls)].channels,
+            (std::vector<BvhChannel>{BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation}));
+  EXPECT_EQ(a.joints[static_cast<size_t>(a.find("LeftHip"))].offset, (Vec3{1.24777, -1.64261, 0.71711}));
+  // Bone lengths are kept by FK in every frame (only the root has position channels).
+  for (int64_t f = 0; f < a.frames; f += 97) {
+    const std::vector<Vec3> p = bvh_fk(a, f);
+    for (size_t j = 1; j < p.size(); ++j) {
+      const Vec3& o = a.joints[j].offset;
+      EXPECT_NEAR(dist(p[j], p[static_cast<size_t>(a.joints[j].parent)]), std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]), 1e-12);
+    }
+    // The root position is the root's position channels (root OFFSET is 0).
+    EXPECT_EQ(p[0], (Vec3{a.frame(f)[0], a.frame(f)[1], a.frame(f)[2]}));
+  }
+  const std::string p2 = bvh_dir() + "/131_02.bvh";
+  RC_REQUIRE_PATH(p2);
+  const BvhFile b = read_bvh(p2);
+  EXPECT_EQ(b.frames, 1247);
+  EXPECT_EQ(b.joints.size(), 31u);
+  EXPECT_EQ(b.channels_per_frame, 96);
+}
+
+TEST(BvhReal, SampleFileSixChannelsEverywhere) {
+  const std::string p = bvh_dir() + "/sample.bvh";
+  RC_REQUIRE_PATH(p);
+  const BvhFile s = read_bvh(p);
+  EXPECT_EQ(s.joints.size(), 19u);
+  EXPECT_EQ(s.end_sites.size(), 5u);
+  EXPECT_EQ(s.channels_per_frame, 114);
+  EXPECT_EQ(s.frames, 743);
+  EXPECT_DOUBLE_EQ(s.frame_time, 0.0333333);
+  EXPECT_EQ(s.joints[0].offset, (Vec3{-13.0721, 38.0325, 6.90851}));
+  for (const BvhJoint& j : s.joints) EXPECT_EQ(j.channels.size(), 6u) << j.name;
+  EXPECT_EQ(s.find("LHipJoint"), -1);
+  // The last motion line, parsed independently.
+  const std::string text = rc::testing::read_all(p);
+  const size_t end = text.find_last_not_of(" \t\r\n");
+  const size_t start = text.rfind('\n', end) + 1;
+  std::istringstream ls(text.substr(start, end + 1 - start));
+  double v = 0;
+  int k = 0;
+  while (ls >> v) EXPECT_EQ(s.frame(742)[k++], v);
+  EXPECT_EQ(k, 114);
+}
+
+TEST(BvhReal, ScaledFileIsTheUnscaledTimesOneFactor) {
+  const std::string pu = bvh_dir() + "/131_01.bvh", ps = bvh_dir() + "/scaled_131_01.bvh";
+  RC_REQUIRE_PATH(pu);
+  RC_REQUIRE_PATH(ps);
+  const BvhFile u = read_bvh(pu), s = read_bvh(ps);
+  EXPECT_EQ(s.frames, 995);  // one duplicated frame at the end (data/README.md)
+  EXPECT_DOUBLE_EQ(s.frame_time, 0.008333);
+  ASSERT_EQ(s.joints.size(), u.joints.size());
+  // The scale factor from the offsets: the ratio of every clearly non-zero offset component.
+  double sum = 0;
+  int n = 0;
+  for (size_t j = 0; j < u.joints.size(); ++j)
+    for (size_t k = 0; k < 3; ++k)
+      if (std::fabs(u.joints[j].offset[k]) > 0.5) {
+        sum += s.joints[j].offset[k] / u.joints[j].offset[k];
+        ++n;
+      }
+  ASSERT_GT(n, 20);
+  const double scale = sum / n;
+  for (size_t j = 0; j < u.joints.size(); ++j)
+    for (size_t k = 0; k < 3; ++k) {
+      if (std::fabs(u.joints[j].offset[k]) > 0.5) {
+        EXPECT_NEAR(s.joints[j].offset[k] / u.joints[j].offset[k], scale, 2e-4 * scale) << u.joints[j].name;
+      }
+    }
+  EXPECT_NEAR(scale, 0.056444, 1e-5);  // CMU's metres per unit (data/README.md)
+  // Positions: scaled = scale x unscaled, frame for frame. The files print offsets with 5-6
+  // digits and rotations agree to ~1e-3 degrees, which bounds the difference (see below).
+  double worst = 0;
+  for (int64_t f = 0; f < u.frames; ++f) {
+    const std::vector<Vec3> pu_f = bvh_fk(u, f), ps_f = bvh_fk(s, f);
+    for (size_t j = 0; j < pu_f.size(); ++j)
+      worst = std::max(worst, dist(ps_f[j], {pu_f[j][0] * scale, pu_f[j][1] * scale, pu_f[j][2] * scale}));
+  }
+  // Measured 2.8e-6 m. Rotations agreeing to 1e-3 degrees (1.7e-5 rad) over arm-length lever
+  // arms bound it at about 2e-5 m; 1e-5 m (0.01 mm) still catches any wrong factor or frame shift.
+  EXPECT_LT(worst, 1e-5) << "worst position difference (m): " << worst;
+  RecordProperty("scaled_131_01_worst_position_diff_m", std::to_string(worst));
+  std::cout << "scale factor " << scale << ", worst position difference " << worst << " m\n";
+}
+
+}  // namespace
+}  // namespace rc::motion
