@@ -69,9 +69,15 @@ class Cursor {
     }
   }
 
+  static std::string describe(const std::string& what) { return what; }
+  template <typename F>
+  static std::string describe(const F& what) { return what(); }
+
   // The next token as [begin, end); fails with `what` as the expectation at the end of the text.
-  std::pair<const char*, const char*> token(const std::string& what) {
-    if (!skip_to_token()) error("unexpected end of file, expected " + what);
+  std::pair<const char*, const char*> token(const std::string& what) { return token_lazy(what); }
+  template <typename What>
+  std::pair<const char*, const char*> token_lazy(const What& what) {
+    if (!skip_to_token()) error("unexpected end of file, expected " + describe(what));
     const char* b = p_;
     while (p_ < end_ && !is_space(*p_)) ++p_;
     at_line_start_ = false;
@@ -79,25 +85,29 @@ class Cursor {
     return {b, p_};
   }
 
-  int64_t integer(const std::string& what) {
-    auto [b, e] = token(what);
+  // Number parsers. `what` describes the expected token for the error message; it is a
+  // callable so the hot value loop builds no strings unless something is wrong.
+  template <typename What>
+  int64_t integer(const What& what) {
+    auto [b, e] = token_lazy(what);
     const char* s = (b < e && *b == '+') ? b + 1 : b;
     int64_t v = 0;
     const auto r = std::from_chars(s, e, v);
-    if (r.ec == std::errc::result_out_of_range) error(what + " out of the int64 range: '" + std::string(b, e) + "'");
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + what + ", found '" + std::string(b, e) + "'");
+    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: '" + std::string(b, e) + "'");
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found '" + std::string(b, e) + "'");
     return v;
   }
 
-  float real(const std::string& what) {
-    auto [b, e] = token(what);
+  template <typename What>
+  float real(const What& what) {
+    auto [b, e] = token_lazy(what);
     const char* s = (b < e && *b == '+') ? b + 1 : b;
     float v = 0.0f;
     const auto r = std::from_chars(s, e, v);
     if (r.ec == std::errc::result_out_of_range) {
-      error(what + " is outside the float32 range: '" + std::string(b, e) + "'");
+      error(describe(what) + " is outside the float32 range: '" + std::string(b, e) + "'");
     }
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + what + ", found '" + std::string(b, e) + "'");
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found '" + std::string(b, e) + "'");
     return v;
   }
 
@@ -268,20 +278,18 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
       cur.error("'" + name + "' declares shape " + shape_str(shape) + " but the file cannot hold that many values"
                 " (truncated file or corrupt header)");
     }
-    const std::string what = "a value of '" + name + "' " + shape_str(shape);
+    int64_t i = 0;
+    auto what = [&] {
+      return "a value of '" + name + "' " + shape_str(shape) + " (value " + std::to_string(i) + " of " +
+             std::to_string(count) + ")";
+    };
     if (dtype == "f32") {
       std::vector<float> values(static_cast<size_t>(count));
-      for (int64_t i = 0; i < count; ++i) {
-        values[static_cast<size_t>(i)] =
-            cur.real(what + " (value " + std::to_string(i) + " of " + std::to_string(count) + ")");
-      }
+      for (i = 0; i < count; ++i) values[static_cast<size_t>(i)] = cur.real(what);
       bundle.set(name, Tensor(shape, std::move(values)));
     } else {
       std::vector<int64_t> values(static_cast<size_t>(count));
-      for (int64_t i = 0; i < count; ++i) {
-        values[static_cast<size_t>(i)] =
-            cur.integer(what + " (value " + std::to_string(i) + " of " + std::to_string(count) + ")");
-      }
+      for (i = 0; i < count; ++i) values[static_cast<size_t>(i)] = cur.integer(what);
       bundle.set(name, IntTensor(shape, std::move(values)));
     }
     cur.mark_line();
