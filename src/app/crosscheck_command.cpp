@@ -1,0 +1,40 @@
+// `reschunk crosscheck BUNDLE.tns [--out RESULT.tns] [--threads N] [--composite]`
+//
+// Loads an oracle crosscheck bundle, recomputes every expected quantity it holds with this
+// implementation (src/model/crosscheck.hpp), prints one line per quantity (name, max abs error,
+// tolerance, ok/FAIL, worst entry) and a summary line, optionally writes the results under the
+// bundle's names (for the oracle's compare_bundle.py), and exits 1 if anything failed.
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "app/flags.hpp"
+#include "core/tns.hpp"
+#include "model/crosscheck.hpp"
+#include "nn/gc_block.hpp"
+
+namespace rc::app {
+
+int cmd_crosscheck(const Args& args) {
+  Flags f("crosscheck");
+  f.add_positional("bundle", "oracle crosscheck bundle (.tns)");
+  f.add("out", "write the computed quantities here (tns, bundle names)");
+  f.add("threads", "worker threads (default: RESCHUNK_THREADS or all cores)");
+  f.add_bool("composite", "run the GC layers as separate ops instead of the fused kernel");
+  if (!f.parse(args)) return 0;
+  apply_thread_flag(f);
+  nn::set_fused_gc_layer(!f.flag("composite"));
+  const core::Bundle expected = core::read_tns(f.str("bundle"));
+  core::Bundle results = model::compute_bundle_results(expected);
+  if (f.has("out")) {
+    results.comments.push_back("reschunk crosscheck results for " + f.str("bundle"));
+    core::write_tns(f.str("out"), results);
+  }
+  const model::CrosscheckReport rep = model::compare_bundle_results(expected, results);
+  for (const model::CrosscheckLine& l : rep.lines)
+    std::printf("%-52s max_abs %.3e  tol %.3e  %-4s  %s\n", l.name.c_str(), l.max_abs, l.tol, l.ok ? "ok" : "FAIL",
+                l.note.c_str());
+  std::printf("crosscheck %s: %s\n", f.str("bundle").c_str(), rep.summary.c_str());
+  return rep.pass() ? 0 : 1;
+}
+
+}  // namespace rc::app

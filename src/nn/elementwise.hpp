@@ -1,0 +1,21 @@
+// The few elementwise layer ops the model needs outside the fused layers, forward and backward
+// side by side: same-shape add (GC_Block's identity skip), ELU (derivative formed from the
+// output, as torch does for the reference's in-place ELU), tanh and inverted dropout.
+// No broadcasting here (ad::add has it); shapes must match exactly.
+#pragma once
+
+#include "autodiff/var.hpp"
+#include "core/rng.hpp"
+
+namespace rc::nn {
+
+ad::Var add(const ad::Var& a, const ad::Var& b);   // a + b, same shape
+ad::Var elu(const ad::Var& x);                     // x > 0 ? x : exp(x) - 1; d = y > 0 ? 1 : y + 1
+ad::Var tanh(const ad::Var& x);                    // d = 1 - y^2
+// Train and p > 0: x * mask / (1 - p), mask from one rng.uniform() per element in row-major
+// order (kept if u >= p). Otherwise the identity (no draws).
+ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng);
+// The scale mask (0 or 1/(1-p)) dropout would use; empty tensor if dropout is the identity.
+core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng);
+
+}  // namespace rc::nn
