@@ -8,6 +8,7 @@ const std::vector<Command>& commands() {
       {"bench", "measure GEMM, training-step and inference speed", cmd_bench},
       {"eval", "score a model on a test protocol (tables + JSON)", cmd_eval},
       {"render", "draw ground-truth and predicted skeletons as SVG", cmd_render},
+      {"crosscheck", "recompute an oracle crosscheck bundle and compare (one line per quantity)", cmd_crosscheck},
   };
   return table;
 }

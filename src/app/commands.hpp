@@ -21,5 +21,6 @@ const std::vector<Command>& commands();
 int cmd_bench(const Args& args);        // bench_command.cpp
 int cmd_eval(const Args& args);         // eval_command.cpp
 int cmd_render(const Args& args);       // render_command.cpp
+int cmd_crosscheck(const Args& args);   // crosscheck_command.cpp
 
 }  // namespace rc::app

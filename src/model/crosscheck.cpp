@@ -11,6 +11,8 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "model/reschunk.hpp"
+#include "nn/batch_norm.hpp"
+#include "nn/optim.hpp"
 
 namespace rc::model {
 namespace {
@@ -55,6 +57,23 @@ core::IntTensor first_rows(const core::IntTensor& t, int64_t keep) {
   for (int64_t b = 0; b < s[0]; ++b)
     for (int64_t i = 0; i < keep * inner; ++i) out[b * keep * inner + i] = t[b * s[1] * inner + i];
   return out;
+}
+
+// The bundle's optimiser constants as torch uses them (Python floats: the shortest decimals).
+nn::AdamConfig adam_config(const core::Bundle& d) {
+  nn::AdamConfig a;
+  a.lr = nn::decimal_of(d.f32_scalar("config.adam_lr"));
+  a.beta1 = nn::decimal_of(d.f32_scalar("config.adam_beta1"));
+  a.beta2 = nn::decimal_of(d.f32_scalar("config.adam_beta2"));
+  a.eps = nn::decimal_of(d.f32_scalar("config.adam_eps"));
+  a.weight_decay = nn::decimal_of(d.f32_scalar("config.weight_decay"));
+  return a;
+}
+
+std::vector<ad::Var> param_vars(const ResChunk& m) {
+  std::vector<ad::Var> v;
+  for (auto& [name, p] : m.named_parameters()) v.push_back(p);
+  return v;
 }
 
 }  // namespace
@@ -115,6 +134,39 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
   for (auto& [name, p] : model.named_parameters()) {
     if (!p.has_grad()) rc::fail("crosscheck: parameter " + name + " received no gradient");
     res.set("grad." + name, p.grad());
+  }
+
+  const float clip = d.f32_scalar("config.grad_clip_value");
+  // 1b. one clip + Adam step from the initial state with the bundle's own gradients
+  {
+    ResChunk m1(cfg, 0);
+    m1.load_state(d);
+    std::vector<ad::Var> params = param_vars(m1);
+    for (auto& [name, p] : m1.named_parameters()) p.grad_buffer() = d.f32("grad." + name);
+    nn::clip_grad_value(params, clip);
+    nn::Adam adam(params, adam_config(d));
+    adam.step();
+    for (auto& [name, p] : m1.named_parameters()) res.set("opt1." + name, p.value());
+  }
+
+  // 2. `steps` full training steps on the same batch and noise, with the first forward's groups
+  {
+    const int64_t steps = d.i64_scalar("config.steps");
+    ResChunk m2(cfg, 0);
+    m2.load_state(d);
+    std::vector<ad::Var> params = param_vars(m2);
+    nn::Adam adam(params, adam_config(d));
+    core::Tensor losses({steps});
+    for (int64_t s = 0; s < steps; ++s) {
+      adam.zero_grad();
+      ResChunk::Output st = m2.forward(x, &y, /*training=*/true, rng, &noise, &o.labels);
+      losses[s] = st.loss.value().item();
+      ad::backward(st.loss);
+      nn::clip_grad_value(params, clip);
+      adam.step();
+    }
+    res.set("train.loss", losses);
+    m2.save_state(res, "after.");
   }
 
   // 3. eval-mode predictions (hard Gumbel sample, same noise), no gradient recording
