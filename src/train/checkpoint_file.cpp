@@ -1,0 +1,359 @@
+// Binary checkpoint container: encoder, decoder with full validation, CRC-32, atomic write.
+// Layout (docs/checkpoint_format.md): 32-byte header, entries, CRC-32 of everything before it.
+// Numbers are written little-endian byte by byte, so the file is the same on any host.
+#include "train/checkpoint_file.hpp"
+
+#include <array>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace rc::train {
+
+namespace {
+
+constexpr size_t kHeaderBytes = 32;
+constexpr size_t kTrailerBytes = 4;
+constexpr uint32_t kMaxNameBytes = 4096;
+constexpr int kMaxDims = 8;
+
+class Writer {
+ public:
+  void u8(uint8_t v) { out_.push_back(v); }
+  void u16(uint16_t v) { for (int i = 0; i < 2; ++i) out_.push_back(static_cast<uint8_t>(v >> (8 * i))); }
+  void u32(uint32_t v) { for (int i = 0; i < 4; ++i) out_.push_back(static_cast<uint8_t>(v >> (8 * i))); }
+  void u64(uint64_t v) { for (int i = 0; i < 8; ++i) out_.push_back(static_cast<uint8_t>(v >> (8 * i))); }
+  void bytes(const void* p, size_t n) {
+    const auto* b = static_cast<const uint8_t*>(p);
+    out_.insert(out_.end(), b, b + n);
+  }
+  void f32_array(const float* v, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      uint32_t bits;
+      std::memcpy(&bits, &v[i], 4);
+      u32(bits);
+    }
+  }
+  std::vector<uint8_t>& data() { return out_; }
+
+ private:
+  std::vector<uint8_t> out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::vector<uint8_t>& b, size_t end, const std::string& source)
+      : b_(b), end_(end), source_(source) {}
+  void need(size_t n, const char* what) const {
+    if (n > end_ - pos_)
+      rc::fail(source_ + ": malformed checkpoint: " + what + " at byte " + std::to_string(pos_) +
+               " runs past the end of the entries");
+  }
+  uint8_t u8(const char* what) { need(1, what); return b_[pos_++]; }
+  uint16_t u16(const char* what) { need(2, what); uint16_t v = static_cast<uint16_t>(b_[pos_] | (b_[pos_ + 1] << 8)); pos_ += 2; return v; }
+  uint32_t u32(const char* what) {
+    need(4, what);
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b_[pos_ + i]) << (8 * i);
+    pos_ += 4;
+    return v;
+  }
+  uint64_t u64(const char* what) {
+    need(8, what);
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b_[pos_ + i]) << (8 * i);
+    pos_ += 8;
+    return v;
+  }
+  size_t pos() const { return pos_; }
+  void skip(size_t n) { pos_ += n; }
+  const uint8_t* here() const { return b_.data() + pos_; }
+
+ private:
+  const std::vector<uint8_t>& b_;
+  size_t end_;
+  size_t pos_ = 0;
+  const std::string& source_;
+};
+
+std::array<uint32_t, 256> make_crc_table() {
+  std::array<uint32_t, 256> t{};
+  for (uint32_t i = 0; i < 256; ++i) {
+    uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+    t[i] = c;
+  }
+  return t;
+}
+
+uint64_t checked_numel(const core::Shape& shape, const std::string& where) {
+  uint64_t n = 1;
+  for (int64_t d : shape) {
+    if (d < 0) rc::fail(where + ": negative dimension in shape " + core::shape_str(shape));
+    if (d != 0 && n > (uint64_t{1} << 40) / static_cast<uint64_t>(d))
+      rc::fail(where + ": implausibly large shape " + core::shape_str(shape));
+    n *= static_cast<uint64_t>(d);
+  }
+  return n;
+}
+
+}  // namespace
+
+const char* entry_type_name(EntryType t) {
+  switch (t) {
+    case EntryType::F32: return "f32";
+    case EntryType::I64: return "i64";
+    case EntryType::U64: return "u64";
+    case EntryType::Text: return "text";
+  }
+  return "?";
+}
+
+// ---- CheckpointFile --------------------------------------------------------------------------
+
+void CheckpointFile::put(const std::string& name, Entry e) {
+  if (name.empty() || name.size() > kMaxNameBytes) rc::fail("checkpoint entry name must have 1.." + std::to_string(kMaxNameBytes) + " bytes");
+  if (!entries_.count(name)) order_.push_back(name);
+  entries_[name] = std::move(e);
+}
+void CheckpointFile::set_f32(const std::string& name, core::Tensor t) { put(name, std::move(t)); }
+void CheckpointFile::set_i64(const std::string& name, core::IntTensor t) { put(name, std::move(t)); }
+void CheckpointFile::set_i64_scalar(const std::string& name, int64_t v) { put(name, core::IntTensor(core::Shape{}, v)); }
+void CheckpointFile::set_u64(const std::string& name, std::vector<uint64_t> v) {
+  U64Array a;
+  a.shape = {static_cast<int64_t>(v.size())};
+  a.values = std::move(v);
+  put(name, std::move(a));
+}
+void CheckpointFile::set_text(const std::string& name, std::string text) { put(name, std::move(text)); }
+
+bool CheckpointFile::has(const std::string& name) const { return entries_.count(name) != 0; }
+
+EntryType CheckpointFile::type(const std::string& name) const {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) rc::fail(source + ": checkpoint has no entry '" + name + "'");
+  return static_cast<EntryType>(it->second.index() + 1);
+}
+
+const CheckpointFile::Entry& CheckpointFile::get(const std::string& name, EntryType want) const {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) rc::fail(source + ": checkpoint has no entry '" + name + "' (expected " + entry_type_name(want) + ")");
+  const auto found = static_cast<EntryType>(it->second.index() + 1);
+  if (found != want)
+    rc::fail(source + ": checkpoint entry '" + name + "' is " + entry_type_name(found) + ", expected " + entry_type_name(want));
+  return it->second;
+}
+
+const core::Tensor& CheckpointFile::f32(const std::string& name) const { return std::get<core::Tensor>(get(name, EntryType::F32)); }
+const core::IntTensor& CheckpointFile::i64(const std::string& name) const { return std::get<core::IntTensor>(get(name, EntryType::I64)); }
+int64_t CheckpointFile::i64_scalar(const std::string& name) const {
+  const auto& t = i64(name);
+  if (t.numel() != 1) rc::fail(source + ": checkpoint entry '" + name + "' should be a scalar, has shape " + core::shape_str(t.shape()));
+  return t[0];
+}
+const std::vector<uint64_t>& CheckpointFile::u64(const std::string& name) const { return std::get<U64Array>(get(name, EntryType::U64)).values; }
+const std::string& CheckpointFile::text(const std::string& name) const { return std::get<std::string>(get(name, EntryType::Text)); }
+
+void CheckpointFile::erase(const std::string& name) {
+  if (!entries_.erase(name)) return;
+  for (size_t i = 0; i < order_.size(); ++i)
+    if (order_[i] == name) { order_.erase(order_.begin() + static_cast<std::ptrdiff_t>(i)); break; }
+}
+
+// ---- CRC ------------------------------------------------------------------------------------
+
+uint32_t crc32(const uint8_t* data, size_t n, uint32_t crc) {
+  static const std::array<uint32_t, 256> table = make_crc_table();
+  uint32_t c = crc ^ 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+// ---- encode ---------------------------------------------------------------------------------
+
+std::vector<uint8_t> encode_checkpoint(const CheckpointFile& file) {
+  Writer w;
+  w.bytes(kCheckpointMagic, 8);
+  w.u32(kCheckpointVersion);
+  w.u32(kByteOrderMark);
+  w.u64(0);  // total size, patched below
+  w.u64(file.names().size());
+  for (const auto& name : file.names()) {
+    const EntryType t = file.type(name);
+    w.u32(static_cast<uint32_t>(name.size()));
+    w.bytes(name.data(), name.size());
+    w.u8(static_cast<uint8_t>(t));
+    core::Shape shape;
+    switch (t) {
+      case EntryType::F32: shape = file.f32(name).shape(); break;
+      case EntryType::I64: shape = file.i64(name).shape(); break;
+      case EntryType::U64: shape = {static_cast<int64_t>(file.u64(name).size())}; break;
+      case EntryType::Text: shape = {static_cast<int64_t>(file.text(name).size())}; break;
+    }
+    RC_ASSERT(shape.size() <= static_cast<size_t>(kMaxDims), "checkpoint entry with more than 8 dims: " + name);
+    w.u8(static_cast<uint8_t>(shape.size()));
+    w.u16(0);
+    for (int64_t d : shape) w.u64(static_cast<uint64_t>(d));
+    switch (t) {
+      case EntryType::F32: { const auto& v = file.f32(name); w.f32_array(v.data(), static_cast<size_t>(v.numel())); break; }
+      case EntryType::I64: for (int64_t v : file.i64(name).values()) w.u64(static_cast<uint64_t>(v)); break;
+      case EntryType::U64: for (uint64_t v : file.u64(name)) w.u64(v); break;
+      case EntryType::Text: { const auto& s = file.text(name); w.bytes(s.data(), s.size()); break; }
+    }
+  }
+  auto& out = w.data();
+  const uint64_t total = out.size() + kTrailerBytes;
+  for (int i = 0; i < 8; ++i) out[16 + i] = static_cast<uint8_t>(total >> (8 * i));
+  const uint32_t crc = crc32(out.data(), out.size());
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(crc >> (8 * i)));
+  return std::move(out);
+}
+
+// ---- decode ---------------------------------------------------------------------------------
+
+CheckpointFile decode_checkpoint(const std::vector<uint8_t>& b, const std::string& source) {
+  auto le32 = [&](size_t at) { uint32_t v = 0; for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b[at + i]) << (8 * i); return v; };
+  auto le64 = [&](size_t at) { uint64_t v = 0; for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b[at + i]) << (8 * i); return v; };
+
+  // The first 16 bytes (magic, version, byte-order mark) keep their meaning in every version.
+  if (b.empty()) rc::fail(source + ": empty file, not a reschunk checkpoint");
+  if (b.size() < 8 || std::memcmp(b.data(), kCheckpointMagic, 8) != 0) {
+    if (b.size() < 8 && std::memcmp(b.data(), kCheckpointMagic, b.size()) == 0)
+      rc::fail(source + ": truncated checkpoint: only " + std::to_string(b.size()) + " bytes");
+    rc::fail(source + ": not a reschunk checkpoint (the file does not start with the checkpoint magic bytes)");
+  }
+  if (b.size() < kHeaderBytes + kTrailerBytes)
+    rc::fail(source + ": truncated checkpoint: " + std::to_string(b.size()) + " bytes, shorter than the " +
+             std::to_string(kHeaderBytes + kTrailerBytes) + "-byte header and checksum");
+  const uint32_t version = le32(8);
+  if (version != kCheckpointVersion)
+    rc::fail(source + ": unsupported checkpoint format version " + std::to_string(version) + " (this program reads version " +
+             std::to_string(kCheckpointVersion) + ")");
+  const uint32_t bom = le32(12);
+  if (bom != kByteOrderMark) {
+    std::ostringstream os;
+    os << std::hex << "0x" << bom;
+    rc::fail(source + ": bad byte-order mark " + os.str() + " (expected 0xa0b0c0d stored little-endian): written by a non-conforming writer or corrupted");
+  }
+  const uint64_t total = le64(16);
+  if (total != b.size()) {
+    if (total > b.size())
+      rc::fail(source + ": truncated checkpoint: the header says " + std::to_string(total) + " bytes, the file has " + std::to_string(b.size()));
+    rc::fail(source + ": checkpoint has " + std::to_string(b.size() - total) + " unexpected bytes after its end (header says " +
+             std::to_string(total) + " bytes)");
+  }
+  const size_t body = b.size() - kTrailerBytes;
+  const uint32_t stored_crc = le32(body);
+  const uint32_t actual_crc = crc32(b.data(), body);
+  if (stored_crc != actual_crc) {
+    std::ostringstream os;
+    os << std::hex << "stored 0x" << stored_crc << ", computed 0x" << actual_crc;
+    rc::fail(source + ": corrupted checkpoint: CRC-32 mismatch (" + os.str() + ")");
+  }
+  const uint64_t count = le64(24);
+
+  CheckpointFile file;
+  file.source = source;
+  Reader r(b, body, source);
+  r.skip(kHeaderBytes);
+  for (uint64_t e = 0; e < count; ++e) {
+    const std::string where = source + ": entry " + std::to_string(e);
+    const uint32_t name_len = r.u32("name length");
+    if (name_len == 0 || name_len > kMaxNameBytes) rc::fail(where + ": bad name length " + std::to_string(name_len));
+    r.need(name_len, "name");
+    std::string name(reinterpret_cast<const char*>(r.here()), name_len);
+    r.skip(name_len);
+    if (file.has(name)) rc::fail(source + ": duplicate checkpoint entry '" + name + "'");
+    const uint8_t type = r.u8("type");
+    if (type < 1 || type > 4) rc::fail(where + " ('" + name + "'): unknown entry type " + std::to_string(type));
+    const uint8_t ndim = r.u8("ndim");
+    if (ndim > kMaxDims) rc::fail(where + " ('" + name + "'): " + std::to_string(ndim) + " dims (at most 8)");
+    r.u16("reserved");
+    core::Shape shape(ndim);
+    for (auto& d : shape) {
+      const uint64_t v = r.u64("dimension");
+      if (v > (uint64_t{1} << 40)) rc::fail(where + " ('" + name + "'): implausible dimension " + std::to_string(v));
+      d = static_cast<int64_t>(v);
+    }
+    const uint64_t n = checked_numel(shape, where + " ('" + name + "')");
+    const auto et = static_cast<EntryType>(type);
+    if ((et == EntryType::U64 || et == EntryType::Text) && ndim != 1)
+      rc::fail(where + " ('" + name + "'): " + entry_type_name(et) + " entries must be 1-D");
+    const uint64_t width = et == EntryType::F32 ? 4 : et == EntryType::Text ? 1 : 8;
+    r.need(static_cast<size_t>(n * width), "payload");
+    switch (et) {
+      case EntryType::F32: {
+        core::Tensor t(shape);
+        for (uint64_t i = 0; i < n; ++i) {
+          const uint32_t bits = r.u32("f32");
+          std::memcpy(&t.data()[i], &bits, 4);
+        }
+        file.set_f32(name, std::move(t));
+        break;
+      }
+      case EntryType::I64: {
+        core::IntTensor t(shape);
+        for (uint64_t i = 0; i < n; ++i) t.data()[i] = static_cast<int64_t>(r.u64("i64"));
+        file.set_i64(name, std::move(t));
+        break;
+      }
+      case EntryType::U64: {
+        std::vector<uint64_t> v(n);
+        for (auto& x : v) x = r.u64("u64");
+        file.set_u64(name, std::move(v));
+        break;
+      }
+      case EntryType::Text: {
+        std::string s(reinterpret_cast<const char*>(r.here()), n);
+        r.skip(n);
+        file.set_text(name, std::move(s));
+        break;
+      }
+    }
+  }
+  if (r.pos() != body)
+    rc::fail(source + ": malformed checkpoint: " + std::to_string(body - r.pos()) + " bytes left after the " + std::to_string(count) + " entries");
+  return file;
+}
+
+// ---- files ----------------------------------------------------------------------------------
+
+void write_file_atomic(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) rc::fail(path + ": cannot open '" + tmp + "' for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      rc::fail(path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    rc::fail(path + ": cannot rename the temporary file into place: " + ec.message());
+  }
+}
+
+void write_checkpoint_file(const std::string& path, const CheckpointFile& file) {
+  const auto bytes = encode_checkpoint(file);
+  write_file_atomic(path, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+CheckpointFile read_checkpoint_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) rc::fail(path + ": cannot open checkpoint for reading");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) rc::fail(path + ": read error");
+  return decode_checkpoint(bytes, path);
+}
+
+}  // namespace rc::train
