@@ -19,6 +19,9 @@ struct Command {
 const std::vector<Command>& commands();
 
 int cmd_bench(const Args& args);        // bench_command.cpp
+int cmd_convert(const Args& args);      // convert_command.cpp
+int cmd_fk(const Args& args);           // fk_command.cpp
+int cmd_inspect(const Args& args);      // inspect_command.cpp
 int cmd_eval(const Args& args);         // eval_command.cpp
 int cmd_render(const Args& args);       // render_command.cpp
 int cmd_crosscheck(const Args& args);   // crosscheck_command.cpp

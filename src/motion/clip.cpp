@@ -71,13 +71,15 @@ Clip clip_from_bvh(const BvhFile& bvh) {
     if (j > 0 && bj.parent < 0) rc::fail(bvh.source + ": joint '" + bj.name + "' is a second ROOT; a clip holds one root");
     Vec3 offset = bj.offset;
     // Non-root position channels can only be kept if constant: they are folded into the offset.
+    // "Constant" allows exporter noise below 1e-6 relative (BVH files print ~6 digits; e.g.
+    // sample.bvh has 3.43 next to -6.7e-15 and 1.4e-12 in the same channel).
     for (size_t k = 0; k < bj.channels.size(); ++k) {
       const int axis = static_cast<int>(bj.channels[k]);
       if (j == 0 || axis > 2) continue;
       const int col = bj.first_channel + static_cast<int>(k);
       const double v0 = bvh.frames > 0 ? bvh.frame(0)[col] : 0.0;
       for (int64_t f = 1; f < bvh.frames; ++f)
-        if (bvh.frame(f)[col] != v0)
+        if (std::fabs(bvh.frame(f)[col] - v0) > 1e-6 * (1.0 + std::fabs(v0)))
           rc::fail(bvh.source + ": joint '" + bj.name + "' has a varying " + channel_name(bj.channels[k]) +
                    " channel (frame " + std::to_string(f) + "); a clip holds a translation only for the root");
       offset[static_cast<size_t>(axis)] += v0;

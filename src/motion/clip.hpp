@@ -34,8 +34,8 @@ enum class ClipFormat { Auto, ExpmapText, Bvh, Csv };
 
 // Expmap text: 99 values -> H3.6M skeleton, 117 -> CMU skeleton, anything else is an rc::Error.
 Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
-// BVH: skeleton = the BVH joints (End Sites dropped; constant non-root position channels folded
-// into the offsets, varying ones refused), fps = 1 / Frame Time, root_position = the root's
+// BVH: skeleton = the BVH joints (End Sites dropped; non-root position channels that are
+// constant up to 1e-6 relative are folded into the offsets, varying ones refused), fps = 1 / Frame Time, root_position = the root's
 // position channels (its OFFSET stays in skeleton.offsets[0]), rotations in the field's
 // row-vector convention: exp(r_j) = R_local^T, R_local = Euler channels composed in listed
 // order. So fk_expmap(clip) gives the same positions as bvh_fk(bvh).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "motion/fk.hpp"
 #include "motion/temp_dir.hpp"
@@ -119,11 +120,33 @@ TEST(Clip, FromBvhReproducesBvhForwardKinematics) {
     for (size_t j = 0; j < p.size(); ++j) worst = std::max(worst, dist(p[j], q[j]));
   }
   EXPECT_LT(worst_rot, 1e-13);
-  // fk_expmap uses the field's k = r/(|r| + 1.2e-7), off by ~1.2e-7 relative per joint; over a
-  // 20-unit chain that stays below 1e-4 units.
-  EXPECT_LT(worst, 1e-4) << worst;
+  // fk_expmap uses the field's k = r/(|r| + 1.2e-7): each matrix is off by ~1.2e-7/|r|, which
+  // over chains of up to ~40 units gives a few 1e-6 units (measured 3.3e-6); 1e-5 catches any
+  // convention error (a wrong transpose moves joints by whole units).
+  EXPECT_LT(worst, 1e-5) << worst;
+  std::cout << "131_01: worst |fk_expmap(clip) - bvh_fk| = " << worst << " units\n";
   // Expmap text written from a BVH clip: 3 + 3 x 31 values per frame.
   EXPECT_EQ(clip_to_expmap(c).values_per_frame, 96);
+}
+
+TEST(Clip, SampleBvhWithSixChannelsOnEveryJoint) {
+  const std::string path = rc::testing::shared_dir() + "/data/bvh/sample.bvh";
+  RC_REQUIRE_PATH(path);
+  const BvhFile b = read_bvh(path);
+  const Clip c = clip_from_bvh(b);
+  EXPECT_EQ(c.num_joints(), 19);
+  EXPECT_NEAR(c.fps, 1 / 0.0333333, 1e-9);
+  double worst = 0;
+  for (int64_t f = 0; f < c.frames; f += 11) {
+    const std::vector<double> r = c.frame_rotations(f);
+    const std::vector<Vec3> p = fk_expmap(c.skeleton, r.data(), c.root_position[static_cast<size_t>(f)]);
+    const std::vector<Vec3> q = bvh_fk(b, f);
+    for (size_t j = 0; j < p.size(); ++j) worst = std::max(worst, dist(p[j], q[j]));
+  }
+  // Folded print noise (< 1e-6 relative of each position channel) plus the field's epsilon, over
+  // a larger skeleton than 131_01 (measured 1.7e-5 units).
+  EXPECT_LT(worst, 5e-5) << worst;
+  std::cout << "sample: worst |fk_expmap(clip) - bvh_fk| = " << worst << " units\n";
 }
 
 TEST(Clip, BvhPositionChannelsOnNonRootJoints) {
@@ -139,6 +162,9 @@ TEST(Clip, BvhPositionChannelsOnNonRootJoints) {
   EXPECT_EQ(c.root_position[1], (Vec3{5, 6, 8}));
   // Rotation 90 about z, stored as exp(r) = Rz(90)^T: r = (0, 0, -pi/2).
   EXPECT_NEAR(c.rotation(0, 1)[2], -3.14159265358979323846 / 2, 1e-15);
+  // Print noise below 1e-6 relative still counts as constant (first frame's value is kept).
+  EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.5000001 0 1e-12 0\n", "n.bvh")).skeleton.offsets[1],
+            (Vec3{0.5, 1, 0}));
   // Varying ones are refused.
   EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.7 0 0 0\n", "v.bvh")); },
                          {"v.bvh", "joint 'A'", "varying Xposition"}));

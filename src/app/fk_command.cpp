@@ -1,0 +1,25 @@
+// `reschunk fk --bvh FILE --out positions.csv`: world joint positions of every frame of a BVH
+// file (skeletons.md "BVH skeletons" FK, root translation included, BVH length units), one CSV
+// row per frame and joint (End Sites excluded). The work is rc::motion::write_bvh_positions_csv.
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/flags.hpp"
+#include "core/error.hpp"
+#include "motion/bvh.hpp"
+
+namespace rc::app {
+
+int cmd_fk(const Args& args) {
+  Flags flags("reschunk fk");
+  flags.add("bvh", "BVH file to read");
+  flags.add("out", "CSV file to write: header frame,joint,x,y,z; one row per frame and joint");
+  if (!flags.parse(args)) return 0;
+  const motion::BvhFile bvh = motion::read_bvh(flags.str("bvh"));
+  const std::string out = flags.str("out");
+  motion::write_bvh_positions_csv(bvh, out);
+  std::cout << "wrote " << out << ": " << bvh.frames << " frames x " << bvh.joints.size() << " joints\n";
+  return 0;
+}
+
+}  // namespace rc::app

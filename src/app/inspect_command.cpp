@@ -1,0 +1,132 @@
+// `reschunk inspect FILE`: a summary of a motion file (expmap text .txt, BVH .bvh, CSV .csv):
+// joints, frames, frame rate, value ranges per channel group and the count of NaN/Inf values.
+// Non-finite values are read (not refused) here so a damaged file can be diagnosed; any other
+// malformation is still an error naming file:line.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+
+#include "app/commands.hpp"
+#include "app/flags.hpp"
+#include "core/error.hpp"
+#include "motion/bvh.hpp"
+#include "motion/csv_motion.hpp"
+#include "motion/expmap_text.hpp"
+#include "motion/skeleton.hpp"
+#include "motion/text_io.hpp"
+
+namespace rc::app {
+
+namespace {
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  int64_t nonfinite = 0;
+  void add(double v) {
+    if (!std::isfinite(v)) {
+      ++nonfinite;
+      return;
+    }
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  std::string str() const {
+    if (lo > hi) return "(no finite values)";
+    char b[96];
+    std::snprintf(b, sizeof b, "[%.6g, %.6g]", lo, hi);
+    return b;
+  }
+};
+
+bool has_suffix(const std::string& s, const std::string& suf) {
+  return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
+}
+
+std::string pad(const std::string& s, size_t n) { return s.size() >= n ? s + " " : s + std::string(n - s.size(), ' '); }
+
+int inspect_bvh(const std::string& path) {
+  const motion::BvhFile b = motion::parse_bvh(motion::read_text_file(path), path, true);
+  int64_t nonfinite = 0;
+  for (double v : b.motion) nonfinite += std::isfinite(v) ? 0 : 1;
+  std::cout << "file: " << path << "\nformat: BVH\njoints: " << b.joints.size() << " (+" << b.end_sites.size()
+            << " End Sites)\nchannels per frame: " << b.channels_per_frame << "\nframes: " << b.frames
+            << "\nframe time: " << b.frame_time << " s (" << 1.0 / b.frame_time << " Hz), duration "
+            << static_cast<double>(b.frames) * b.frame_time << " s\nnon-finite values: " << nonfinite << "\n\n";
+  std::cout << pad("joint", 18) << pad("parent", 16) << pad("channels", 10) << pad("position range", 28) << "rotation range (deg)\n";
+  for (const motion::BvhJoint& j : b.joints) {
+    Range pos, rot;
+    std::string order;
+    for (size_t k = 0; k < j.channels.size(); ++k) {
+      const int c = static_cast<int>(j.channels[k]);
+      order += motion::channel_name(j.channels[k])[0];
+      order += c < 3 ? "p" : "r";
+      for (int64_t f = 0; f < b.frames; ++f) (c < 3 ? pos : rot).add(b.frame(f)[j.first_channel + static_cast<int>(k)]);
+    }
+    const bool has_pos = pos.lo <= pos.hi || pos.nonfinite, has_rot = rot.lo <= rot.hi || rot.nonfinite;
+    std::cout << pad(j.name, 18) << pad(j.parent < 0 ? "-" : b.joints[static_cast<size_t>(j.parent)].name, 16)
+              << pad(order.empty() ? "-" : order, 10) << pad(has_pos ? pos.str() : "-", 28) << (has_rot ? rot.str() : "-") << "\n";
+  }
+  return 0;
+}
+
+int inspect_expmap(const std::string& path) {
+  const motion::ExpmapSequence s = motion::read_expmap_text(path, 0, true);
+  const int64_t v = s.values_per_frame;
+  const motion::Skeleton* sk = v == 99 ? &motion::h36m_skeleton() : v == 117 ? &motion::cmu_skeleton() : nullptr;
+  int64_t nonfinite = 0;
+  for (double x : s.data) nonfinite += std::isfinite(x) ? 0 : 1;
+  std::cout << "file: " << path << "\nformat: expmap text (" << (v == 99 ? "H3.6M, 32 joints" : v == 117 ? "CMU, 38 joints" : "unknown skeleton")
+            << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\nframe rate: 50 Hz assumed (the files do not say), duration "
+            << static_cast<double>(s.frames) / 50.0 << " s\nnon-finite values: " << nonfinite << "\n\n";
+  std::cout << pad("group", 22) << pad("columns", 10) << pad("component range", 28) << "max |r| (rad)\n";
+  int64_t constant = 0;
+  for (int64_t g = 0; 3 * g + 2 < v; ++g) {
+    Range comp, norm;
+    for (int64_t f = 0; f < s.frames; ++f) {
+      const double* p = s.frame(f) + 3 * g;
+      for (int k = 0; k < 3; ++k) comp.add(p[k]);
+      norm.add(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
+    }
+    if (comp.lo <= comp.hi && comp.hi - comp.lo < 1e-4) ++constant;
+    std::string name = g == 0 ? "root position" : (sk ? sk->names[static_cast<size_t>(g - 1)] : "triplet " + std::to_string(g));
+    const std::string cols = std::to_string(3 * g) + "-" + std::to_string(3 * g + 2);
+    char nb[32] = "-";
+    if (g > 0 && norm.lo <= norm.hi) std::snprintf(nb, sizeof nb, "%.6g", norm.hi);
+    std::cout << pad(name, 22) << pad(cols, 10) << pad(comp.str(), 28) << nb << "\n";
+  }
+  if (v % 3 != 0) std::cout << "(" << v % 3 << " trailing values do not form a triplet)\n";
+  std::cout << "\ntriplets with range < 1e-4 in every component: " << constant << "\n";
+  return 0;
+}
+
+int inspect_csv(const std::string& path) {
+  const motion::CsvTable t = motion::parse_csv_motion(motion::read_text_file(path), path, true);
+  int64_t nonfinite = 0;
+  for (double x : t.data) nonfinite += std::isfinite(x) ? 0 : 1;
+  std::cout << "file: " << path << "\nformat: CSV motion table\ncolumns: " << t.columns.size() << "\nrows (frames): " << t.rows
+            << "\nnon-finite values: " << nonfinite << "\n\n";
+  std::cout << pad("column", 26) << "range\n";
+  for (size_t c = 0; c < t.columns.size(); ++c) {
+    Range r;
+    for (int64_t i = 0; i < t.rows; ++i) r.add(t.data[static_cast<size_t>(i) * t.columns.size() + c]);
+    std::cout << pad(t.columns[c], 26) << r.str() << (r.nonfinite ? " (" + std::to_string(r.nonfinite) + " non-finite)" : "") << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmd_inspect(const Args& args) {
+  Flags flags("reschunk inspect");
+  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv");
+  if (!flags.parse(args)) return 0;
+  const std::string path = flags.str("FILE");
+  if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
+  if (has_suffix(path, ".csv")) return inspect_csv(path);
+  if (has_suffix(path, ".txt")) return inspect_expmap(path);
+  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh or .csv");
+}
+
+}  // namespace rc::app
