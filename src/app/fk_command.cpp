@@ -15,8 +15,8 @@ int cmd_fk(const Args& args) {
   flags.add("bvh", "BVH file to read");
   flags.add("out", "CSV file to write: header frame,joint,x,y,z; one row per frame and joint");
   if (!flags.parse(args)) return 0;
-  const motion::BvhFile bvh = motion::read_bvh(flags.str("bvh"));
-  const std::string out = flags.str("out");
+  const std::string in = flags.str("bvh"), out = flags.str("out");  // both required, checked first
+  const motion::BvhFile bvh = motion::read_bvh(in);
   motion::write_bvh_positions_csv(bvh, out);
   std::cout << "wrote " << out << ": " << bvh.frames << " frames x " << bvh.joints.size() << " joints\n";
   return 0;

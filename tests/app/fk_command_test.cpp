@@ -1,0 +1,64 @@
+// Tests for src/app/fk_command.cpp: `reschunk fk --bvh FILE --out positions.csv` writes what the
+// library function writes, refuses bad input with status 2 and leaves no output file then.
+#include <gtest/gtest.h>
+
+#include "app/motion_cli.hpp"
+#include "motion/bvh.hpp"
+
+namespace rc::motion {
+namespace {
+
+using rc::testing::TempDir;
+
+const char* kTiny =
+    "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+    " JOINT Spine\n {\n  OFFSET 0 1 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\n"
+    "MOTION\nFrames: 3\nFrame Time: 0.5\n0 0 0 0 0 0 0 0 0\n1 2 3 90 0 0 0 0 0\n0 0 0 0 0 0 0 0 45\n";
+
+TEST(FkCommand, WritesTheLibraryCsv) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  const std::string in = t.write("tiny.bvh", kTiny);
+  const std::string out = t.file("pos.csv"), ref = t.file("ref.csv");
+  const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  write_bvh_positions_csv(parse_bvh(kTiny, "tiny"), ref);
+  const std::string got = rc::testing::read_all(out);
+  EXPECT_EQ(got, rc::testing::read_all(ref));
+  // Hand check: frame 1 turns the root 90 degrees about z, so the spine (0,1,0) ends at (1-1, 2, 3).
+  EXPECT_NE(got.find("1,Hips,1,2,3\n"), std::string::npos) << got;
+  EXPECT_NE(got.find("1,Spine,0,2,3\n"), std::string::npos) << got;
+  EXPECT_EQ(got.substr(0, 18), "frame,joint,x,y,z\n");
+}
+
+TEST(FkCommand, RealFileRowCount) {
+  RC_REQUIRE_BINARY();
+  const std::string in = rc::testing::shared_dir() + "/data/bvh/131_01.bvh";
+  RC_REQUIRE_PATH(in);
+  TempDir t;
+  const std::string out = t.file("pos.csv");
+  const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string text = rc::testing::read_all(out);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 994 * 31);
+}
+
+TEST(FkCommand, BadInputFailsWithoutOutput) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  std::string bad = kTiny;
+  bad.replace(bad.find("0 0 0 0 0 0 0 0 45"), 18, "0 0 0 0 0 0 0 0");
+  const std::string in = t.write("bad.bvh", bad);
+  const std::string out = t.file("pos.csv");
+  const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(in + ":21:16:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected 9 values on motion line 3, found 8"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto m = rc::testing::run_reschunk(t, {"fk", "--bvh", in});
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.output.find("--out"), std::string::npos) << m.output;
+}
+
+}  // namespace
+}  // namespace rc::motion
