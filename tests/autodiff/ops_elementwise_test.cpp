@@ -158,5 +158,43 @@ TEST(AutodiffElementwise, UnaryKnownValues) {
   expect_values(sigmoid(Var(Tensor({2}, {-200.0f, 200.0f}))).value(), {0.0f, 1.0f}, 0.0f);
 }
 
+
+// Values and input gradients of two formulations of the same function must agree.
+void expect_same_function(const GradcheckFn& fused, const GradcheckFn& composite, const std::vector<Tensor>& inputs,
+                          float tol) {
+  std::vector<std::vector<Tensor>> grads(2);
+  std::vector<Tensor> values;
+  const GradcheckFn* fns[2] = {&fused, &composite};
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Var> leaves;
+    for (const Tensor& t : inputs) leaves.emplace_back(t, true);
+    Var y = (*fns[k])(leaves);
+    Tensor w = rand(y.shape(), 77);
+    backward(sum_all(mul(y, Var(w))));
+    values.push_back(y.value());
+    for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
+  }
+  SCOPED_TRACE("value");
+  expect_values(values[0], values[1].values(), tol);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    SCOPED_TRACE("gradient of input " + std::to_string(i));
+    expect_values(grads[0][i], grads[1][i].values(), tol);
+  }
+}
+
+TEST(AutodiffElementwise, FusedSoftmaxMatchesComposite) {
+  // Tolerance: float32 rounding of values and gradients of size ~1 through ~6 ops.
+  const Tensor x = rand({4, 7}, 31, -3.0f, 3.0f);
+  expect_same_function([](const std::vector<Var>& v) { return softmax(v[0]); },
+                       [](const std::vector<Var>& v) {
+                         Var e = exp(v[0]);
+                         return div(e, sum(e, -1, true));
+                       },
+                       {x}, 1e-6f);
+  expect_same_function([](const std::vector<Var>& v) { return log_softmax(v[0]); },
+                       [](const std::vector<Var>& v) { return sub(v[0], log(sum(exp(v[0]), -1, true))); }, {x},
+                       2e-6f);
+}
+
 }  // namespace
 }  // namespace rc::ad

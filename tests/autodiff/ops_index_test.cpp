@@ -44,5 +44,40 @@ TEST(AutodiffIndex, Errors) {
   EXPECT_THROW(scatter_mean(x, 2, {0, 1, 2}, 3), rc::Error);  // bad axis
 }
 
+
+// Values and input gradients of two formulations of the same function must agree.
+void expect_same_function(const GradcheckFn& fused, const GradcheckFn& composite, const std::vector<Tensor>& inputs,
+                          float tol) {
+  std::vector<std::vector<Tensor>> grads(2);
+  std::vector<Tensor> values;
+  const GradcheckFn* fns[2] = {&fused, &composite};
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Var> leaves;
+    for (const Tensor& t : inputs) leaves.emplace_back(t, true);
+    Var y = (*fns[k])(leaves);
+    Tensor w = rand(y.shape(), 77);
+    backward(sum_all(mul(y, Var(w))));
+    values.push_back(y.value());
+    for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
+  }
+  SCOPED_TRACE("value");
+  expect_values(values[0], values[1].values(), tol);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    SCOPED_TRACE("gradient of input " + std::to_string(i));
+    expect_values(grads[0][i], grads[1][i].values(), tol);
+  }
+}
+
+TEST(AutodiffIndex, ScatterMeanMatchesComposite) {
+  // scatter_mean = scatter_add / count, count >= 1 for every slot here.
+  const std::vector<int64_t> idx{1, 0, 1, 2, 1};
+  expect_same_function([&](const std::vector<Var>& v) { return scatter_mean(v[0], 1, idx, 3); },
+                       [&](const std::vector<Var>& v) {
+                         Var counts(Tensor({3, 1}, {1.0f, 3.0f, 1.0f}));
+                         return div(scatter_add(v[0], 1, idx, 3), reshape(counts, {1, 3, 1}));
+                       },
+                       {rand({2, 5, 4}, 51)}, 1e-6f);
+}
+
 }  // namespace
 }  // namespace rc::ad

@@ -161,5 +161,46 @@ TEST(AutodiffNorm, DropoutMaskFromRng) {
   tape().clear();
 }
 
+
+// Values and input gradients of two formulations of the same function must agree.
+void expect_same_function(const GradcheckFn& fused, const GradcheckFn& composite, const std::vector<Tensor>& inputs,
+                          float tol) {
+  std::vector<std::vector<Tensor>> grads(2);
+  std::vector<Tensor> values;
+  const GradcheckFn* fns[2] = {&fused, &composite};
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Var> leaves;
+    for (const Tensor& t : inputs) leaves.emplace_back(t, true);
+    Var y = (*fns[k])(leaves);
+    Tensor w = rand(y.shape(), 77);
+    backward(sum_all(mul(y, Var(w))));
+    values.push_back(y.value());
+    for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
+  }
+  SCOPED_TRACE("value");
+  expect_values(values[0], values[1].values(), tol);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    SCOPED_TRACE("gradient of input " + std::to_string(i));
+    expect_values(grads[0][i], grads[1][i].values(), tol);
+  }
+}
+
+TEST(AutodiffNorm, FusedBatchNormMatchesComposite) {
+  // Tolerance: values/gradients of size ~1-3, float32 rounding through ~8 composite ops.
+  const Tensor x = rand({7, 5}, 41, -2.0f, 2.0f), w = rand({5}, 42, 0.5f, 1.5f), b = rand({5}, 43);
+  expect_same_function(
+      [](const std::vector<Var>& v) {
+        BatchNormBuffers buf = fresh_buffers(5);
+        return batch_norm1d(v[0], v[1], v[2], buf, true);
+      },
+      [](const std::vector<Var>& v) {
+        Var mu = mean(v[0], 0, true);
+        Var s2 = var(v[0], 0, false, true);
+        Var xhat = div(sub(v[0], mu), sqrt(add_scalar(s2, 1e-5f)));
+        return add(mul(xhat, v[1]), v[2]);
+      },
+      {x, w, b}, 4e-6f);
+}
+
 }  // namespace
 }  // namespace rc::ad
