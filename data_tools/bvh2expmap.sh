@@ -1,0 +1,13 @@
+#!/bin/sh
+# bvh2expmap.sh IN.bvh OUT.txt -- convert a BVH file to exponential-map text (one frame per
+# line: root position, then one rotation vector per joint in the field's row-vector
+# convention; see docs/motion_formats.md). A thin wrapper around `reschunk convert`.
+set -u
+prog=bvh2expmap.sh
+if [ "$#" -ne 2 ]; then
+    echo "usage: $prog IN.bvh OUT.txt" >&2
+    exit 2
+fi
+. "$(dirname "$0")/common.sh"
+need_reschunk "$prog"
+exec "$RESCHUNK" convert --in "$1" --out "$2" --to expmap
