@@ -63,25 +63,32 @@ Var batch_norm1d(const Var& x, const Var& weight, const Var& bias, BatchNormBuff
     float* rm = buffers.running_mean.data();
     float* rv = buffers.running_var.data();
     for_col_blocks(n, c, [&](int64_t c0, int64_t c1) {
-      const size_t w = static_cast<size_t>(c1 - c0);
-      std::vector<double> s(w, 0.0), ss(w, 0.0);
-      for (int64_t r = 0; r < n; ++r)
-        for (int64_t j = c0; j < c1; ++j) s[static_cast<size_t>(j - c0)] += px[r * c + j];
-      for (size_t j = 0; j < w; ++j) s[j] /= static_cast<double>(n);
-      for (int64_t r = 0; r < n; ++r)
-        for (int64_t j = c0; j < c1; ++j) {
-          const double d = px[r * c + j] - s[static_cast<size_t>(j - c0)];
-          ss[static_cast<size_t>(j - c0)] += d * d;
+      const int64_t w = c1 - c0;
+      std::vector<double> s_buf(static_cast<size_t>(w), 0.0), ss_buf(static_cast<size_t>(w), 0.0);
+      double* s = s_buf.data();
+      double* ss = ss_buf.data();
+      for (int64_t r = 0; r < n; ++r) {
+        const float* row = px + r * c + c0;
+        for (int64_t j = 0; j < w; ++j) s[j] += row[j];
+      }
+      for (int64_t j = 0; j < w; ++j) s[j] /= static_cast<double>(n);
+      for (int64_t r = 0; r < n; ++r) {
+        const float* row = px + r * c + c0;
+        for (int64_t j = 0; j < w; ++j) {
+          const double d = row[j] - s[j];
+          ss[j] += d * d;
         }
-      for (int64_t j = c0; j < c1; ++j) {
-        const double mu = s[static_cast<size_t>(j - c0)], var_sum = ss[static_cast<size_t>(j - c0)];
-        mean_f[static_cast<size_t>(j)] = static_cast<float>(mu);
-        inv_std[static_cast<size_t>(j)] = static_cast<float>(1.0 / std::sqrt(var_sum / static_cast<double>(n) + eps));
+      }
+      for (int64_t j = 0; j < w; ++j) {
+        const double mu = s[j], var_sum = ss[j];
+        const int64_t col = c0 + j;
+        mean_f[static_cast<size_t>(col)] = static_cast<float>(mu);
+        inv_std[static_cast<size_t>(col)] = static_cast<float>(1.0 / std::sqrt(var_sum / static_cast<double>(n) + eps));
         // float32 arithmetic in torch's order, so the buffers match torch bit for bit.
         const float mu_f = static_cast<float>(mu);
         const float unbiased = static_cast<float>(var_sum / static_cast<double>(n - 1));
-        rm[j] = momentum * mu_f + (1.0f - momentum) * rm[j];
-        rv[j] = momentum * unbiased + (1.0f - momentum) * rv[j];
+        rm[col] = momentum * mu_f + (1.0f - momentum) * rm[col];
+        rv[col] = momentum * unbiased + (1.0f - momentum) * rv[col];
       }
     });
     buffers.num_batches_tracked += 1;
@@ -97,13 +104,18 @@ Var batch_norm1d(const Var& x, const Var& weight, const Var& bias, BatchNormBuff
   const float* pw = weight.defined() ? weight.value().data() : nullptr;
   const float* pb = bias.defined() ? bias.value().data() : nullptr;
   float* po = out.data();
+  const float* mf = mean_f.data();
+  const float* is = inv_std.data();
   for_col_blocks(n, c, [&](int64_t c0, int64_t c1) {
-    for (int64_t r = 0; r < n; ++r)
-      for (int64_t j = c0; j < c1; ++j) {
-        const size_t jj = static_cast<size_t>(j);
-        const float xhat = (px[r * c + j] - mean_f[jj]) * inv_std[jj];
-        po[r * c + j] = xhat * (pw ? pw[j] : 1.0f) + (pb ? pb[j] : 0.0f);
+    for (int64_t r = 0; r < n; ++r) {
+      const float* xr = px + r * c;
+      float* yr = po + r * c;
+      if (pw && pb) {
+        for (int64_t j = c0; j < c1; ++j) yr[j] = (xr[j] - mf[j]) * is[j] * pw[j] + pb[j];
+      } else {
+        for (int64_t j = c0; j < c1; ++j) yr[j] = (xr[j] - mf[j]) * is[j] * (pw ? pw[j] : 1.0f) + (pb ? pb[j] : 0.0f);
       }
+    }
   });
 
   const bool rec = needs_grad({&x, &weight, &bias});
