@@ -68,7 +68,7 @@ class Tape {
   using BackwardFn = std::function<void()>;
   void record(BackwardFn fn) { entries_.push_back(std::move(fn)); }
   // Seeds d(root)/d(root) = 1 (root must hold one value, or `seed` gives its gradient), runs
-  // every recorded closure in reverse order, then clears the tape.
+  // every recorded closure in reverse order, then clears the tape (also when it throws).
   void backward(const Var& root);
   void backward(const Var& root, const Tensor& seed);
   void clear() { entries_.clear(); }
