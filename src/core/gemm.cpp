@@ -203,7 +203,8 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
   const int threads = num_threads();
   const double flops = 2.0 * static_cast<double>(g.m) * static_cast<double>(g.n) *
                        static_cast<double>(g.k) * static_cast<double>(count);
-  const bool parallel = threads > 1 && flops > 2e5;
+  // Below ~4 MFLOP (tens of microseconds on one core) waking the pool costs more than it saves.
+  const bool parallel = threads > 1 && flops >= 4e6;
   int64_t mc = 0, nc = 0;
   const int64_t per_item_wanted = parallel ? (2 * threads + count - 1) / count : 1;
   choose_tiles(g.m, g.n, per_item_wanted, mc, nc);

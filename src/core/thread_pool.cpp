@@ -131,9 +131,14 @@ class Pool {
 std::mutex g_pool_mutex;        // guards g_pool replacement
 std::shared_ptr<Pool> g_pool;   // created on first use; a replaced pool lives until its last user is done
 
+std::atomic<int> g_thread_count{0};  // the current pool's size, 0 before the first use
+
 std::shared_ptr<Pool> pool() {
   std::lock_guard<std::mutex> lock(g_pool_mutex);
-  if (!g_pool) g_pool = std::make_shared<Pool>(default_num_threads());
+  if (!g_pool) {
+    g_pool = std::make_shared<Pool>(default_num_threads());
+    g_thread_count.store(g_pool->threads());
+  }
   return g_pool;
 }
 
@@ -148,9 +153,13 @@ void set_num_threads(int n) {
   std::lock_guard<std::mutex> lock(g_pool_mutex);
   if (g_pool && g_pool->threads() == n) return;
   g_pool = std::make_shared<Pool>(n);
+  g_thread_count.store(n);
 }
 
-int num_threads() { return pool()->threads(); }
+int num_threads() {
+  const int n = g_thread_count.load();   // no lock on this hot path once the pool exists
+  return n > 0 ? n : pool()->threads();
+}
 
 int default_num_threads() {
   const char* env = std::getenv("RESCHUNK_THREADS");
