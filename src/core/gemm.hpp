@@ -9,6 +9,8 @@
 // blocked kernel may contract multiply-adds into FMA, see docs/numerics.md).
 // gemm_naive() is the plain triple loop the tests compare against.
 // beta == 0 means C is overwritten (its old contents, even NaN, are ignored), as in BLAS.
+// C must not overlap A or B. Bad dimensions, null pointers or too-small leading dimensions
+// throw rc::Error.
 #pragma once
 
 #include <cstdint>
