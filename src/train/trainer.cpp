@@ -1,0 +1,402 @@
+// Training step, validation, checkpoint state and the run loop (see trainer.hpp).
+#include "train/trainer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+#include "autodiff/var.hpp"
+#include "core/error.hpp"
+#include "train/checkpoint.hpp"
+#include "train/loss_log.hpp"
+#include "train/loss_plot.hpp"
+
+namespace rc::train {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+uint64_t splitmix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+uint64_t bits_of(double v) {
+  uint64_t b;
+  std::memcpy(&b, &v, 8);
+  return b;
+}
+double double_of(uint64_t b) {
+  double v;
+  std::memcpy(&v, &b, 8);
+  return v;
+}
+
+constexpr uint64_t kValidationSeed = 0x76616C6964ull;  // fixed: every epoch scores the same sub-windows
+
+// The first line where two formatted configs differ, for error messages.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(sa, la));
+    const bool gb = static_cast<bool>(std::getline(sb, lb));
+    if (!ga && !gb) return "";
+    if (la != lb || ga != gb) return "checkpoint '" + la + "' vs requested '" + lb + "'";
+  }
+}
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--:--";
+  const long long t = static_cast<long long>(s + 0.5);
+  char b[32];
+  std::snprintf(b, sizeof b, "%02lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
+  return b;
+}
+
+std::string g4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
+// ---- Trainer ----------------------------------------------------------------------------------
+
+Trainer::Trainer(const RunConfig& cfg, const TrainData& data)
+    : cfg_(cfg), data_(&data), noise_rng_(splitmix(cfg.train.seed ^ 0x6E6F697365ull)),
+      sampler_seed_(splitmix(cfg.train.seed ^ 0x73616D706C6572ull)), early_(cfg.train.patience) {
+  validate_train_options(cfg_.train, "training options: ");
+  cfg_.model.validate();
+  model_ = std::make_unique<model::ResChunk>(cfg_.model, cfg_.train.seed);
+  for (auto& [name, var] : model_->named_parameters()) {
+    param_names_.push_back(name);
+    params_.push_back(var);
+  }
+  nn::AdamConfig ac;
+  ac.lr = cfg_.train.lr;
+  ac.beta1 = cfg_.train.beta1;
+  ac.beta2 = cfg_.train.beta2;
+  ac.eps = cfg_.train.adam_eps;
+  ac.weight_decay = cfg_.train.weight_decay;
+  adam_ = std::make_unique<nn::Adam>(params_, ac);
+  if (data.train.channels != cfg_.model.nodes())
+    rc::fail("training data have " + std::to_string(data.train.channels) + " channels, the model expects " +
+             std::to_string(cfg_.model.nodes()));
+  sampler_ = std::make_unique<motion::WindowSampler>(data.train, data.windows, sampler_seed_);
+  steps_per_epoch_ = cfg_.train.steps_per_epoch > 0 ? cfg_.train.steps_per_epoch : sampler_->batches_per_epoch(cfg_.train.batch);
+}
+
+Trainer::~Trainer() = default;
+
+StepResult Trainer::step() {
+  const auto t0 = Clock::now();
+  motion::WindowBatch batch = sampler_->next(cfg_.train.batch);
+  samples_drawn_ += cfg_.train.batch;
+  adam_->zero_grad();
+  model::ResChunk::Output out = model_->forward(batch.x, &batch.y, /*training=*/true, noise_rng_);
+  StepResult r;
+  r.loss = out.loss.value().item();
+  r.kl = out.kl.defined() ? out.kl.value().item() : 0.0;
+  r.nll_1 = out.nll_1.value().item();
+  r.nll_2 = out.nll_2.defined() ? out.nll_2.value().item() : 0.0;
+  if (!std::isfinite(r.loss)) {
+    ad::tape().clear();
+    rc::fail("training diverged at step " + std::to_string(steps_ + 1) + ": loss = " + g4(r.loss) +
+             " (last good state: the latest checkpoint)");
+  }
+  ad::backward(out.loss);
+  if (cfg_.train.grad_clip_value > 0) nn::clip_grad_value(params_, static_cast<float>(cfg_.train.grad_clip_value));
+  adam_->step();
+  ++steps_;
+  r.seconds = seconds_since(t0);
+  elapsed_s_ += r.seconds;
+  return r;
+}
+
+ValidationResult Trainer::validate() {
+  const auto t0 = Clock::now();
+  ad::NoGradGuard no_grad;
+  motion::WindowSampler val(data_->validation, validation_windows(data_->windows), kValidationSeed);
+  core::Rng rng(kValidationSeed);
+  int64_t total = val.num_records();
+  if (cfg_.train.val_samples > 0 && cfg_.train.val_samples < total) total = cfg_.train.val_samples;
+  ValidationResult r;
+  int64_t batches = 0;
+  double nll1 = 0, nll2 = 0, kl = 0;
+  for (int64_t done = 0; done < total;) {
+    const int64_t b = std::min<int64_t>(cfg_.train.batch, total - done);
+    motion::WindowBatch batch = val.next(b);
+    model::ResChunk::Output out = model_->forward(batch.x, &batch.y, /*training=*/false, rng);
+    nll1 += out.nll_1.value().item();
+    if (out.nll_2.defined()) nll2 += out.nll_2.value().item();
+    if (out.kl.defined()) kl += out.kl.value().item();
+    done += b;
+    ++batches;
+  }
+  r.samples = total;
+  r.nll_1_per_sample = nll1 / static_cast<double>(total);
+  r.nll_2_per_sample = nll2 / static_cast<double>(total);
+  r.kl = batches ? kl / static_cast<double>(batches) : 0.0;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+uint64_t Trainer::sampler_fingerprint() const {
+  uint64_t h = 0xCBF29CE484222325ull;  // FNV-1a over the epoch's record order
+  auto mix = [&](int64_t v) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= static_cast<uint64_t>(v >> (8 * i)) & 0xFF;
+      h *= 0x100000001B3ull;
+    }
+  };
+  for (const auto& r : sampler_->records()) {
+    mix(r.sequence);
+    mix(r.start);
+    mix(r.length);
+  }
+  mix(sampler_->epoch());
+  return h;
+}
+
+void Trainer::skip_samples(int64_t n) {
+  // The sampler's draws depend only on how many samples were taken, not on the batch sizes.
+  while (n > 0) {
+    const int64_t b = std::min<int64_t>(n, 4096);
+    sampler_->next(b);
+    n -= b;
+  }
+}
+
+CheckpointFile Trainer::save() const {
+  CheckpointFile f;
+  put_model(f, cfg_, *model_, kKindTraining);
+  f.set_i64_scalar("adam/step_count", adam_->step_count);
+  f.set_i64("adam/param_steps", core::IntTensor({static_cast<int64_t>(params_.size())}, adam_->param_steps()));
+  for (size_t i = 0; i < params_.size(); ++i) {
+    f.set_f32("adam/exp_avg/" + param_names_[i], adam_->exp_avg()[i]);
+    f.set_f32("adam/exp_avg_sq/" + param_names_[i], adam_->exp_avg_sq()[i]);
+  }
+  const auto s = noise_rng_.state();
+  f.set_u64("rng/noise", {s[0], s[1], s[2], s[3]});
+  f.set_u64("sampler/seed", {sampler_seed_});
+  f.set_i64_scalar("sampler/samples_drawn", samples_drawn_);
+  f.set_i64_scalar("sampler/epoch", sampler_->epoch());
+  f.set_u64("sampler/fingerprint", {sampler_fingerprint()});
+  f.set_i64_scalar("progress/step", steps_);
+  f.set_i64_scalar("progress/steps_per_epoch", steps_per_epoch_);
+  f.set_u64("progress/elapsed_s", {bits_of(elapsed_s_)});
+  f.set_u64("early_stopping/best", {bits_of(early_.best())});
+  f.set_i64_scalar("early_stopping/best_epoch", early_.best_epoch());
+  f.set_i64_scalar("early_stopping/bad_epochs", early_.bad_epochs());
+  return f;
+}
+
+void Trainer::load(const CheckpointFile& f) {
+  const std::string& src = f.source;
+  const RunConfig stored = checkpoint_config(f);
+  if (f.text("kind") != kKindTraining)
+    rc::fail(src + ": a weights-only checkpoint (kind '" + f.text("kind") + "') cannot be resumed; use it with predict / eval");
+  // Everything that shapes the trajectory must match; run-length options may change.
+  RunConfig a = stored, b = cfg_;
+  for (RunConfig* c : {&a, &b}) {
+    c->train.epochs = 1;
+    c->train.max_steps = 0;
+    c->train.time_limit_s = 0;
+    c->train.log_every = 1;
+    c->train.checkpoint_every = 0;
+    c->train.patience = 0;
+  }
+  const std::string diff = first_difference(format_run_config(a), format_run_config(b));
+  if (!diff.empty()) rc::fail(src + ": checkpoint was written by a run with another configuration: " + diff);
+
+  load_model_state(f, *model_);
+
+  const int64_t step = f.i64_scalar("progress/step");
+  const int64_t adam_steps = f.i64_scalar("adam/step_count");
+  if (step < 0) rc::fail(src + ": inconsistent checkpoint: progress/step = " + std::to_string(step));
+  if (adam_steps != step)
+    rc::fail(src + ": inconsistent checkpoint: adam/step_count = " + std::to_string(adam_steps) + " but progress/step = " +
+             std::to_string(step));
+  const core::IntTensor& ps = f.i64("adam/param_steps");
+  if (ps.numel() != static_cast<int64_t>(params_.size()))
+    rc::fail(src + ": inconsistent checkpoint: adam/param_steps has " + std::to_string(ps.numel()) + " entries, the model has " +
+             std::to_string(params_.size()) + " parameters");
+  std::vector<core::Tensor> m, v;
+  for (size_t i = 0; i < params_.size(); ++i) {
+    if (ps[static_cast<int64_t>(i)] < 0 || ps[static_cast<int64_t>(i)] > step)
+      rc::fail(src + ": inconsistent checkpoint: Adam step count " + std::to_string(ps[static_cast<int64_t>(i)]) + " of '" +
+               param_names_[i] + "' outside [0, " + std::to_string(step) + "]");
+    auto moment = [&](const std::string& entry) {
+      const core::Tensor& t = f.f32(entry);
+      if (t.shape() != params_[i].shape())
+        rc::fail(src + ": inconsistent checkpoint: '" + entry + "' has shape " + core::shape_str(t.shape()) +
+                 ", the parameter has " + core::shape_str(params_[i].shape()));
+      return t;
+    };
+    m.push_back(moment("adam/exp_avg/" + param_names_[i]));
+    v.push_back(moment("adam/exp_avg_sq/" + param_names_[i]));
+  }
+  for (const auto& name : f.names())
+    if (name.rfind("adam/exp_avg", 0) == 0) {
+      const std::string p = name.substr(name.find('/', 5) + 1);
+      bool known = false;
+      for (const auto& n : param_names_) known = known || n == p;
+      if (!known) rc::fail(src + ": checkpoint entry '" + name + "' names no parameter of the model");
+    }
+  adam_->set_state(std::move(m), std::move(v), ps.values(), adam_steps);
+
+  const auto& rs = f.u64("rng/noise");
+  if (rs.size() != 4 || (rs[0] | rs[1] | rs[2] | rs[3]) == 0)
+    rc::fail(src + ": inconsistent checkpoint: rng/noise must hold 4 words, not all zero");
+  noise_rng_.set_state({rs[0], rs[1], rs[2], rs[3]});
+
+  const auto& seed = f.u64("sampler/seed");
+  if (seed.size() != 1 || seed[0] != sampler_seed_)
+    rc::fail(src + ": inconsistent checkpoint: sampler/seed does not derive from the configured seed " + std::to_string(cfg_.train.seed));
+  const int64_t drawn = f.i64_scalar("sampler/samples_drawn");
+  if (drawn != step * cfg_.train.batch)
+    rc::fail(src + ": inconsistent checkpoint: sampler/samples_drawn = " + std::to_string(drawn) + " but " + std::to_string(step) +
+             " steps of batch " + std::to_string(cfg_.train.batch) + " draw " + std::to_string(step * cfg_.train.batch));
+  const int64_t spe = f.i64_scalar("progress/steps_per_epoch");
+  if (spe != steps_per_epoch_)
+    rc::fail(src + ": the training data differ from the checkpoint's: " + std::to_string(spe) + " steps per epoch then, " +
+             std::to_string(steps_per_epoch_) + " now (another data folder?)");
+  sampler_ = std::make_unique<motion::WindowSampler>(data_->train, data_->windows, sampler_seed_);
+  skip_samples(drawn);
+  samples_drawn_ = drawn;
+  if (sampler_->epoch() != f.i64_scalar("sampler/epoch") || f.u64("sampler/fingerprint").size() != 1 ||
+      f.u64("sampler/fingerprint")[0] != sampler_fingerprint())
+    rc::fail(src + ": the training windows differ from the checkpoint's (sampler position fingerprint mismatch): another data folder or changed files?");
+  steps_ = step;
+
+  const auto& el = f.u64("progress/elapsed_s");
+  elapsed_s_ = el.size() == 1 ? double_of(el[0]) : 0.0;
+  const auto& best = f.u64("early_stopping/best");
+  const int64_t bad = f.i64_scalar("early_stopping/bad_epochs");
+  if (best.size() != 1 || bad < 0) rc::fail(src + ": inconsistent checkpoint: early_stopping entries");
+  early_.restore(double_of(best[0]), f.i64_scalar("early_stopping/best_epoch"), static_cast<int>(bad));
+}
+
+// ---- run loop ---------------------------------------------------------------------------------
+
+RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& out, bool resumed) {
+  namespace fs = std::filesystem;
+  fs::create_directories(run_dir);
+  const TrainOptions& opt = tr.config().train;
+  const std::string log_path = (fs::path(run_dir) / "log.csv").string();
+  const std::string svg_path = (fs::path(run_dir) / "loss.svg").string();
+  const std::string last_path = (fs::path(run_dir) / "last.ckpt").string();
+  const std::string best_path = (fs::path(run_dir) / "best.ckpt").string();
+  LossLog log(log_path, resumed ? tr.steps_done() : -1);
+  const std::string title = "ResChunk " + opt.dataset + " (" + tr.config().model.summary() + ")";
+
+  int64_t planned = opt.epochs * tr.steps_per_epoch();
+  if (opt.max_steps > 0) planned = std::min(planned, opt.max_steps);
+  RunSummary s;
+  const int64_t first_step = tr.steps_done();
+  double session_train_s = 0, window_s = 0;
+  int64_t window_steps = 0;
+  bool saved_now = false;
+  auto save_last = [&] {
+    write_checkpoint_file(last_path, tr.save());
+    write_loss_curve_svg(svg_path, log.rows(), title);
+    s.last_checkpoint = last_path;
+    saved_now = true;
+  };
+  if (fs::exists(best_path) && resumed) s.best_checkpoint = best_path;
+  out << "training " << opt.dataset << " (" << opt.protocol << " protocol), " << tr.config().model.summary() << "\n"
+      << "  batch " << opt.batch << ", " << tr.steps_per_epoch() << " steps per epoch, up to " << planned << " steps"
+      << (resumed ? ", resumed at step " + std::to_string(first_step) : std::string()) << "\n";
+  out.flush();
+
+  while (true) {
+    if (opt.max_steps > 0 && tr.steps_done() >= opt.max_steps) { s.stop_reason = "max_steps reached"; break; }
+    if (tr.epoch() >= opt.epochs) { s.stop_reason = "epoch limit reached"; break; }
+    if (opt.time_limit_s > 0 && session_train_s >= opt.time_limit_s) { s.stop_reason = "time limit reached"; break; }
+    saved_now = false;
+    const StepResult r = tr.step();
+    session_train_s += r.seconds;
+    window_s += r.seconds;
+    ++window_steps;
+    LogRow row;
+    row.kind = "train";
+    row.epoch = (tr.steps_done() - 1) / tr.steps_per_epoch();
+    row.step = tr.steps_done();
+    row.samples = opt.batch;
+    row.elapsed_s = tr.elapsed_s();
+    row.kl = r.kl;
+    row.nll_1 = r.nll_1;
+    row.nll_2 = r.nll_2;
+    row.loss = r.loss;
+    row.nll_1_per_sample = r.nll_1 / static_cast<double>(opt.batch);
+    log.append(row);
+    if (tr.steps_done() % opt.log_every == 0 || tr.steps_done() == first_step + 1) {
+      const double sps = static_cast<double>(window_steps * opt.batch) / std::max(window_s, 1e-9);
+      const double per_step = session_train_s / static_cast<double>(tr.steps_done() - first_step);
+      out << "epoch " << row.epoch + 1 << " step " << tr.steps_done() << "/" << planned << " | " << g4(sps) << " samples/s | kl "
+          << g4(r.kl) << " nll_1 " << g4(r.nll_1) << " nll_2 " << g4(r.nll_2) << " loss " << g4(r.loss) << " | ETA "
+          << hms(per_step * static_cast<double>(planned - tr.steps_done())) << "\n";
+      out.flush();
+      window_s = 0;
+      window_steps = 0;
+    }
+    if (tr.steps_done() % tr.steps_per_epoch() == 0) {
+      const ValidationResult v = tr.validate();
+      LogRow vr;
+      vr.kind = "val";
+      vr.epoch = tr.epoch();
+      vr.step = tr.steps_done();
+      vr.samples = v.samples;
+      vr.elapsed_s = tr.elapsed_s();
+      vr.kl = v.kl;
+      vr.nll_1 = v.nll_1_per_sample;
+      vr.nll_2 = v.nll_2_per_sample;
+      vr.loss = v.kl + v.nll_1_per_sample + v.nll_2_per_sample;
+      vr.nll_1_per_sample = v.nll_1_per_sample;
+      log.append(vr);
+      const bool best = tr.early_stopping().update(v.nll_1_per_sample, tr.epoch());
+      out << "epoch " << tr.epoch() << " done | validation nll_1/sample " << g4(v.nll_1_per_sample) << " (kl " << g4(v.kl) << ", "
+          << v.samples << " windows, " << g4(v.seconds) << " s)" << (best ? " | new best" : "") << " | no improvement for "
+          << tr.early_stopping().bad_epochs() << "/" << opt.patience << " epochs\n";
+      out.flush();
+      if (best) {
+        write_checkpoint_file(best_path, tr.save());
+        s.best_checkpoint = best_path;
+      }
+      save_last();
+      if (tr.early_stopping().should_stop()) { s.stop_reason = "early stopping"; break; }
+    } else if (opt.checkpoint_every > 0 && tr.steps_done() % opt.checkpoint_every == 0) {
+      save_last();
+    }
+  }
+  if (!saved_now) save_last();
+  s.steps = tr.steps_done();
+  s.epochs = tr.epoch();
+  s.train_seconds = tr.elapsed_s();
+  const int64_t session_steps = tr.steps_done() - first_step;
+  s.samples_per_s = session_train_s > 0 ? static_cast<double>(session_steps * opt.batch) / session_train_s : 0.0;
+  s.best_val_nll_1 = tr.early_stopping().best();
+  s.best_epoch = tr.early_stopping().best_epoch();
+  out << "stopped: " << s.stop_reason << " after " << s.steps << " steps (" << s.epochs << " epochs), training time "
+      << hms(s.train_seconds) << ", " << g4(s.samples_per_s) << " samples/s\n"
+      << "  last checkpoint " << s.last_checkpoint << "\n";
+  if (!s.best_checkpoint.empty())
+    out << "  best checkpoint " << s.best_checkpoint << " (epoch " << s.best_epoch << ", validation nll_1/sample " << g4(s.best_val_nll_1)
+        << ")\n";
+  out.flush();
+  return s;
+}
+
+}  // namespace rc::train
