@@ -1,8 +1,8 @@
 // GEMM entry points (contract: gemm.hpp): argument checks, the naive reference, and the
 // cache-blocked driver that packs A and B into panels for the micro-kernel (gemm_kernel.cpp).
 //
-// Blocking (Goto/BLIS style): C is cut into macro tiles of up to kMC x kNC; the threads share
-// out the tiles (of all batch items) and nothing else. K is cut into fixed blocks of kKC, so
+// Blocking (Goto/BLIS style): C is cut into macro tiles of up to kMC x kNC; the threads take
+// tiles (of all batch items) one at a time and split nothing else. K is cut into fixed blocks of kKC, so
 // every C element is  sum over K blocks in ascending order, each block an ascending-p chain
 // from the micro-kernel. Edge tiles are zero-padded to the register block and computed by the
 // same kernel, so an element's arithmetic never depends on where its tile lies, on the tile
@@ -10,6 +10,7 @@
 #include "core/gemm.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -223,11 +224,18 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
       compute_tile(gi, i0, std::min(mc, g.m - i0), j0, std::min(nc, g.n - j0), s);
     }
   };
-  if (parallel) {
-    parallel_for(count * per_item, 1, body);
-  } else {
-    body(0, count * per_item);
+  const int64_t total = count * per_item;
+  if (!parallel) {
+    body(0, total);
+    return;
   }
+  // Tiles are handed out one at a time from a shared counter, so a thread slowed down by other
+  // work on the machine simply takes fewer tiles. Each tile is still computed whole by one
+  // thread, so the results do not depend on which thread took it.
+  std::atomic<int64_t> next_tile{0};
+  parallel_for(threads, 1, [&](int64_t, int64_t) {
+    for (int64_t t = next_tile.fetch_add(1); t < total; t = next_tile.fetch_add(1)) body(t, t + 1);
+  });
 }
 
 }  // namespace
