@@ -46,7 +46,7 @@ bool Flags::parse(const std::vector<std::string>& args) {
       if (it == specs_.end()) fail(command_ + ": unknown flag --" + name + " (see --help)");
       if (it->second.is_bool) {
         if (value) fail(command_ + ": flag --" + name + " takes no value");
-        values_[name] = "1";
+        values_.insert_or_assign(name, std::string(1, '1'));  // (not = "1": GCC 12 -Wrestrict false positive)
         continue;
       }
       if (!value) {
