@@ -34,7 +34,11 @@ std::vector<FigureColumn> srnn8_figure_columns(const Srnn8FigureSpec& spec, eval
     FigureColumn c;
     c.observed = true;
     c.ground_truth = eval::positions_root_zeroed(sk, seq.frame(f));
-    c.label = m == 0 ? "0 ms" : "-" + std::to_string(m * spec.every_ms) + " ms";
+    c.label = "0 ms";
+    if (m > 0) {  // appended piecewise: GCC 12 warns falsely on "literal" + std::string temporaries
+      c.label = "-";
+      c.label += std::to_string(m * spec.every_ms) + " ms";
+    }
     columns.push_back(std::move(c));
   }
   for (int ms = spec.every_ms; ms <= 1000; ms += spec.every_ms) {

@@ -14,7 +14,9 @@ namespace {
 // Runs the program with `args`, stdout + stderr into `out`; returns the exit status.
 int run(const std::string& args, const rc::testing::TempDir& t, std::string* out) {
   const std::string log = t.file("log.txt");
-  const std::string cmd = "\"" + rc::testing::bin_path() + "\" " + args + " > \"" + log + "\" 2>&1";
+  std::string cmd = "\"";  // built by appending (GCC 12 -Wrestrict false positive on "x" + string&&)
+  cmd += rc::testing::bin_path();
+  cmd += "\" " + args + " > \"" + log + "\" 2>&1";
   const int status = std::system(cmd.c_str());
   *out = rc::testing::read_all(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

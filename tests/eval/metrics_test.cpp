@@ -57,7 +57,9 @@ TEST(Metrics, JointPositionsAndMean) {
   double moved = 0.0;
   for (int j = 0; j < 32; ++j) {
     const double d = std::hypot(bent[j][0] - rest[j][0], bent[j][1] - rest[j][1], bent[j][2] - rest[j][2]);
-    if (j < 3 || j > 5) EXPECT_NEAR(d, 0.0, 1e-9) << j;
+    if (j < 3 || j > 5) {
+      EXPECT_NEAR(d, 0.0, 1e-9) << j;
+    }
     moved += d;
   }
   EXPECT_GT(moved, 100.0);
