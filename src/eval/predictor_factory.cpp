@@ -3,14 +3,22 @@
 
 #include "core/error.hpp"
 #include "eval/zero_velocity.hpp"
+#include "motion/dataset.hpp"
+#include "train/checkpoint_predictor.hpp"
 
 namespace rc::eval {
 
 std::unique_ptr<Predictor> make_predictor(const std::string& spec, motion::DatasetId dataset) {
-  (void)dataset;  // the zero-velocity baseline fits every dataset
-  if (spec == "zero-velocity") return std::make_unique<ZeroVelocity>();
-  // A trained model would be recognised here (e.g. a checkpoint file) and checked against dataset.
-  fail("unknown model '" + spec + "' (known: zero-velocity)");
+  if (spec == "zero-velocity") return std::make_unique<ZeroVelocity>();  // fits every dataset
+  // A trained ResChunk checkpoint: FILE, FILE:deterministic or FILE:seed=N (train/checkpoint_predictor.hpp).
+  if (auto p = train::try_make_checkpoint_predictor(spec)) {
+    const motion::DatasetInfo& info = motion::dataset_info(dataset);
+    if (p->config().nodes() != info.channels())
+      fail("model " + spec + " has " + std::to_string(p->config().num_joints) + " joints but " + info.name + " has " +
+           std::to_string(info.used_joints->size()));
+    return p;
+  }
+  fail("unknown model '" + spec + "' (known: zero-velocity, or a checkpoint file written by reschunk train / import)");
 }
 
 }  // namespace rc::eval

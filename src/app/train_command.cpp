@@ -1,0 +1,110 @@
+// `reschunk train`: trains ResChunk (docs/training.md). Configuration precedence: the authors'
+// defaults for the dataset < --config FILE (key = value) < the flags below. Writes
+// RUN_DIR/log.csv, RUN_DIR/loss.svg, RUN_DIR/last.ckpt and RUN_DIR/best.ckpt; --resume continues
+// RUN_DIR/last.ckpt exactly where it stopped (only run-length flags may change then).
+//   reschunk train --dataset cmu --data build/data --out runs/cmu
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/flags.hpp"
+#include "core/error.hpp"
+#include "train/checkpoint.hpp"
+#include "train/config_file.hpp"
+#include "train/run_config.hpp"
+#include "train/train_data.hpp"
+#include "train/trainer.hpp"
+
+namespace rc::app {
+
+namespace {
+
+// The dataset named by --dataset or, failing that, by the config file's `dataset` key.
+std::string dataset_of(const Flags& flags) {
+  if (flags.has("dataset")) return flags.str("dataset");
+  if (flags.has("config")) {
+    for (const auto& kv : train::read_key_value_file(flags.str("config")))
+      if (kv.key == "dataset") return kv.value;
+  }
+  fail("reschunk train: --dataset is required (h36m, cmu or synthetic)");
+}
+
+void apply_flags(const Flags& flags, train::RunConfig& cfg) {
+  train::TrainOptions& t = cfg.train;
+  if (flags.has("dataset")) t.dataset = flags.str("dataset");
+  if (flags.has("protocol")) t.protocol = flags.str("protocol");
+  if (flags.has("epochs")) t.epochs = flags.integer("epochs");
+  if (flags.has("batch")) t.batch = flags.integer("batch");
+  if (flags.has("lr")) t.lr = flags.number("lr");
+  if (flags.has("seed")) {
+    const int64_t s = flags.integer("seed");
+    if (s < 0) fail("reschunk train: --seed must be >= 0");
+    t.seed = static_cast<uint64_t>(s);
+  }
+  if (flags.has("max-steps")) t.max_steps = flags.integer("max-steps");
+  if (flags.has("time-limit")) t.time_limit_s = flags.number("time-limit");
+  if (flags.has("val-samples")) t.val_samples = flags.integer("val-samples");
+  if (flags.has("steps-per-epoch")) t.steps_per_epoch = flags.integer("steps-per-epoch");
+  if (flags.has("checkpoint-every")) t.checkpoint_every = flags.integer("checkpoint-every");
+  if (flags.has("log-every")) t.log_every = flags.integer("log-every");
+  if (t.max_steps < 0 || t.val_samples < 0 || t.steps_per_epoch < 0 || t.checkpoint_every < 0 || t.log_every < 1 ||
+      t.time_limit_s < 0)
+    fail("reschunk train: --max-steps, --val-samples, --steps-per-epoch, --checkpoint-every, --time-limit must be >= 0 and --log-every >= 1");
+  train::validate_train_options(t, "reschunk train: ");
+}
+
+}  // namespace
+
+int cmd_train(const Args& args) {
+  Flags flags("reschunk train");
+  flags.add("dataset", "h36m, cmu or synthetic (built-in procedural motion, no files)");
+  flags.add("data", "data folder: the unpacked root (holding h36m/ and cmu/) or the dataset folder", "");
+  flags.add("out", "run folder for log.csv, loss.svg, last.ckpt, best.ckpt");
+  flags.add("config", "key = value config file (docs/training.md), applied before the flags");
+  flags.add("protocol", "paper (stride 10, S11 validation) or authors (stride 1, S11 trained, S5 validation)");
+  flags.add("epochs", "maximum number of epochs (default 1000; early stopping usually ends earlier)");
+  flags.add("batch", "batch size (default 128)");
+  flags.add("lr", "Adam learning rate (default 2e-4)");
+  flags.add("seed", "seed of initial weights, noise and data order (default 0)");
+  flags.add("max-steps", "stop after this many optimiser steps in total (0 = no limit)");
+  flags.add("time-limit", "stop after this many seconds of training in this invocation (0 = no limit)");
+  flags.add("val-samples", "validation windows per epoch (0 = all)");
+  flags.add("steps-per-epoch", "optimiser steps per epoch (0 = one pass over the training windows)");
+  flags.add("checkpoint-every", "also write last.ckpt every N steps (0 = at epoch ends)");
+  flags.add("log-every", "progress line every N steps (default 10)");
+  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores); results do not depend on it");
+  flags.add_bool("resume", "continue RUN_DIR/last.ckpt (same configuration; run-length flags may change)");
+  if (!flags.parse(args)) return 0;
+  apply_thread_flag(flags);
+  const std::string run_dir = flags.str("out");
+  const bool resume = flags.flag("resume");
+
+  train::RunConfig cfg;
+  train::CheckpointFile ckpt;
+  const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
+  if (resume) {
+    if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + last);
+    ckpt = train::read_checkpoint_file(last);
+    cfg = train::checkpoint_config(ckpt);
+    if (flags.has("config")) train::apply_config_file(flags.str("config"), cfg);
+  } else {
+    if (std::filesystem::exists(last))
+      fail("reschunk train: " + last + " exists; pass --resume to continue that run or choose another --out");
+    cfg = train::default_run_config(dataset_of(flags));
+    if (flags.has("config")) train::apply_config_file(flags.str("config"), cfg);
+  }
+  apply_flags(flags, cfg);
+  cfg.model.validate();
+
+  const train::TrainData data = train::load_train_data(cfg, flags.str("data"));
+  std::cout << data.description << "\n";
+  train::Trainer trainer(cfg, data);
+  if (resume) trainer.load(ckpt);
+  std::filesystem::create_directories(run_dir);
+  train::write_file_atomic((std::filesystem::path(run_dir) / "config.cfg").string(), train::format_run_config(cfg));
+  const train::RunSummary s = train::run_training(trainer, run_dir, std::cout, resume);
+  (void)s;
+  return 0;
+}
+
+}  // namespace rc::app

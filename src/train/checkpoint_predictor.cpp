@@ -1,0 +1,81 @@
+// Checkpoint-backed Predictor (see checkpoint_predictor.hpp).
+#include "train/checkpoint_predictor.hpp"
+
+#include <cstring>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "train/checkpoint.hpp"
+
+namespace rc::train {
+
+CheckpointPredictor::CheckpointPredictor(const CheckpointFile& file, NoisePath path, uint64_t noise_seed)
+    : source_(file.source), path_(path), seed_(noise_seed), rng_(noise_seed) {
+  model::Config cfg = checkpoint_config(file).model;
+  cfg.eval_skip_unused = path == NoisePath::Deterministic;
+  model_ = load_model(file, &cfg);
+}
+
+std::string CheckpointPredictor::inference_note() const {
+  if (path_ == NoisePath::Deterministic)
+    return "deterministic path: encoder, Gumbel noise, grouping and coarse branch skipped (pred_1 does not depend on them)";
+  return "seeded Gumbel noise (Rng seed " + std::to_string(seed_) + ", as the reference draws it; pred_1 does not depend on it)";
+}
+
+std::string CheckpointPredictor::name() const { return "reschunk " + source_ + " [" + inference_note() + "]"; }
+
+int64_t CheckpointPredictor::observed_frames() const { return model_->config().t_in; }
+
+core::Tensor CheckpointPredictor::predict(const core::Tensor& observed, int64_t n_future) {
+  const model::Config& c = model_->config();
+  if (observed.ndim() != 3 || observed.dim(1) != c.nodes() || observed.dim(2) != c.t_in)
+    rc::fail(source_ + ": the model reads [B, " + std::to_string(c.nodes()) + ", " + std::to_string(c.t_in) + "] (" +
+             std::to_string(c.num_joints) + " joints x 3, " + std::to_string(c.t_in) + " frames), got " +
+             core::shape_str(observed.shape()));
+  if (n_future < 1 || n_future > c.t_out)
+    rc::fail(source_ + ": the model predicts " + std::to_string(c.t_out) + " frames, " + std::to_string(n_future) + " were asked for");
+  const core::Tensor pred = model_->predict(observed, rng_);  // [B, K, t_out]
+  if (n_future == c.t_out) return pred;
+  const int64_t B = pred.dim(0), K = pred.dim(1), T = pred.dim(2);
+  core::Tensor out({B, K, n_future});
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t k = 0; k < K; ++k)
+      for (int64_t t = 0; t < n_future; ++t) out[(b * K + k) * n_future + t] = pred[(b * K + k) * T + t];
+  return out;
+}
+
+bool looks_like_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  if (!in.read(magic, 8)) return false;
+  return std::memcmp(magic, kCheckpointMagic, 8) == 0;
+}
+
+std::unique_ptr<CheckpointPredictor> try_make_checkpoint_predictor(const std::string& spec) {
+  std::string path = spec;
+  NoisePath noise = NoisePath::SeededGumbel;
+  uint64_t seed = 0;
+  const size_t colon = spec.rfind(':');
+  if (colon != std::string::npos && colon > 0) {
+    const std::string opt = spec.substr(colon + 1);
+    if (opt == "deterministic") {
+      path = spec.substr(0, colon);
+      noise = NoisePath::Deterministic;
+    } else if (opt.rfind("seed=", 0) == 0) {
+      path = spec.substr(0, colon);
+      char* end = nullptr;
+      const unsigned long long v = std::strtoull(opt.c_str() + 5, &end, 10);
+      if (opt.size() == 5 || *end != '\0') rc::fail("--model " + spec + ": expected FILE:seed=N with an integer N");
+      seed = v;
+    }
+  }
+  if (!looks_like_checkpoint(path)) {
+    if (!looks_like_checkpoint(spec)) return nullptr;
+    path = spec;  // a file name that itself contains ':'
+    noise = NoisePath::SeededGumbel;
+    seed = 0;
+  }
+  return std::make_unique<CheckpointPredictor>(read_checkpoint_file(path), noise, seed);
+}
+
+}  // namespace rc::train
