@@ -23,8 +23,11 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' |
 
 std::string quoted(std::string_view tok) {
   if (tok.empty()) return "end of file";
-  if (tok.size() > 40) return "'" + std::string(tok.substr(0, 40)) + "...'";
-  return "'" + std::string(tok) + "'";
+  // Built by appending: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
+  std::string out(1, '\'');
+  out.append(tok.substr(0, 40));
+  out.append(tok.size() > 40 ? "...'" : "'");
+  return out;
 }
 
 struct Token {

@@ -22,8 +22,11 @@ std::string_view trim(std::string_view s) {
 }
 
 std::string show(std::string_view tok) {
-  if (tok.size() > 40) return "'" + std::string(tok.substr(0, 40)) + "...'";
-  return "'" + std::string(tok) + "'";
+  // Built by appending: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
+  std::string out(1, '\'');
+  out.append(tok.substr(0, 40));
+  out.append(tok.size() > 40 ? "...'" : "'");
+  return out;
 }
 
 ExpmapSequence parse(const std::string& text, const std::string& path, int64_t expected_values,

@@ -15,7 +15,10 @@ TEST(ConvertCommand, ExpmapTextToCsvAndBackIsLossless) {
   TempDir t;
   std::string text;
   for (int f = 0; f < 4; ++f) {
-    for (int k = 0; k < 99; ++k) text += (k ? "," : "") + std::to_string(0.0123456789 * (f * 99 + k) - 1.5);
+    for (int k = 0; k < 99; ++k) {
+      if (k) text += ',';
+      text += std::to_string(0.0123456789 * (f * 99 + k) - 1.5);
+    }
     text += "\n";
   }
   const std::string in = t.write("clip.txt", text);

@@ -29,10 +29,22 @@ struct CliResult {
 
 // Runs `bin_path() ARGS` with the output captured in a file of `dir`. Arguments are quoted.
 inline CliResult run_reschunk(const TempDir& dir, const std::vector<std::string>& args) {
-  std::string cmd = "'" + bin_path() + "'";
-  for (const std::string& a : args) cmd += " '" + a + "'";
+  // Appends only: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
+  auto quote = [](std::string& out, const std::string& word) {
+    out += '\'';
+    out += word;
+    out += '\'';
+  };
+  std::string cmd;
+  quote(cmd, bin_path());
+  for (const std::string& a : args) {
+    cmd += ' ';
+    quote(cmd, a);
+  }
   const std::string log = dir.file("cli_output.txt");
-  cmd += " > '" + log + "' 2>&1";
+  cmd += " > ";
+  quote(cmd, log);
+  cmd += " 2>&1";
   const int raw = std::system(cmd.c_str());
   CliResult r;
   r.status = (raw >= 0 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
