@@ -1,0 +1,71 @@
+// Linear layer (torch layout, weight [out, in]) against loops, and its gradients.
+#include "nn/linear.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "autodiff/gradcheck.hpp"
+#include "nn/elementwise.hpp"
+#include "nn/elu_mlp.hpp"
+
+namespace rc::nn {
+namespace {
+
+TEST(Linear, RowsOfAnyLeadingShape) {
+  core::Rng rng(1);
+  const core::Tensor x = ad::uniform_tensor({2, 3, 4}, rng), w = ad::uniform_tensor({5, 4}, rng),
+                     b = ad::uniform_tensor({5}, rng);
+  const core::Tensor y = nn::linear(ad::Var(x), ad::Var(w), ad::Var(b)).value();
+  ASSERT_EQ(y.shape(), (core::Shape{2, 3, 5}));
+  for (int r = 0; r < 6; ++r)
+    for (int o = 0; o < 5; ++o) {
+      double s = b[o];
+      for (int i = 0; i < 4; ++i) s += double(x[r * 4 + i]) * w[o * 4 + i];
+      EXPECT_NEAR(y[r * 5 + o], s, 1e-6);
+    }
+}
+
+TEST(Linear, Gradients) {
+  core::Rng rng(2);
+  const std::vector<core::Tensor> in{ad::uniform_tensor({3, 4}, rng), ad::uniform_tensor({2, 4}, rng),
+                                     ad::uniform_tensor({2}, rng)};
+  const auto r = ad::gradcheck([](const std::vector<ad::Var>& v) { return nn::linear(v[0], v[1], v[2]); }, in);
+  EXPECT_TRUE(r.ok) << r.message;
+}
+
+TEST(Linear, XavierNormalSpread) {
+  core::Rng rng(3);
+  Linear l(200, 100);
+  l.init_xavier(rng, 0.1f);
+  double s2 = 0;
+  for (float v : l.weight.value().values()) s2 += double(v) * v;
+  EXPECT_NEAR(std::sqrt(s2 / 20000.0), std::sqrt(2.0 / 300.0), 0.003);
+  EXPECT_EQ(l.bias.value()[7], 0.1f);
+}
+
+TEST(EluMlp, ElementwiseGradientsAwayFromTheKink) {
+  core::Rng rng(4);
+  std::vector<core::Tensor> in{ad::uniform_tensor({6, 3}, rng)};
+  for (float& v : in[0].values()) v += v > 0 ? 0.05f : -0.05f;  // keep |x| >= 0.05 (ELU kink at 0)
+  const auto r = ad::gradcheck([](const std::vector<ad::Var>& v) { return nn::elu(v[0]); }, in);
+  EXPECT_TRUE(r.ok) << r.message;
+  const auto t = ad::gradcheck([](const std::vector<ad::Var>& v) { return nn::tanh(v[0]); }, in);
+  EXPECT_TRUE(t.ok) << t.message;
+}
+
+TEST(EluMlp, ShapesAndBatchNormOverRows) {
+  core::Rng rng(5);
+  EluMLP m(6, 4, 3, 1e-5f, 0.1);
+  m.init(rng);
+  const ad::Var u(ad::uniform_tensor({2, 5, 6}, rng));
+  const core::Tensor y = m.forward(u, true, 0.0f, rng).value();
+  ASSERT_EQ(y.shape(), (core::Shape{2, 5, 3}));
+  double mean0 = 0;  // BN over the 10 rows: each channel has mean ~0
+  for (int r = 0; r < 10; ++r) mean0 += y[r * 3];
+  EXPECT_NEAR(mean0 / 10, 0.0, 1e-5);
+  EXPECT_EQ(m.bn.buffers.num_batches_tracked, 1);
+}
+
+}  // namespace
+}  // namespace rc::nn
