@@ -84,8 +84,39 @@ std::vector<double> predict_full_frames(motion::DatasetId dataset, const ActionW
   return out;
 }
 
+namespace {
+
+// ref_aa vectors of every frame of every sequence of an action (the ground-truth side of the
+// metric, computed once: all-windows reads each frame in up to 25 windows).
+using AaCache = std::vector<std::vector<double>>;
+
+AaCache ground_truth_aa(const motion::DatasetInfo& info, const ActionWindows& action) {
+  AaCache cache(action.sequences.size());
+  const int64_t width = 3 * info.num_joints;
+  for (size_t s = 0; s < action.sequences.size(); ++s) {
+    const motion::ExpmapSequence& seq = action.sequences[s];
+    cache[s].resize(static_cast<size_t>(seq.frames * width));
+    core::parallel_for(seq.frames, 64, [&](int64_t lo, int64_t hi) {
+      for (int64_t f = lo; f < hi; ++f) ref_aa_vectors(info, seq.frame(f), false, cache[s].data() + f * width);
+    });
+  }
+  return cache;
+}
+
+std::vector<double> errors_of_window(motion::DatasetId dataset, Metric metric, const ActionWindows& action,
+                                     const EvalWindow& w, const double* predicted, const AaCache* aa_cache);
+
+}  // namespace
+
 std::vector<double> window_errors(motion::DatasetId dataset, Metric metric, const ActionWindows& action,
                                   const EvalWindow& w, const double* predicted) {
+  return errors_of_window(dataset, metric, action, w, predicted, nullptr);
+}
+
+namespace {
+
+std::vector<double> errors_of_window(motion::DatasetId dataset, Metric metric, const ActionWindows& action,
+                                     const EvalWindow& w, const double* predicted, const AaCache* aa_cache) {
   const motion::DatasetInfo& info = motion::dataset_info(dataset);
   const int64_t D = info.values_per_frame;
   std::vector<double> errors(static_cast<size_t>(K_FUT));
@@ -108,15 +139,22 @@ std::vector<double> window_errors(motion::DatasetId dataset, Metric metric, cons
       errors[static_cast<size_t>(k)] = mean_joint_distance(gt, pr);
     }
   } else {
-    std::vector<double> gt(static_cast<size_t>(3 * info.num_joints)), pr(gt.size());
+    const int64_t width = 3 * info.num_joints;
+    std::vector<double> gt(static_cast<size_t>(width)), pr(gt.size());
     for (int64_t k = 0; k < K_FUT; ++k) {
-      ref_aa_vectors(info, frame_at(action, w, w.future.at(k)), false, gt.data());
+      const double* gt_aa = gt.data();
+      if (aa_cache)
+        gt_aa = (*aa_cache)[static_cast<size_t>(w.sequence)].data() + w.future.at(k) * width;
+      else
+        ref_aa_vectors(info, frame_at(action, w, w.future.at(k)), false, gt.data());
       ref_aa_vectors(info, predicted + k * D, true, pr.data());
-      errors[static_cast<size_t>(k)] = ref_aa_distance(gt.data(), pr.data(), info.num_joints);
+      errors[static_cast<size_t>(k)] = ref_aa_distance(gt_aa, pr.data(), info.num_joints);
     }
   }
   return errors;
 }
+
+}  // namespace
 
 EvalResult evaluate_windows(const ProtocolWindows& pw, Metric metric, Predictor& predictor, int64_t batch_size) {
   check_protocol_metric(pw.protocol, metric);
@@ -137,14 +175,15 @@ EvalResult evaluate_windows(const ProtocolWindows& pw, Metric metric, Predictor&
     const size_t n = action.windows.size();
     RC_ASSERT(n > 0, "an evaluated action has windows");
     std::vector<double> errors(n * static_cast<size_t>(K_FUT));
+    const AaCache aa_cache = metric == Metric::ref_aa ? ground_truth_aa(info, action) : AaCache{};
     for (size_t begin = 0; begin < n; begin += static_cast<size_t>(batch)) {
       const size_t end = std::min(n, begin + static_cast<size_t>(batch));
       const std::vector<double> predicted = predict_full_frames(pw.dataset, action, begin, end, predictor);
       core::parallel_for(static_cast<int64_t>(end - begin), 1, [&](int64_t lo, int64_t hi) {
         for (int64_t i = lo; i < hi; ++i) {
           const size_t w = begin + static_cast<size_t>(i);
-          const auto e = window_errors(pw.dataset, metric, action, action.windows[w],
-                                       predicted.data() + i * K_FUT * D);
+          const auto e = errors_of_window(pw.dataset, metric, action, action.windows[w],
+                                          predicted.data() + i * K_FUT * D, metric == Metric::ref_aa ? &aa_cache : nullptr);
           std::copy(e.begin(), e.end(), errors.begin() + static_cast<std::ptrdiff_t>(w * K_FUT));
         }
       });
