@@ -1,6 +1,6 @@
 // Turns the --model argument of `reschunk eval` / `reschunk render` into a Predictor.
-// Known today: "zero-velocity". Every other spec (e.g. a checkpoint path) is an rc::Error
-// "unknown model"; trained models are added here as one more branch of make_predictor().
+// Known: "zero-velocity" and trained checkpoints (train/checkpoint_predictor.hpp); a spec that no
+// branch recognises is an rc::Error "unknown model". New kinds of model are one more branch.
 #pragma once
 
 #include <memory>
