@@ -12,6 +12,7 @@ const std::vector<Command>& commands() {
       {"eval", "score a model on a test protocol (tables + JSON)", cmd_eval},
       {"render", "draw ground-truth and predicted skeletons as SVG", cmd_render},
       {"crosscheck", "recompute an oracle crosscheck bundle and compare (one line per quantity)", cmd_crosscheck},
+      {"demo", "built-in demo: train on synthetic motion for a minute, evaluate against zero velocity", cmd_demo},
       {"train", "train ResChunk (H3.6M, CMU or built-in synthetic motion); resumable", cmd_train},
   };
   return table;

@@ -26,5 +26,6 @@ int cmd_eval(const Args& args);         // eval_command.cpp
 int cmd_render(const Args& args);       // render_command.cpp
 int cmd_crosscheck(const Args& args);   // crosscheck_command.cpp
 int cmd_train(const Args& args);        // train_command.cpp
+int cmd_demo(const Args& args);         // demo_command.cpp
 
 }  // namespace rc::app
