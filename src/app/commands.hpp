@@ -27,5 +27,8 @@ int cmd_render(const Args& args);       // render_command.cpp
 int cmd_crosscheck(const Args& args);   // crosscheck_command.cpp
 int cmd_train(const Args& args);        // train_command.cpp
 int cmd_demo(const Args& args);         // demo_command.cpp
+int cmd_predict(const Args& args);      // predict_command.cpp
+int cmd_export(const Args& args);       // export_command.cpp
+int cmd_import(const Args& args);       // export_command.cpp
 
 }  // namespace rc::app
