@@ -1,12 +1,132 @@
-// Placeholder for the model benchmarks (bench_model.hpp) until the model is in the tree:
-// both report a clear error instead of pretending to measure anything.
-#include "app/bench_model.hpp"
+// `reschunk bench train` and `reschunk bench infer`: wall-clock time of one training step and of
+// one inference call of ResChunk in the paper's H3.6M configuration (21 joints, T 25 -> 25,
+// widths 256, 6 chunks, dropout 0.3), on smooth synthetic input (speed does not depend on it).
+//   train: zero_grad, train-mode forward (Gumbel noise drawn, per-sample clustering), backward,
+//          clip_grad_value 0.25, Adam step -- the oracle's PERF.md "train step".
+//   infer: eval-mode forward without gradient recording (as the reference: encoder, hard sample,
+//          clustering and coarse branch included unless --skip-unused).
+// Prints the median over --reps timed calls after --warmup untimed ones.
+// On glibc the heap is told to keep freed memory (keep_freed_memory()): the tape allocates every
+// activation afresh each step, and returning gigabytes to the OS per step means re-faulting them.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
 
+#include "app/bench_model.hpp"
+#include "app/flags.hpp"
+#include "autodiff/var.hpp"
 #include "core/error.hpp"
+#include "core/rng.hpp"
+#include "core/thread_pool.hpp"
+#include "model/reschunk.hpp"
+#include "nn/optim.hpp"
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace rc::app {
+namespace {
 
-int bench_train(const Args&) { rc::fail("bench train: not built yet"); }
-int bench_infer(const Args&) { rc::fail("bench infer: not built yet"); }
+core::Tensor synthetic_motion(int64_t B, int64_t K, int64_t T, uint64_t seed) {
+  core::Rng rng(seed);
+  core::Tensor x({B, K, T});
+  for (int64_t r = 0; r < B * K; ++r) {
+    const float off = rng.uniform() - 0.5f, amp = 0.3f * rng.uniform(), f = 0.1f + 0.4f * rng.uniform();
+    for (int64_t t = 0; t < T; ++t) x[r * T + t] = off + amp * std::sin(f * float(t));
+  }
+  return x;
+}
+
+// glibc only: serve every allocation from the heap and never trim it, so the next step reuses
+// the pages of the previous one instead of mapping and zero-faulting them again.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+#endif
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+template <class F>
+double time_ms(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void declare_common(Flags& f, const char* reps) {
+  f.add("batch", "batch size");
+  f.add("threads", "worker threads (default: RESCHUNK_THREADS or all cores)");
+  f.add("reps", "timed calls (the median is printed)", reps);
+  f.add("warmup", "untimed calls first", "1");
+  f.add("seed", "parameter / data seed", "1");
+}
+
+}  // namespace
+
+int bench_train(const Args& args) {
+  Flags f("bench train");
+  declare_common(f, "5");
+  if (!f.parse(args)) return 0;
+  apply_thread_flag(f);
+  keep_freed_memory();
+  const int64_t B = f.has("batch") ? f.integer("batch") : 128;
+  const int64_t reps = f.integer("reps"), warmup = f.integer("warmup");
+  if (B < 2) rc::fail("bench train: --batch must be >= 2 (BatchNorm in train mode)");
+  if (reps < 1 || warmup < 0) rc::fail("bench train: --reps must be >= 1 and --warmup >= 0");
+  const model::Config cfg;  // paper H3.6M configuration
+  model::ResChunk m(cfg, uint64_t(f.integer("seed")));
+  std::vector<ad::Var> params;
+  for (auto& [name, p] : m.named_parameters()) params.push_back(p);
+  nn::Adam adam(params);
+  const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2), y = synthetic_motion(B, cfg.nodes(), cfg.t_out, 3);
+  core::Rng rng(4);
+  std::vector<double> ms;
+  for (int64_t i = 0; i < warmup + reps; ++i) {
+    const double t = time_ms([&] {
+      adam.zero_grad();
+      model::ResChunk::Output o = m.forward(x, &y, true, rng);
+      ad::backward(o.loss);
+      nn::clip_grad_value(params, 0.25f);
+      adam.step();
+    });
+    if (i >= warmup) ms.push_back(t);
+  }
+  std::printf("train_step batch=%lld threads=%d ms=%.1f\n", (long long)B, core::num_threads(), median(ms));
+  return 0;
+}
+
+int bench_infer(const Args& args) {
+  Flags f("bench infer");
+  declare_common(f, "30");
+  f.add_bool("skip-unused", "leave out the encoder, clustering and coarse branch (same prediction)");
+  if (!f.parse(args)) return 0;
+  apply_thread_flag(f);
+  keep_freed_memory();
+  const int64_t B = f.has("batch") ? f.integer("batch") : 1;
+  const int64_t reps = f.integer("reps"), warmup = f.integer("warmup");
+  if (B < 1 || reps < 1 || warmup < 0) rc::fail("bench infer: --batch, --reps must be >= 1 and --warmup >= 0");
+  model::Config cfg;
+  cfg.eval_skip_unused = f.flag("skip-unused");
+  model::ResChunk m(cfg, uint64_t(f.integer("seed")));
+  const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2);
+  core::Rng rng(4);
+  std::vector<double> ms;
+  for (int64_t i = 0; i < warmup + reps; ++i) {
+    const double t = time_ms([&] { m.predict(x, rng); });
+    if (i >= warmup) ms.push_back(t);
+  }
+  std::printf("infer batch=%lld threads=%d ms=%.2f%s\n", (long long)B, core::num_threads(), median(ms),
+              cfg.eval_skip_unused ? " (grouping skipped)" : "");
+  return 0;
+}
 
 }  // namespace rc::app
