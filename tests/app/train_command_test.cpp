@@ -1,0 +1,53 @@
+// `reschunk train` end to end on built-in synthetic motion: a config file + flags, the run
+// folder's outputs, --resume continuing to a larger step budget, and clear refusals.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "app/motion_cli.hpp"
+#include "train/checkpoint_file.hpp"
+#include "train/loss_log.hpp"
+
+namespace rc::testing {
+namespace {
+
+TEST(TrainCommand, TrainsResumesAndRefuses) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string cfg = dir.write("small.cfg",
+                                    "# tiny run\ndataset = synthetic\nhidden = 8\nencoder_hidden = 8\nencoder_mlp_hidden = 8\n"
+                                    "synthetic_train = 4\nsynthetic_val = 2\nsynthetic_frames = 80\nsteps_per_epoch = 2\n");
+  const std::string run = dir.file("run");
+  CliResult r = run_reschunk(dir, {"train", "--config", cfg, "--out", run, "--batch", "8", "--max-steps", "3", "--threads", "1",
+                                   "--log-every", "1"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("samples/s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("validation nll_1/sample"), std::string::npos) << r.output;
+  for (const char* f : {"log.csv", "loss.svg", "last.ckpt", "best.ckpt", "config.cfg"})
+    EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
+  EXPECT_EQ(train::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 3);
+
+  r = run_reschunk(dir, {"train", "--config", cfg, "--out", run, "--batch", "8", "--max-steps", "3"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("pass --resume"), std::string::npos) << r.output;
+
+  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "5", "--threads", "2"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed at step 3"), std::string::npos) << r.output;
+  EXPECT_EQ(train::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 5);
+  int train_rows = 0;
+  for (const auto& row : train::read_log(run + "/log.csv")) train_rows += row.kind == "train";
+  EXPECT_EQ(train_rows, 5);
+
+  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--lr", "0.1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("another configuration"), std::string::npos) << r.output;
+
+  const std::string bad = dir.write("bad.cfg", "dataset = synthetic\nhidden = wide\n");
+  r = run_reschunk(dir, {"train", "--config", bad, "--out", dir.file("run2")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("bad.cfg:2: key 'hidden': expected an integer"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace rc::testing
