@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -39,9 +40,13 @@ void write_text_file_atomic(const std::string& path, const std::string& content)
       rc::fail(path + ": write error (disk full?)");
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  // std::filesystem::rename replaces an existing target on every platform (std::rename does
+  // not on Windows).
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
     std::remove(tmp.c_str());
-    rc::fail(path + ": cannot rename temporary file into place");
+    rc::fail(path + ": cannot rename temporary file into place (" + ec.message() + ")");
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <random>
 #include <sstream>
 
 #include "motion/temp_dir.hpp"
@@ -244,6 +245,32 @@ TEST(Bvh, ErrorsNameFileLineAndColumn) {
   // No channels at all.
   EXPECT_TRUE(fails_with([&] { parse_bvh("HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n}\nMOTION\nFrames: 0\nFrame Time: 1\n", "t.bvh"); },
                          {"t.bvh:", "no channels"}));
+}
+
+TEST(Bvh, EveryPrefixAndRandomDamageGivesAFileOrAnRcError) {
+  // No crash, no other exception type, no silent partial result: a truncated file either
+  // throws rc::Error or parses completely, which is only possible when the cut falls inside
+  // the last number or its line end (undetectable in any text format).
+  const std::string base = kSmall;
+  for (size_t n = 0; n < base.size(); ++n) {
+    try {
+      const BvhFile b = parse_bvh(base.substr(0, n), "prefix.bvh");
+      EXPECT_EQ(b.frames, 2) << n;
+      EXPECT_GE(n, base.size() - 2) << "a truncated file parsed: " << n;
+    } catch (const rc::Error&) {
+    }
+  }
+  std::mt19937_64 g(99);
+  const std::string alphabet = "{} \n\r\t0123456789.-+eE,xnaJOINTROOTEndSiteMOTIONFrames:";
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::string s = base;
+    for (int k = 0; k < 3; ++k) s[g() % s.size()] = alphabet[g() % alphabet.size()];
+    try {
+      const BvhFile b = parse_bvh(s, "damaged.bvh");
+      EXPECT_EQ(static_cast<int64_t>(b.motion.size()), b.frames * b.channels_per_frame);
+    } catch (const rc::Error&) {
+    }
+  }
 }
 
 TEST(Bvh, LenientModeKeepsNonFiniteMotion) {
