@@ -17,12 +17,19 @@
 namespace rc::testing {
 namespace {
 
+// The value of frame f, file column v, as written to the clip file (6 decimals).
+double clip_value(int f, int v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", 0.2 * std::sin(0.05 * f * (1 + v % 7) + v));
+  return std::stod(buf);
+}
+
 std::string expmap_clip(int frames, int values) {
   std::string s;
   char buf[64];
   for (int f = 0; f < frames; ++f) {
     for (int v = 0; v < values; ++v) {
-      std::snprintf(buf, sizeof buf, "%s%.6f", v ? "," : "", 0.2 * std::sin(0.05 * f * (1 + v % 7) + v));
+      std::snprintf(buf, sizeof buf, "%s%.6f", v ? "," : "", clip_value(f, v));
       s += buf;
     }
     s += "\n";
@@ -58,9 +65,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
     const int frame = 59 - 2 * (24 - t25);
     for (size_t j = 0; j < used.size(); ++j)
       for (int c = 0; c < 3; ++c) {
-        const int v = 3 + 3 * used[j] + c;
-        x[(static_cast<int64_t>(3 * j) + c) * 25 + t25] = static_cast<float>(std::stod(
-            [&] { char b[64]; std::snprintf(b, sizeof b, "%.6f", 0.2 * std::sin(0.05 * frame * (1 + v % 7) + v)); return std::string(b); }()));
+        x[(static_cast<int64_t>(3 * j) + c) * 25 + t25] = static_cast<float>(clip_value(frame, 3 + 3 * used[j] + c));
       }
   }
   train::CheckpointPredictor p(f);
@@ -72,7 +77,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
         EXPECT_EQ(got, static_cast<double>(want[(static_cast<int64_t>(3 * j) + c) * 25 + t25])) << t25 << " " << j;
       }
   // Joints the model does not predict (e.g. 5, RightToeSite) keep the last frame's values.
-  EXPECT_NEAR(t.data[24 * 99 + 3 + 15], 0.2 * std::sin(0.05 * 59 * (1 + 18 % 7) + 18), 1e-6);
+  EXPECT_EQ(t.data[24 * 99 + 3 + 15], clip_value(59, 18));
 
   // Expmap text out.
   r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", clip, "--out", dir.file("pred.txt"), "--deterministic"});
@@ -102,7 +107,9 @@ TEST(ExportImportCommands, OracleBundleRoundTrip) {
   EXPECT_GT(out.names().size(), 100u);
   for (const auto& name : out.names()) {
     ASSERT_TRUE(in.has(name)) << name;  // reference state_dict names only
-    if (in.has_f32(name)) EXPECT_EQ(in.f32(name).values(), out.f32(name).values()) << name;
+    if (in.has_f32(name)) {
+      EXPECT_EQ(in.f32(name).values(), out.f32(name).values()) << name;
+    }
   }
   r = run_reschunk(dir, {"import", "--tns", dir.file("tiny_sd.tns"), "--out", dir.file("again.ckpt")});
   EXPECT_EQ(r.status, 0) << r.output;
