@@ -31,7 +31,18 @@ file(GLOB_RECURSE APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cp
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 
 # Files allowed to contract a*b+c into FMA (docs/numerics.md).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/gemm_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
+# Some AVX-512 targets default to 256-bit vectors, which makes the 9x32 kernel block spill.
+set(KERNEL_OPTIONS -ffp-contract=fast)
+if(RESCHUNK_NATIVE)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -march=native)
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no\n#endif\nint main(){}" RESCHUNK_HAS_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(RESCHUNK_HAS_AVX512)
+    list(APPEND KERNEL_OPTIONS -mprefer-vector-width=512)
+  endif()
+endif()
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/gemm_kernel.cpp PROPERTIES COMPILE_OPTIONS "${KERNEL_OPTIONS}")
 
 add_library(reschunk_lib STATIC ${LIB_SOURCES})
 set_target_properties(reschunk_lib PROPERTIES OUTPUT_NAME reschunk)

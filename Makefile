@@ -28,6 +28,11 @@ else
 endif
 ifeq ($(NATIVE),1)
   CXXFLAGS += -march=native
+  # Some AVX-512 targets (e.g. -march=rocketlake) default to 256-bit vectors; the GEMM kernel's
+  # 9x32 register block then spills. Ask for 512-bit vectors in that one file.
+  ifneq ($(shell $(CXX) -march=native -dM -E -x c++ /dev/null 2>/dev/null | grep -c __AVX512F__),0)
+    KERNEL_FLAGS := -mprefer-vector-width=512
+  endif
 endif
 ifeq ($(WERROR),1)
   CXXFLAGS += -Werror
@@ -56,7 +61,7 @@ all: $(APP)
 
 $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast,) -c $< -o $@
+	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast $(KERNEL_FLAGS),) -c $< -o $@
 
 $(BUILD)/obj/tests/%.o: CXXFLAGS += -Itests
 

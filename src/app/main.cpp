@@ -7,7 +7,22 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace {
+
+// A training step allocates and frees the same large activation buffers every time. glibc
+// serves big blocks with fresh mmap pages, which the kernel must zero on first touch (a third
+// of a CPU step's time). Keeping them on the heap instead removes that cost; it changes speed
+// only. Platform-specific, hence here in the program and not in the library.
+void keep_large_blocks_on_the_heap() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit targets
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
 
 void print_usage() {
   std::cout << "usage: reschunk COMMAND [flags]   (reschunk COMMAND --help for details)\n\ncommands:\n";
@@ -17,6 +32,7 @@ void print_usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_large_blocks_on_the_heap();
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
     print_usage();
     return argc < 2 ? 2 : 0;
