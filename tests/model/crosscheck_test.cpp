@@ -44,7 +44,9 @@ TEST_P(GoldenBundle, PassesTheOracleRule) {
 }
 INSTANTIATE_TEST_SUITE_P(Committed, GoldenBundle,
                          ::testing::Values("j2_t6_n6.tns", "j3_t8_n3.tns", "j3_t14_n7.tns", "j4_t9_n1.tns",
-                                           "j5_t9_n4.tns", "j5_t11_n2_odd.tns"));
+                                           "j5_t9_n4.tns", "j5_t11_n2_odd.tns",
+                                           // 21 joints, x/y cut from H3.6M S1/walking_1.txt
+                                           "h36m_real_j21_t6_n2.tns"));
 
 TEST(Crosscheck, CompositeGcLayersPassToo) {
   const std::string path = rc::testing::shared_dir() + "/oracle/bundles/tiny.tns";
