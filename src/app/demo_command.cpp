@@ -92,7 +92,8 @@ int cmd_demo(const Args& args) {
   const eval::EvalResult r_zero = train::evaluate_synthetic(windows, nullptr);
   std::cout << "\nheld-out synthetic motion (" << test.sequences.size() << " unseen sequences, " << windows.x.dim(0)
             << " windows), mpjpe_mm over 16 joints, root rotation zeroed; model " << ckpt << "\n\n"
-            << eval::markdown_table(r_model) << "\n" << eval::markdown_table(r_zero) << "\n";
+            << "ResChunk:\n\n" << eval::markdown_table(r_model) << "\nzero-velocity baseline:\n\n"
+            << eval::markdown_table(r_zero) << "\n";
 
   // Figure: window 0, the last observed frames and the predicted ones at the reported horizons.
   core::Tensor pred = model.predict(windows.x.reshaped({windows.x.dim(0), windows.x.dim(1), windows.x.dim(2)}), 25);

@@ -369,7 +369,12 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
       const bool best = tr.early_stopping().update(v.nll_1_per_sample, tr.epoch());
       out << "epoch " << tr.epoch() << " done | validation nll_1/sample " << g4(v.nll_1_per_sample) << " (kl " << g4(v.kl) << ", "
           << v.samples << " windows, " << g4(v.seconds) << " s)" << (best ? " | new best" : "") << " | no improvement for "
-          << tr.early_stopping().bad_epochs() << "/" << opt.patience << " epochs\n";
+          << tr.early_stopping().bad_epochs();
+      if (opt.patience > 0) {
+        out << "/" << opt.patience << " epochs\n";
+      } else {
+        out << " epochs (early stopping off)\n";
+      }
       out.flush();
       if (best) {
         write_checkpoint_file(best_path, tr.save());
