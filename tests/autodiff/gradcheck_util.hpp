@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "autodiff/gradcheck.hpp"
 #include "autodiff/ops.hpp"
@@ -38,6 +40,29 @@ inline void expect_values(const Tensor& t, const std::vector<float>& expected, f
   ASSERT_EQ(t.numel(), static_cast<int64_t>(expected.size()));
   for (size_t i = 0; i < expected.size(); ++i)
     EXPECT_NEAR(t[static_cast<int64_t>(i)], expected[i], tol) << "at flat index " << i;
+}
+
+// Values and input gradients of two formulations of the same function must agree.
+inline void expect_same_function(const GradcheckFn& fused, const GradcheckFn& composite, const std::vector<Tensor>& inputs,
+                          float tol) {
+  std::vector<std::vector<Tensor>> grads(2);
+  std::vector<Tensor> values;
+  const GradcheckFn* fns[2] = {&fused, &composite};
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Var> leaves;
+    for (const Tensor& t : inputs) leaves.emplace_back(t, true);
+    Var y = (*fns[k])(leaves);
+    Tensor w = rand(y.shape(), 77);
+    backward(sum_all(mul(y, Var(w))));
+    values.push_back(y.value());
+    for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
+  }
+  SCOPED_TRACE("value");
+  expect_values(values[0], values[1].values(), tol);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    SCOPED_TRACE("gradient of input " + std::to_string(i));
+    expect_values(grads[0][i], grads[1][i].values(), tol);
+  }
 }
 
 }  // namespace rc::ad::testing

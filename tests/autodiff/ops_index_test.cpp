@@ -8,6 +8,7 @@
 namespace rc::ad {
 namespace {
 
+using testing::expect_same_function;
 using testing::expect_values;
 using testing::grad_ok;
 using testing::rand;
@@ -42,30 +43,6 @@ TEST(AutodiffIndex, Errors) {
   EXPECT_THROW(scatter_add(x, 1, {0, 1}, 2), rc::Error);      // index length != 3
   EXPECT_THROW(scatter_add(x, 1, {0, 1, 2}, 2), rc::Error);   // 2 >= out_size
   EXPECT_THROW(scatter_mean(x, 2, {0, 1, 2}, 3), rc::Error);  // bad axis
-}
-
-
-// Values and input gradients of two formulations of the same function must agree.
-void expect_same_function(const GradcheckFn& fused, const GradcheckFn& composite, const std::vector<Tensor>& inputs,
-                          float tol) {
-  std::vector<std::vector<Tensor>> grads(2);
-  std::vector<Tensor> values;
-  const GradcheckFn* fns[2] = {&fused, &composite};
-  for (int k = 0; k < 2; ++k) {
-    std::vector<Var> leaves;
-    for (const Tensor& t : inputs) leaves.emplace_back(t, true);
-    Var y = (*fns[k])(leaves);
-    Tensor w = rand(y.shape(), 77);
-    backward(sum_all(mul(y, Var(w))));
-    values.push_back(y.value());
-    for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
-  }
-  SCOPED_TRACE("value");
-  expect_values(values[0], values[1].values(), tol);
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    SCOPED_TRACE("gradient of input " + std::to_string(i));
-    expect_values(grads[0][i], grads[1][i].values(), tol);
-  }
 }
 
 TEST(AutodiffIndex, ScatterMeanMatchesComposite) {
