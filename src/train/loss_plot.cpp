@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "train/checkpoint_file.hpp"
 
@@ -77,8 +79,21 @@ std::string loss_curve_svg(const std::vector<LogRow>& rows, const std::string& t
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << kH << "\" viewBox=\"0 0 " << kW << " " << kH
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << kW / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << escape(title) << "</text>\n";
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  // A long title (the run's configuration) is split at the ", " nearest its middle so it fits.
+  std::vector<std::string> title_lines{title};
+  if (title.size() > 80) {
+    size_t best = std::string::npos;
+    for (size_t at = title.find(", "); at != std::string::npos; at = title.find(", ", at + 1))
+      if (best == std::string::npos || std::abs(static_cast<double>(at) - title.size() / 2.0) <
+                                           std::abs(static_cast<double>(best) - title.size() / 2.0))
+        best = at;
+    if (best != std::string::npos) title_lines = {title.substr(0, best + 1), title.substr(best + 2)};
+  }
+  for (size_t i = 0; i < title_lines.size(); ++i)
+    o << "<text x=\"" << kW / 2 << "\" y=\"" << (title_lines.size() == 1 ? 22 : 16 + 15 * static_cast<int>(i))
+      << "\" text-anchor=\"middle\" font-size=\"" << (title_lines.size() == 1 ? 14 : 12) << "\">" << escape(title_lines[i])
+      << "</text>\n";
   // Axes and ticks.
   o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"black\"/>\n";

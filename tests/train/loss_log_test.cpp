@@ -96,6 +96,16 @@ TEST(LossPlot, OnePointPerValueAndValidationMarkers) {
   EXPECT_NE(loss_curve_svg({}, "empty").find("no data yet"), std::string::npos);
 }
 
+TEST(LossPlot, LongTitleIsSplitAtTheCommaNearestItsMiddle) {
+  const std::string first = "training cmu (paper protocol), joints 24, T 25 to 25, width 256,";
+  const std::string second = "encoder 256/256, chunks 5 4 4 4 4 4, groups 2, residual frame";
+  const std::string svg = loss_curve_svg({row("train", 1, 1e4)}, first + " " + second);
+  EXPECT_NE(svg.find(">" + first + "</text>"), std::string::npos) << svg.substr(0, 800);
+  EXPECT_NE(svg.find(">" + second + "</text>"), std::string::npos);
+  const std::string short_title = "short, title";
+  EXPECT_NE(loss_curve_svg({row("train", 1, 1e4)}, short_title).find(">" + short_title + "</text>"), std::string::npos);
+}
+
 TEST(EarlyStopping, StopsAfterPatienceEpochsWithoutImprovement) {
   EarlyStopping es(2);
   EXPECT_TRUE(es.update(10, 0));
