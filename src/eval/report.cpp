@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::eval {
@@ -34,10 +35,7 @@ int decimals_for(const std::string& metric) {
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) fail("json: non-finite value in an evaluation result");
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-  RC_ASSERT(res.ec == std::errc(), "to_chars failed");
-  return std::string(buf, res.ptr);
+  return core::shortest_text(v);
 }
 
 std::string json_string(const std::string& s) {

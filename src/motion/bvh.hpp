@@ -62,7 +62,7 @@ std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame);
 std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame, std::vector<Mat3>* world_rotations);
 
 // `reschunk fk --bvh`: CSV with header frame,joint,x,y,z, one row per frame and joint (joint =
-// joint name), %.17g, written to a temporary file renamed into place.
+// joint name), shortest exact numbers, written to a temporary file renamed into place.
 void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path);
 
 }  // namespace rc::motion

@@ -1,4 +1,4 @@
-// CSV motion tables (see csv_motion.hpp): header of names, then rows of %.17g numbers.
+// CSV motion tables (see csv_motion.hpp): header of names, then rows of numbers in their shortest exact form.
 // Strict: every row has the header's field count, every field a finite number.
 #include "motion/csv_motion.hpp"
 

@@ -1,5 +1,5 @@
 // A plain CSV table format for motion: a header row of column names, then one frame per row of
-// comma-separated numbers written with %.17g (lossless round trip). Errors (ragged rows, bad or
+// comma-separated numbers written as the shortest text that reads back exactly (lossless round trip). Errors (ragged rows, bad or
 // duplicate header names, non-numeric, NaN/Inf) name file and line. Column naming for clips is
 // defined in clip.hpp / docs/motion_formats.md. Does not quote fields (names cannot contain
 // commas, quotes or spaces).

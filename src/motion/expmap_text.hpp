@@ -28,7 +28,7 @@ ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values
 ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values, bool allow_nonfinite);
 // Parses text already in memory; `name` stands for the file in messages.
 ExpmapSequence parse_expmap_text(const std::string& text, const std::string& name, int64_t expected_values);
-// Writes with %.17g (round-trips exactly) to a temporary file renamed into place.
+// Writes each value as its shortest exact text (round-trips exactly) to a temporary file renamed into place.
 void write_expmap_text(const std::string& path, const ExpmapSequence& seq);
 // Keeps frames 0, step, 2 step, ... (Python x[0::step]); step >= 1.
 ExpmapSequence downsample(const ExpmapSequence& seq, int step);

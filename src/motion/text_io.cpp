@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace rc::motion {
 
@@ -64,10 +65,6 @@ bool parse_finite_double(std::string_view token, double* out) {
   return true;
 }
 
-std::string format_double(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string format_double(double v) { return core::shortest_text(v); }
 
 }  // namespace rc::motion

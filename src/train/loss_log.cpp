@@ -9,17 +9,14 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "train/checkpoint_file.hpp"
 
 namespace rc::train {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return core::shortest_text(v); }
 
 bool parse_double(const std::string& s, double& out) {
   if (s.empty()) return false;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "train/fixed_groups.hpp"
 
 namespace rc::train {
@@ -14,16 +15,8 @@ namespace {
 
 constexpr int64_t kBig = std::numeric_limits<int32_t>::max();
 
-std::string f9(float v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", static_cast<double>(v));
-  return b;
-}
-std::string d17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string f9(float v) { return core::shortest_text(v); }
+std::string d17(double v) { return core::shortest_text(v); }
 
 }  // namespace
 
