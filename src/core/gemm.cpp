@@ -205,8 +205,9 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
   const int threads = num_threads();
   const double flops = 2.0 * static_cast<double>(g.m) * static_cast<double>(g.n) *
                        static_cast<double>(g.k) * static_cast<double>(count);
-  // Below ~4 MFLOP (tens of microseconds on one core) waking the pool costs more than it saves.
-  const bool parallel = threads > 1 && flops >= 4e6;
+  // Below ~20 MFLOP (~0.15 ms on one core) waking the pool costs about what it saves (measured on
+  // batch-1 inference, whose GEMMs are 8 MFLOP: 2 threads were slower than 1 at a 4 MFLOP cut-off).
+  const bool parallel = threads > 1 && flops >= 2e7;
   int64_t mc = 0, nc = 0;
   const int64_t per_item_wanted = parallel ? (2 * threads + count - 1) / count : 1;
   choose_tiles(g.m, g.n, per_item_wanted, mc, nc);

@@ -49,9 +49,12 @@ std::vector<FigureColumn> srnn8_figure_columns(const Srnn8FigureSpec& spec, eval
     c.label = std::to_string(ms) + " ms";
     columns.push_back(std::move(c));
   }
-  if (title)
+  if (title) {
+    // The model's name without its bracketed details (inference path), which would overflow the figure.
+    const std::string model = predictor.name().substr(0, predictor.name().find(" ["));
     *title = info.name + " " + spec.action + ", srnn8 sequence " + std::to_string(spec.sequence) + " (start frame " +
-             std::to_string(w.start) + "), " + predictor.name();
+             std::to_string(w.start) + "), " + model;
+  }
   return columns;
 }
 

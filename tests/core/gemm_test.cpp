@@ -204,7 +204,8 @@ TEST(Gemm, BitIdenticalForAnyThreadCount) {
   problems.emplace_back(true, false, 256, 256, 1000, 0, 1.0f, 0.0f, 13);   // H^T dY
   problems.emplace_back(false, false, 63, 4096, 63, 0, 1.0f, 0.0f, 14);    // A H wide
   problems.emplace_back(false, true, 63, 63, 4096, 0, 1.0f, 0.0f, 15);     // dY H^T
-  problems.emplace_back(true, true, 101, 77, 301, 5, 0.5f, 2.0f, 16);
+  problems.emplace_back(true, true, 101, 177, 601, 5, 0.5f, 2.0f, 16);  // odd sizes, padded lda
+  // Every problem is above gemm's 20 MFLOP cut-off, so the threaded path really runs.
   for (const Problem& pr : problems) {
     set_num_threads(1);
     std::vector<float> ref = pr.c0;
@@ -224,7 +225,7 @@ TEST(Gemm, BitIdenticalForAnyThreadCount) {
 TEST(Gemm, BatchedMatchesPerItemNaiveAndIsThreadInvariant) {
   ThreadCountGuard guard;
   for (const int64_t stride_mode : {0, 1}) {
-    const int64_t count = 9, m = 63, k = 63, n = 70;
+    const int64_t count = 40, m = 63, k = 63, n = 70;  // 22 MFLOP: above the threading cut-off
     Rng rng(21 + static_cast<uint64_t>(stride_mode));
     const int64_t stride_a = stride_mode == 0 ? 0 : m * k;
     std::vector<float> a(static_cast<size_t>(stride_mode == 0 ? m * k : count * m * k));
