@@ -14,9 +14,9 @@
 namespace {
 
 // A training step allocates and frees the same large activation buffers every time. glibc
-// serves big blocks with fresh mmap pages, which the kernel must zero on first touch (a third
-// of a CPU step's time). Keeping them on the heap instead removes that cost; it changes speed
-// only. Platform-specific, hence here in the program and not in the library.
+// serves big blocks with fresh mmap pages, which the kernel must zero on first touch; keeping
+// them on the heap made a batch-128 training step ~10% faster here. Speed only, never numbers.
+// Platform-specific, hence here in the program and not in the library.
 void keep_large_blocks_on_the_heap() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit targets

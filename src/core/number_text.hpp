@@ -4,16 +4,14 @@
 
 #include <charconv>
 #include <string>
+#include <type_traits>
 
 namespace rc::core {
 
-inline std::string shortest_text(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-inline std::string shortest_text(float v) {
+// float and double (a float prints as the shortest text of the float, e.g. 0.9, not 0.899999976).
+template <typename T>
+  requires std::is_floating_point_v<T>
+std::string shortest_text(T v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);

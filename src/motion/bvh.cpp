@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -426,7 +427,7 @@ void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path) {
       out += bvh.joints[j].name;
       for (int k = 0; k < 3; ++k) {
         out += ',';
-        out += format_double(p[j][static_cast<size_t>(k)]);
+        out += core::shortest_text(p[j][static_cast<size_t>(k)]);
       }
       out += '\n';
     }

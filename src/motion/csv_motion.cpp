@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -124,7 +125,7 @@ std::string format_csv_motion(const CsvTable& t) {
       const double v = t.data[static_cast<size_t>(r) * nc + i];
       if (!std::isfinite(v)) rc::fail("csv: non-finite value in row " + std::to_string(r) + ", column '" + t.columns[i] + "'");
       if (i) out += ',';
-      out += format_double(v);
+      out += core::shortest_text(v);
     }
     out += '\n';
   }

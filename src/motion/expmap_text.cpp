@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -113,7 +114,7 @@ void write_expmap_text(const std::string& path, const ExpmapSequence& seq) {
       if (!std::isfinite(v))
         rc::fail(path + ": cannot write non-finite value at frame " + std::to_string(f) + ", value " + std::to_string(k));
       if (k) out += ',';
-      out += format_double(v);
+      out += core::shortest_text(v);
     }
     out += '\n';
   }

@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "core/number_text.hpp"
 
 namespace rc::motion {
 
@@ -64,7 +63,5 @@ bool parse_finite_double(std::string_view token, double* out) {
   *out = v;
   return true;
 }
-
-std::string format_double(double v) { return core::shortest_text(v); }
 
 }  // namespace rc::motion

@@ -18,7 +18,5 @@ void write_text_file_atomic(const std::string& path, const std::string& content)
 // Parses the whole token as a finite double (decimal or exponent notation; no leading or
 // trailing garbage). Returns false if it is not one.
 bool parse_finite_double(std::string_view token, double* out);
-// The shortest text of v that reads back as exactly v (lossless round trip).
-std::string format_double(double v);
 
 }  // namespace rc::motion

@@ -3,7 +3,6 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -15,8 +14,6 @@
 namespace rc::train {
 
 namespace {
-
-std::string num(double v) { return core::shortest_text(v); }
 
 bool parse_double(const std::string& s, double& out) {
   if (s.empty()) return false;
@@ -32,8 +29,8 @@ std::string log_header() { return "kind,epoch,step,samples,elapsed_s,kl,nll_1,nl
 
 std::string format_log_row(const LogRow& r) {
   return r.kind + "," + std::to_string(r.epoch) + "," + std::to_string(r.step) + "," + std::to_string(r.samples) + "," +
-         num(r.elapsed_s) + "," + num(r.kl) + "," + num(r.nll_1) + "," + num(r.nll_2) + "," + num(r.loss) + "," +
-         num(r.nll_1_per_sample);
+         core::shortest_text(r.elapsed_s) + "," + core::shortest_text(r.kl) + "," + core::shortest_text(r.nll_1) + "," + core::shortest_text(r.nll_2) + "," + core::shortest_text(r.loss) + "," +
+         core::shortest_text(r.nll_1_per_sample);
 }
 
 std::vector<LogRow> read_log(const std::string& path) {

@@ -83,11 +83,11 @@ std::string loss_curve_svg(const std::vector<LogRow>& rows, const std::string& t
   // A long title (the run's configuration) is split at the ", " nearest its middle so it fits.
   std::vector<std::string> title_lines{title};
   if (title.size() > 80) {
+    const size_t mid = title.size() / 2;
+    auto off_mid = [mid](size_t at) { return at > mid ? at - mid : mid - at; };
     size_t best = std::string::npos;
     for (size_t at = title.find(", "); at != std::string::npos; at = title.find(", ", at + 1))
-      if (best == std::string::npos || std::abs(static_cast<double>(at) - title.size() / 2.0) <
-                                           std::abs(static_cast<double>(best) - title.size() / 2.0))
-        best = at;
+      if (best == std::string::npos || off_mid(at) < off_mid(best)) best = at;
     if (best != std::string::npos) title_lines = {title.substr(0, best + 1), title.substr(best + 2)};
   }
   for (size_t i = 0; i < title_lines.size(); ++i)

@@ -1,7 +1,6 @@
 // Model + training keys of the config format (docs/training.md has the same table).
 #include "train/run_config.hpp"
 
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -14,9 +13,6 @@ namespace rc::train {
 namespace {
 
 constexpr int64_t kBig = std::numeric_limits<int32_t>::max();
-
-std::string f9(float v) { return core::shortest_text(v); }
-std::string d17(double v) { return core::shortest_text(v); }
 
 }  // namespace
 
@@ -139,18 +135,18 @@ std::string format_run_config(const RunConfig& cfg) {
     << "protocol = " << t.protocol << "\n"
     << "epochs = " << t.epochs << "\n"
     << "batch = " << t.batch << "\n"
-    << "lr = " << d17(t.lr) << "\n"
-    << "beta1 = " << d17(t.beta1) << "\n"
-    << "beta2 = " << d17(t.beta2) << "\n"
-    << "adam_eps = " << d17(t.adam_eps) << "\n"
-    << "weight_decay = " << d17(t.weight_decay) << "\n"
-    << "grad_clip_value = " << d17(t.grad_clip_value) << "\n"
+    << "lr = " << core::shortest_text(t.lr) << "\n"
+    << "beta1 = " << core::shortest_text(t.beta1) << "\n"
+    << "beta2 = " << core::shortest_text(t.beta2) << "\n"
+    << "adam_eps = " << core::shortest_text(t.adam_eps) << "\n"
+    << "weight_decay = " << core::shortest_text(t.weight_decay) << "\n"
+    << "grad_clip_value = " << core::shortest_text(t.grad_clip_value) << "\n"
     << "seed = " << t.seed << "\n"
     << "patience = " << t.patience << "\n"
     << "max_steps = " << t.max_steps << "\n"
     << "steps_per_epoch = " << t.steps_per_epoch << "\n"
     << "val_samples = " << t.val_samples << "\n"
-    << "time_limit_s = " << d17(t.time_limit_s) << "\n"
+    << "time_limit_s = " << core::shortest_text(t.time_limit_s) << "\n"
     << "checkpoint_every = " << t.checkpoint_every << "\n"
     << "log_every = " << t.log_every << "\n"
     << "synthetic_train = " << t.synthetic_train << "\n"
@@ -168,17 +164,17 @@ std::string format_run_config(const RunConfig& cfg) {
     << "num_edge_types = " << m.num_edge_types << "\n"
     << "n_chunks = " << m.n_chunks << "\n"
     << "n_groups = " << m.n_groups << "\n"
-    << "distance_threshold = " << d17(m.distance_threshold) << "\n"
-    << "gumbel_tau = " << f9(m.gumbel_tau) << "\n"
-    << "no_edge_prior = " << f9(m.no_edge_prior) << "\n"
-    << "encoder_dropout = " << f9(m.encoder_dropout) << "\n"
-    << "gcn_dropout = " << f9(m.gcn_dropout) << "\n"
-    << "nll_variance = " << f9(m.nll_variance) << "\n"
-    << "kl_eps = " << f9(m.kl_eps) << "\n"
-    << "gumbel_eps = " << f9(m.gumbel_eps) << "\n"
-    << "pono_eps = " << f9(m.pono_eps) << "\n"
-    << "bn_eps = " << f9(m.bn_eps) << "\n"
-    << "bn_momentum = " << f9(m.bn_momentum) << "\n"
+    << "distance_threshold = " << core::shortest_text(m.distance_threshold) << "\n"
+    << "gumbel_tau = " << core::shortest_text(m.gumbel_tau) << "\n"
+    << "no_edge_prior = " << core::shortest_text(m.no_edge_prior) << "\n"
+    << "encoder_dropout = " << core::shortest_text(m.encoder_dropout) << "\n"
+    << "gcn_dropout = " << core::shortest_text(m.gcn_dropout) << "\n"
+    << "nll_variance = " << core::shortest_text(m.nll_variance) << "\n"
+    << "kl_eps = " << core::shortest_text(m.kl_eps) << "\n"
+    << "gumbel_eps = " << core::shortest_text(m.gumbel_eps) << "\n"
+    << "pono_eps = " << core::shortest_text(m.pono_eps) << "\n"
+    << "bn_eps = " << core::shortest_text(m.bn_eps) << "\n"
+    << "bn_momentum = " << core::shortest_text(m.bn_momentum) << "\n"
     << "residual_mode = " << (m.residual_mode == model::ResidualMode::ChunkLevel ? "chunk_level" : "frame_cumulative") << "\n"
     << "grouping = " << (m.grouping == model::GroupingMode::DistanceThreshold ? "distance_threshold" : "n_clusters") << "\n"
     << "inference_noise = " << (m.inference_noise == model::InferenceNoise::NoiseFree ? "noise_free" : "gumbel") << "\n"
