@@ -42,7 +42,7 @@ if(RESCHUNK_NATIVE)
     list(APPEND KERNEL_OPTIONS -mprefer-vector-width=512)
   endif()
 endif()
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/gemm_kernel.cpp PROPERTIES COMPILE_OPTIONS "${KERNEL_OPTIONS}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/kernels/gemm_micro.cpp PROPERTIES COMPILE_OPTIONS "${KERNEL_OPTIONS}")
 
 add_library(reschunk_lib STATIC ${LIB_SOURCES})
 set_target_properties(reschunk_lib PROPERTIES OUTPUT_NAME reschunk)

@@ -40,7 +40,7 @@ endif
 LDLIBS += -pthread
 
 # Files whose inner loops are allowed to contract a*b+c into FMA (docs/numerics.md).
-FMA_SOURCES := src/core/gemm_kernel.cpp
+FMA_SOURCES := src/kernels/gemm_micro.cpp
 
 LIB_SOURCES  := $(sort $(shell find src -name '*.cpp' ! -path 'src/app/*'))
 APP_SOURCES  := $(sort $(shell find src/app -name '*.cpp'))

@@ -1,6 +1,6 @@
 // `reschunk bench gemm|train|infer`: speed measurements.
 //
-// `bench gemm` times core::gemm / core::gemm_batched on the model's hot shapes (GraphConv
+// `bench gemm` times kernels::gemm / gemm_batched (via nn::gemm) on the model's hot shapes (GraphConv
 // weights H W, adjacency products A H, and the transposed products of their backward passes)
 // with 1 thread and with N threads, printing one line per shape and thread count:
 //   gemm m=M k=K n=N threads=T gflops=G  trans=.. batch=..
@@ -16,7 +16,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
-#include "core/gemm.hpp"
+#include "nn/exec.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
 
@@ -45,7 +45,7 @@ const std::vector<Shape3>& hot_shapes() {
 }
 
 double time_one(const Shape3& s, std::vector<float>& a, std::vector<float>& b, std::vector<float>& c) {
-  core::GemmArgs g;
+  kernels::GemmArgs g;
   g.trans_a = s.trans_a;
   g.trans_b = s.trans_b;
   g.m = s.m;
@@ -59,9 +59,9 @@ double time_one(const Shape3& s, std::vector<float>& a, std::vector<float>& b, s
   g.ldc = s.n;
   const auto t0 = std::chrono::steady_clock::now();
   if (s.batch > 1) {
-    core::gemm_batched(g, s.batch, 0, s.k * s.n, s.m * s.n);
+    nn::gemm_batched(g, s.batch, 0, s.k * s.n, s.m * s.n);
   } else {
-    core::gemm(g);
+    nn::gemm(g);
   }
   const auto t1 = std::chrono::steady_clock::now();
   return std::chrono::duration<double>(t1 - t0).count();

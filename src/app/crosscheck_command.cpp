@@ -22,9 +22,9 @@ int cmd_crosscheck(const Args& args) {
   f.add_bool("composite", "run the GC layers as separate ops instead of the fused kernel");
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
-  nn::set_fused_gc_layer(!f.flag("composite"));
+  const nn::LayerPath path = f.flag("composite") ? nn::LayerPath::Composite : nn::LayerPath::Fused;
   const core::Bundle expected = core::read_tns(f.str("bundle"));
-  core::Bundle results = model::compute_bundle_results(expected);
+  core::Bundle results = model::compute_bundle_results(expected, path);
   if (f.has("out")) {
     results.comments.push_back("reschunk crosscheck results for " + f.str("bundle"));
     core::write_tns(f.str("out"), results);

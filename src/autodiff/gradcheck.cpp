@@ -16,7 +16,6 @@
 #include <limits>
 #include <sstream>
 
-#include "autodiff/ops.hpp"
 #include "core/error.hpp"
 
 namespace rc::ad {
@@ -54,7 +53,7 @@ GradcheckResult gradcheck(const GradcheckFn& f, const std::vector<Tensor>& input
     w[j] = rng.uniform() < 0.5f ? -mag : mag;
   }
 
-  // Analytic gradients: L = sum_all(f(x) * w) on the tape.
+  // Analytic gradients of L = sum(f(x) * w): backward seeded with w.
   std::vector<Var> leaves;
   for (const Tensor& t : inputs) leaves.emplace_back(t, true);
   Var y = f(leaves);
@@ -66,7 +65,7 @@ GradcheckResult gradcheck(const GradcheckFn& f, const std::vector<Tensor>& input
     result.message = "gradcheck: output shape changed between calls";
     return result;
   }
-  backward(sum_all(mul(y, Var(w))));
+  tape().backward(y, w);
 
   result.ok = true;
   std::vector<Var> probe;

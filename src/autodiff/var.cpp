@@ -3,7 +3,7 @@
 // The tape is a flat array of backward closures in creation order, which is a topological order
 // of the graph; backward() runs it in reverse with a plain loop (no recursion, no visited set).
 // Each closure is destroyed right after it ran, so memory held by intermediates is released
-// during the backward sweep. This file computes no derivatives itself (see ops_*.cpp).
+// during the backward sweep. This file computes no derivatives itself (see src/kernels).
 #include "autodiff/var.hpp"
 
 #include <string>

@@ -1,7 +1,8 @@
 // Var: a tensor value on the autodiff tape, and the tape itself.
 //
-// Reverse mode: every differentiable op computes its output and, when gradients are enabled and
-// an input requires a gradient, records a backward closure on the current thread's Tape.
+// Reverse mode: every differentiable op (src/nn, src/model) computes its output with a kernel
+// and, when gradients are enabled and an input requires a gradient, records a backward closure
+// on the current thread's Tape with record() below. The derivative rules live in src/kernels.
 // Creation order is a topological order, so Tape::backward() simply runs the closures in reverse
 // (iteratively, no recursion: a chain of 10^5 nodes is fine). Each closure reads its output's
 // gradient and accumulates into its inputs' gradients.
@@ -14,6 +15,7 @@
 
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/tensor.hpp"
@@ -92,10 +94,41 @@ class NoGradGuard {
   bool previous_;
 };
 
-// Helpers for op implementations: should this op record (grad on and some input needs grad)?
+// ---- The one way an op joins the tape (every op in src/nn and src/model uses these) ----------
+// An op computes its value with a kernel (src/kernels), wraps it with make_result, and, when
+// needs_grad said so, calls record(out, fn) with a closure that calls the kernel's backward.
+
+using NodePtr = std::shared_ptr<Node>;
+
+// Should this op record (grad on and some input needs grad)? Undefined Vars are ignored.
 bool needs_grad(std::initializer_list<const Var*> inputs);
 // A new non-leaf Var holding `value`, marked as requiring grad iff `requires_grad`.
 Var make_result(Tensor value, bool requires_grad, const char* op);
+
+// Records fn on the current tape; during backward, fn(out_node) runs only if `out` received a
+// gradient (out_node.grad holds it, out_node.value the forward result).
+template <class Fn>
+void record(const Var& out, Fn&& fn) {
+  NodePtr on = out.node();
+  tape().record([on = std::move(on), fn = std::forward<Fn>(fn)]() mutable {
+    if (!on->has_grad()) return;
+    fn(static_cast<const Node&>(*on));
+  });
+}
+
+// Inside a backward closure: the gradient buffer of an input that needs one (zeros on first
+// use), for kernels that accumulate in place; nullptr when the input needs none.
+inline Tensor* grad_target(const NodePtr& n) {
+  if (!n || !n->requires_grad) return nullptr;
+  return &n->grad_buffer();
+}
+// Inside a backward closure: adds a freshly computed gradient g to the input's (moving it in
+// when there is none yet). No-op when the input needs none.
+inline void give_grad(const NodePtr& n, Tensor&& g) {
+  if (!n || !n->requires_grad) return;
+  n->accumulate_grad(std::move(g));
+}
+inline bool wants_grad(const NodePtr& n) { return n && n->requires_grad; }
 
 void backward(const Var& root);   // tape().backward(root)
 

@@ -9,13 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "kernels/residual_chunks.hpp"
+
 namespace rc::model {
 
-// Eq. 3: how chunk outputs become frames.
-enum class ResidualMode {
-  FrameCumulative,  // authors' code (default): frame t = frame t-1 + decoder output at t
-  ChunkLevel        // Eq. 3 as written: ch_i = end_i + ch_{i-1} (ch_0 = last L_1 input frames)
-};
+// Eq. 3: how chunk outputs become frames (kernels/residual_chunks.hpp): FrameCumulative is the
+// authors' code (default: frame t = frame t-1 + decoder output at t), ChunkLevel Eq. 3 as
+// written (ch_i = end_i + ch_{i-1}, ch_0 = the last L_1 input frames).
+using ResidualMode = kernels::ResidualMode;
 // Sec. 3.3: how many joint groups the clustering produces.
 enum class GroupingMode {
   NClusters,         // default: exactly n_groups (2) groups

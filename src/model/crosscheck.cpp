@@ -78,7 +78,7 @@ std::vector<ad::Var> param_vars(const ResChunk& m) {
 
 }  // namespace
 
-core::Bundle compute_bundle_results(const core::Bundle& d) {
+core::Bundle compute_bundle_results(const core::Bundle& d, nn::LayerPath path) {
   const Config cfg = config_from_bundle(d);
   if (cfg.encoder_dropout != 0.0f || cfg.gcn_dropout != 0.0f)
     rc::fail(d.source + ": bundles are made with dropout 0; this one has non-zero dropout");
@@ -91,6 +91,7 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
 
   // 1. one train-mode forward + backward from the initial state
   ResChunk model(cfg, 0);
+  model.set_layer_path(path);
   model.load_state(d);
   ResChunk::Output o = model.forward(x, &y, /*training=*/true, rng, &noise);
   ad::backward(o.loss);
@@ -140,6 +141,7 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
   // 1b. one clip + Adam step from the initial state with the bundle's own gradients
   {
     ResChunk m1(cfg, 0);
+    m1.set_layer_path(path);
     m1.load_state(d);
     std::vector<ad::Var> params = param_vars(m1);
     for (auto& [name, p] : m1.named_parameters()) p.grad_buffer() = d.f32("grad." + name);
@@ -153,6 +155,7 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
   {
     const int64_t steps = d.i64_scalar("config.steps");
     ResChunk m2(cfg, 0);
+    m2.set_layer_path(path);
     m2.load_state(d);
     std::vector<ad::Var> params = param_vars(m2);
     nn::Adam adam(params, adam_config(d));
@@ -174,12 +177,14 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
     ad::NoGradGuard no_grad;
     if (d.has("after.start_gcn.gcn.weight")) {
       ResChunk trained(cfg, 0);
+      trained.set_layer_path(path);
       trained.load_state(d, "after.");
       ResChunk::Output e = trained.forward(x, nullptr, /*training=*/false, rng, &noise);
       res.set("eval.pred", to_btk(e.pred_1.value()));
       res.set("eval.kl", e.kl.value());
     }
     ResChunk init(cfg, 0);
+    init.set_layer_path(path);
     init.load_state(d);
     ResChunk::Output e = init.forward(x, nullptr, /*training=*/false, rng, &noise);
     res.set("eval_init.pred", to_btk(e.pred_1.value()));

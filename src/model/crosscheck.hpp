@@ -13,10 +13,11 @@
 #include <vector>
 
 #include "core/tns.hpp"
+#include "nn/gc_block.hpp"
 
 namespace rc::model {
 
-core::Bundle compute_bundle_results(const core::Bundle& bundle);
+core::Bundle compute_bundle_results(const core::Bundle& bundle, nn::LayerPath path = nn::LayerPath::Fused);
 
 struct CrosscheckLine {
   std::string name;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "kernels/edge_sampling.hpp"
 
 namespace rc::model {
 
@@ -20,26 +21,7 @@ core::Tensor gumbel_softmax(const core::Tensor& logits, const core::Tensor& nois
   if (!(tau > 0.0f)) rc::fail("gumbel_softmax: tau must be > 0, got " + std::to_string(tau));
   const int64_t types = logits.dim(-1), rows = logits.numel() / types;
   core::Tensor out(logits.shape());
-  std::vector<float> z(static_cast<size_t>(types));
-  for (int64_t r = 0; r < rows; ++r) {
-    const float* l = logits.data() + r * types;
-    const float* g = noise.data() + r * types;
-    float* o = out.data() + r * types;
-    float mx = -INFINITY;
-    for (int64_t k = 0; k < types; ++k) {
-      z[size_t(k)] = (l[k] + g[k]) / tau;  // Eq. 6
-      mx = std::max(mx, z[size_t(k)]);
-    }
-    float sum = 0.0f;
-    for (int64_t k = 0; k < types; ++k) sum += (o[k] = std::exp(z[size_t(k)] - mx));
-    int64_t arg = 0;
-    for (int64_t k = 0; k < types; ++k) {
-      o[k] /= sum;
-      if (o[k] > o[arg]) arg = k;
-    }
-    if (hard)  // straight-through: onehot - soft + soft (value exactly one-hot)
-      for (int64_t k = 0; k < types; ++k) o[k] = ((k == arg ? 1.0f : 0.0f) - o[k]) + o[k];
-  }
+  kernels::gumbel_softmax_forward(logits.data(), noise.data(), rows, types, tau, hard, out.data());
   return out;
 }
 
@@ -47,14 +29,9 @@ core::Tensor relation_matrix(const JointGraph& g, const core::Tensor& edges) {
   if (edges.ndim() != 3 || edges.dim(1) != g.edges())
     rc::fail("relation_matrix: edges must be [B, " + std::to_string(g.edges()) + ", types], got " +
              core::shape_str(edges.shape()));
-  const int64_t B = edges.dim(0), types = edges.dim(2), E = g.edges();
-  const int nj = g.nj;
-  core::Tensor rel({B, nj, nj}, 0.0f);
-  for (int64_t b = 0; b < B; ++b)
-    for (int64_t e = 0; e < E; ++e) {
-      const float p0 = edges[(b * E + e) * types];  // probability of type 0 ("no edge", prior 0.9)
-      rel[(b * nj + g.send[size_t(e)]) * nj + g.recv[size_t(e)]] = 1.0f / (1.0f + std::exp(-p0));
-    }
+  const int64_t B = edges.dim(0), types = edges.dim(2);
+  core::Tensor rel({B, g.nj, g.nj});
+  kernels::relation_matrix_forward(g.edge_list(), edges.data(), B, types, rel.data());
   return rel;
 }
 

@@ -1,4 +1,5 @@
-// Joint graph indexing and the encoder's message-passing ops (see joint_graph.hpp).
+// Joint graph indexing and the encoder's message-passing ops on the tape (see joint_graph.hpp);
+// the math is kernels/message_passing.cpp.
 #include "model/joint_graph.hpp"
 
 #include <cstring>
@@ -6,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/thread_pool.hpp"
+#include "nn/exec.hpp"
 
 namespace rc::model {
 
@@ -31,6 +32,12 @@ core::Tensor JointGraph::edge2node_mat() const {
   return m;
 }
 
+kernels::EdgeList JointGraph::edge_list() const {
+  kernels::EdgeList e;
+  e.send = send.data(), e.recv = recv.data(), e.edges = edges(), e.nodes = nj;
+  return e;
+}
+
 ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra) {
   const core::Tensor& hv = h.value();
   if (hv.ndim() != 3 || hv.dim(1) != g.nj)
@@ -42,46 +49,22 @@ ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra) {
     core::check_same_shape(extra.shape(), want, "node2edge (extra edge feature)");
     X = extra.dim(2);
   }
-  const int64_t W = 2 * H + X;
-  core::Tensor out({B, E, W});
-  core::parallel_for(B, 1, [&](int64_t b0, int64_t b1) {
-    for (int64_t b = b0; b < b1; ++b)
-      for (int64_t e = 0; e < E; ++e) {
-        float* row = out.data() + (b * E + e) * W;
-        std::memcpy(row, hv.data() + (b * g.nj + g.send[size_t(e)]) * H, sizeof(float) * size_t(H));
-        std::memcpy(row + H, hv.data() + (b * g.nj + g.recv[size_t(e)]) * H, sizeof(float) * size_t(H));
-        if (X) std::memcpy(row + 2 * H, extra.value().data() + (b * E + e) * X, sizeof(float) * size_t(X));
-      }
-  });
+  core::Tensor out({B, E, 2 * H + X});
+  kernels::node2edge_forward(nn::pool_exec(), g.edge_list(), hv.data(), B, H, X ? extra.value().data() : nullptr, X,
+                             out.data());
   const bool rec = ad::needs_grad({&h, &extra});
   ad::Var result = ad::make_result(std::move(out), rec, "model::node2edge");
   if (!rec) return result;
-  auto hn = h.node(), xn = extra.defined() ? extra.node() : nullptr, on = result.node();
   auto gp = std::make_shared<JointGraph>(g);
-  ad::tape().record([hn, xn, on, gp, B, H, X, E, W]() {
-    if (!on->has_grad()) return;
-    const float* d = on->grad.data();
-    const int nj = gp->nj;
-    if (hn->requires_grad) {
-      core::Tensor dh({B, nj, H});
-      core::parallel_for(B, 1, [&](int64_t b0, int64_t b1) {
-        for (int64_t b = b0; b < b1; ++b)
-          for (int64_t e = 0; e < E; ++e) {
-            const float* row = d + (b * E + e) * W;
-            float* ds = dh.data() + (b * nj + gp->send[size_t(e)]) * H;
-            float* dr = dh.data() + (b * nj + gp->recv[size_t(e)]) * H;
-            for (int64_t k = 0; k < H; ++k) ds[k] += row[k];
-            for (int64_t k = 0; k < H; ++k) dr[k] += row[H + k];
-          }
-      });
-      hn->accumulate_grad(std::move(dh));
-    }
-    if (xn && xn->requires_grad) {
-      core::Tensor dx({B, E, X});
-      for (int64_t r = 0; r < B * E; ++r)
-        std::memcpy(dx.data() + r * X, d + r * W + 2 * H, sizeof(float) * size_t(X));
-      xn->accumulate_grad(std::move(dx));
-    }
+  ad::record(result, [hn = h.node(), xn = extra.defined() ? extra.node() : nullptr, gp, B, H, X,
+                      E](const ad::Node& o) {
+    // Each node gathers 2 (nj - 1) edge rows: summed from zero, then added to its gradient.
+    core::Tensor dh = ad::wants_grad(hn) ? core::Tensor({B, gp->nj, H}) : core::Tensor();
+    core::Tensor dx = ad::wants_grad(xn) ? core::Tensor({B, E, X}) : core::Tensor();
+    kernels::node2edge_backward(nn::pool_exec(), gp->edge_list(), o.grad.data(), B, H, X,
+                                dh.numel() ? dh.data() : nullptr, dx.numel() ? dx.data() : nullptr);
+    if (dh.numel()) ad::give_grad(hn, std::move(dh));
+    if (dx.numel()) ad::give_grad(xn, std::move(dx));
   });
   return result;
 }
@@ -90,37 +73,17 @@ ad::Var edge2node(const JointGraph& g, const ad::Var& e) {
   const core::Tensor& ev = e.value();
   if (ev.ndim() != 3 || ev.dim(1) != g.edges())
     rc::fail("edge2node: e must be [B, " + std::to_string(g.edges()) + ", H], got " + core::shape_str(ev.shape()));
-  const int64_t B = ev.dim(0), H = ev.dim(2), E = g.edges();
-  const int nj = g.nj;
-  const float denom = float(nj - 1);
-  core::Tensor out({B, nj, H});
-  core::parallel_for(B, 1, [&](int64_t b0, int64_t b1) {
-    for (int64_t b = b0; b < b1; ++b) {
-      float* ob = out.data() + b * nj * H;
-      for (int64_t k = 0; k < E; ++k) {  // increasing e: the row order of edge2node_mat @ e
-        const float* row = ev.data() + (b * E + k) * H;
-        float* dst = ob + g.recv[size_t(k)] * H;
-        for (int64_t c = 0; c < H; ++c) dst[c] += row[c];
-      }
-      for (int64_t i = 0; i < nj * H; ++i) ob[i] /= denom;
-    }
-  });
+  const int64_t B = ev.dim(0), H = ev.dim(2);
+  core::Tensor out({B, g.nj, H});
+  kernels::edge2node_forward(nn::pool_exec(), g.edge_list(), ev.data(), B, H, out.data());
   const bool rec = ad::needs_grad({&e});
   ad::Var result = ad::make_result(std::move(out), rec, "model::edge2node");
   if (!rec) return result;
-  auto en = e.node(), on = result.node();
-  auto recv = std::make_shared<std::vector<int64_t>>(g.recv);
-  ad::tape().record([en, on, recv, B, H, E, nj, denom]() {
-    if (!on->has_grad()) return;
-    core::Tensor de({B, E, H});
-    const float* d = on->grad.data();
-    for (int64_t b = 0; b < B; ++b)
-      for (int64_t k = 0; k < E; ++k) {
-        const float* src = d + (b * nj + (*recv)[size_t(k)]) * H;
-        float* dst = de.data() + (b * E + k) * H;
-        for (int64_t c = 0; c < H; ++c) dst[c] = src[c] / denom;
-      }
-    en->accumulate_grad(std::move(de));
+  auto gp = std::make_shared<JointGraph>(g);
+  ad::record(result, [en = e.node(), gp, B, H](const ad::Node& o) {
+    core::Tensor de(en->value.shape());
+    kernels::edge2node_backward(nn::pool_exec(), gp->edge_list(), o.grad.data(), B, H, de.data());
+    ad::give_grad(en, std::move(de));
   });
   return result;
 }

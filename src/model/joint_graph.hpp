@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "autodiff/var.hpp"
+#include "kernels/message_passing.hpp"
 #include "core/tensor.hpp"
 
 namespace rc::model {
@@ -21,6 +22,7 @@ struct JointGraph {
   explicit JointGraph(int num_joints);
   int edges() const { return int(send.size()); }
   int64_t edge(int i, int j) const;       // e(i, j), i != j
+  kernels::EdgeList edge_list() const;  // views send/recv for the kernels
   core::Tensor edge2node_mat() const;     // [nj, E], 1 where recv(e) = j
 };
 

@@ -29,6 +29,7 @@ struct ResChunk::Impl {
   nn::GCStack end_stack;                     // end_gcn_1.0..2  (shared decoder, Sec. 3.2 "E_i")
   nn::GraphConv end_out;                     // end_gcn_1.3.gcn F -> T
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
+  nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
 
   int chunks() const { return int(cfg.chunk_lengths().size()); }
   bool has_coarse() const { return !cfg.single_scale; }
@@ -72,7 +73,7 @@ struct ResChunk::Impl {
 
   // The shared decoder end_gcn_1 = 3 GC blocks + GraphConv F -> T.
   ad::Var decode(const ad::Var& h, bool training, core::Rng& rng) {
-    return end_out.forward(end_stack.forward(h, training, cfg.gcn_dropout, rng));
+    return end_out.forward(end_stack.forward(h, training, cfg.gcn_dropout, rng, path));
   }
 };
 
@@ -154,6 +155,8 @@ ResChunk::ResChunk(ResChunk&&) noexcept = default;
 ResChunk& ResChunk::operator=(ResChunk&&) noexcept = default;
 
 const Config& ResChunk::config() const { return impl_->cfg; }
+void ResChunk::set_layer_path(nn::LayerPath path) { impl_->path = path; }
+nn::LayerPath ResChunk::layer_path() const { return impl_->path; }
 
 std::vector<std::pair<std::string, ad::Var>> ResChunk::named_parameters() const {
   ParamLister l;
@@ -242,11 +245,11 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
 
   // ---- trunk: GCIn, chunk blocks with PONO gates (Eq. 1-2), shared decoder, Eq. 3 -----------
   const ad::Var xv(x);
-  ad::Var h = m.start_gcn.forward(xv, training, cfg.gcn_dropout, rng);
+  ad::Var h = m.start_gcn.forward(xv, training, cfg.gcn_dropout, rng, m.path);
   out.pre = h;
   const std::vector<int> lengths = cfg.chunk_lengths();
   for (int c = 0; c < m.chunks(); ++c) {
-    h = m.gate(m.gc_blocks[size_t(c)].forward(h, training, cfg.gcn_dropout, rng), h);
+    h = m.gate(m.gc_blocks[size_t(c)].forward(h, training, cfg.gcn_dropout, rng, m.path), h);
     out.feat.push_back(h);
     out.chunk_out.push_back(m.decode(h, training, rng));
   }
@@ -256,7 +259,7 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
   // ---- coarse branch: tap chunk tau_c's features, gc_block_{n+1}, gate, end_gcn_2 + x_scale --
   if (coarse) {
     const ad::Var& tap = out.feat[size_t(cfg.coarse_tap() - 1)];
-    out.coarse_feat = m.gate(m.gc_blocks.back().forward(tap, training, cfg.gcn_dropout, rng), tap);
+    out.coarse_feat = m.gate(m.gc_blocks.back().forward(tap, training, cfg.gcn_dropout, rng, m.path), tap);
     out.pred_2 = nn::add(m.end2->forward(out.coarse_feat), ad::Var(out.x_scale));
   }
 

@@ -18,6 +18,7 @@
 #include "core/tensor.hpp"
 #include "core/tns.hpp"
 #include "model/config.hpp"
+#include "nn/gc_block.hpp"
 
 namespace rc::model {
 
@@ -33,6 +34,10 @@ class ResChunk {
   ResChunk& operator=(const ResChunk&) = delete;
 
   const Config& config() const;
+  // Fused GC-layer kernels (default) or the composite chain of separate ops: an implementation
+  // choice of this model object, for tests and `crosscheck --composite`; same numbers.
+  void set_layer_path(nn::LayerPath path);
+  nn::LayerPath layer_path() const;
 
   // Every trainable parameter in state-dict order with its reference name (excludes
   // joint_grouping.edge2node_mat). The Vars share storage with the model: an optimiser that

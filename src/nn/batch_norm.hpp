@@ -3,31 +3,27 @@
 // (node, feature) pair its own statistics over the batch; SPEC "flatBN").
 // Train: batch mean and biased variance (double sums), then the running statistics update
 // (unbiased variance, momentum as the decimal 0.1); eval: running statistics. Needs N >= 2 in
-// train mode. The raw kernels are exposed for the fused GraphConv+flatBN+tanh layer.
+// train mode. The math is kernels/batch_norm.hpp (also used by the fused GC layer).
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "autodiff/ops.hpp"
 #include "autodiff/var.hpp"
 #include "nn/state.hpp"
 
 namespace rc::nn {
 
-using ad::BatchNormBuffers;
+// torch's BatchNorm1d buffers.
+struct BatchNormBuffers {
+  core::Tensor running_mean;    // [C]
+  core::Tensor running_var;     // [C]
+  int64_t num_batches_tracked = 0;
+};
 
-// Forward on raw rows. Writes xhat (normalised input) and y = xhat * weight + bias, and the
-// per-channel 1/sqrt(var + eps) into invstd; in train mode updates `buf`.
-void batch_norm_forward(const float* x, int64_t rows, int64_t channels, const float* weight,
-                        const float* bias, BatchNormBuffers& buf, bool training, float eps,
-                        double momentum, float* xhat, float* y, float* invstd);
-// Backward: dx = (or +=, if accumulate) d/dx; dweight += sum dy xhat; dbias += sum dy.
-// Any of dx / dweight / dbias may be null.
-void batch_norm_backward(const float* dy, const float* xhat, const float* invstd,
-                         const float* weight, int64_t rows, int64_t channels, bool training,
-                         float* dx, bool accumulate, float* dweight, float* dbias);
+// rc::Error unless the buffers have `channels` entries and train mode has >= 2 rows.
+void check_batch_norm_state(const BatchNormBuffers& buf, int64_t rows, int64_t channels, bool training);
 
 // The differentiable op; `channels` = C (x.numel() must be a multiple of it).
 ad::Var batch_norm(const ad::Var& x, const ad::Var& weight, const ad::Var& bias,

@@ -1,83 +1,55 @@
-// Elementwise layer ops (see elementwise.hpp).
+// Elementwise layer ops on the tape (see elementwise.hpp); the math is kernels/activations.cpp.
 #include "nn/elementwise.hpp"
 
-#include <cmath>
 #include <memory>
+#include <string>
 
-#include "core/thread_pool.hpp"
-#include "nn/op_util.hpp"
+#include "core/error.hpp"
+#include "kernels/activations.hpp"
+#include "nn/exec.hpp"
 
 namespace rc::nn {
-namespace {
-constexpr int64_t kGrain = 1 << 14;
-
-template <class F>
-void for_each_index(int64_t n, F&& fn) {
-  core::parallel_for(n, kGrain, [&](int64_t i0, int64_t i1) {
-    for (int64_t i = i0; i < i1; ++i) fn(i);
-  });
-}
-}  // namespace
 
 ad::Var add(const ad::Var& a, const ad::Var& b) {
   core::check_same_shape(a.shape(), b.shape(), "nn::add");
   core::Tensor y(a.shape());
-  const float* pa = a.value().data();
-  const float* pb = b.value().data();
-  float* py = y.data();
-  for_each_index(y.numel(), [&](int64_t i) { py[i] = pa[i] + pb[i]; });
+  kernels::add_forward(pool_exec(), a.value().data(), b.value().data(), y.data(), y.numel());
   const bool rec = ad::needs_grad({&a, &b});
   ad::Var out = ad::make_result(std::move(y), rec, "nn::add");
   if (!rec) return out;
-  detail::NodePtr an = a.node(), bn = b.node(), on = out.node();
-  ad::tape().record([an, bn, on]() {
-    if (!detail::out_grad(on)) return;
-    if (an->requires_grad) an->accumulate_grad(on->grad);
-    if (bn->requires_grad) bn->accumulate_grad(on->grad);
+  ad::record(out, [an = a.node(), bn = b.node()](const ad::Node& o) {
+    if (an->requires_grad) an->accumulate_grad(o.grad);
+    if (bn->requires_grad) bn->accumulate_grad(o.grad);
   });
   return out;
 }
 
 ad::Var elu(const ad::Var& x) {
   core::Tensor y(x.shape());
-  const float* px = x.value().data();
-  float* py = y.data();
-  for_each_index(y.numel(), [&](int64_t i) { py[i] = px[i] > 0.0f ? px[i] : std::exp(px[i]) - 1.0f; });
+  kernels::elu_forward(pool_exec(), x.value().data(), y.data(), y.numel());
   const bool rec = ad::needs_grad({&x});
   ad::Var out = ad::make_result(std::move(y), rec, "nn::elu");
   if (!rec) return out;
-  detail::NodePtr xn = x.node(), on = out.node();
-  ad::tape().record([xn, on]() {
-    const core::Tensor* dy = detail::out_grad(on);
-    if (!dy) return;
-    core::Tensor g(on->value.shape());
-    const float* y = on->value.data();
-    const float* d = dy->data();
-    float* pg = g.data();
-    for_each_index(g.numel(), [&](int64_t i) { pg[i] = y[i] > 0.0f ? d[i] : d[i] * (y[i] + 1.0f); });
-    detail::give_grad(xn, std::move(g));
+  ad::record(out, [xn = x.node()](const ad::Node& o) {
+    if (!ad::wants_grad(xn)) return;
+    core::Tensor g(o.value.shape());
+    kernels::elu_backward(pool_exec(), o.grad.data(), o.value.data(), g.data(), false, g.numel());
+    ad::give_grad(xn, std::move(g));
   });
   return out;
 }
 
 ad::Var tanh(const ad::Var& x) {
   core::Tensor y(x.shape());
-  const float* px = x.value().data();
-  float* py = y.data();
-  for_each_index(y.numel(), [&](int64_t i) { py[i] = std::tanh(px[i]); });
+  kernels::tanh_forward(pool_exec(), x.value().data(), y.data(), y.numel());
   const bool rec = ad::needs_grad({&x});
   ad::Var out = ad::make_result(std::move(y), rec, "nn::tanh");
   if (!rec) return out;
-  detail::NodePtr xn = x.node(), on = out.node();
-  ad::tape().record([xn, on]() {
-    const core::Tensor* dy = detail::out_grad(on);
-    if (!dy) return;
-    core::Tensor g(on->value.shape());
-    const float* y = on->value.data();
-    const float* d = dy->data();
-    float* pg = g.data();
-    for_each_index(g.numel(), [&](int64_t i) { pg[i] = d[i] * (1.0f - y[i] * y[i]); });
-    detail::give_grad(xn, std::move(g));
+  ad::record(out, [xn = x.node()](const ad::Node& o) {
+    if (!ad::wants_grad(xn)) return;
+    core::Tensor g(o.value.shape());
+    kernels::tanh_backward(pool_exec(), o.grad.data(), o.value.data(), g.data(), false, g.numel());
+    ad::give_grad(xn, std::move(g));
   });
   return out;
 }
@@ -86,35 +58,30 @@ core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core
   if (!training || p == 0.0f) return core::Tensor();
   if (!(p > 0.0f && p < 1.0f)) rc::fail("dropout: p must be in [0, 1), got " + std::to_string(p));
   core::Tensor m(shape);
-  const float keep = 1.0f / (1.0f - p);
-  for (int64_t i = 0; i < m.numel(); ++i) m[i] = rng.uniform() >= p ? keep : 0.0f;
+  kernels::dropout_draw_mask(p, rng, m.data(), m.numel());
   return m;
+}
+
+ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask) {
+  core::check_same_shape(mask.shape(), x.shape(), "nn::dropout (mask vs x)");
+  core::Tensor y(x.shape());
+  kernels::dropout_forward(pool_exec(), x.value().data(), mask.data(), y.data(), y.numel());
+  const bool rec = ad::needs_grad({&x});
+  ad::Var out = ad::make_result(std::move(y), rec, "nn::dropout");
+  if (!rec) return out;
+  ad::record(out, [xn = x.node(), saved = std::make_shared<core::Tensor>(mask)](const ad::Node& o) {
+    if (!ad::wants_grad(xn)) return;
+    core::Tensor g(o.value.shape());
+    kernels::dropout_backward(pool_exec(), o.grad.data(), saved->data(), g.data(), false, g.numel());
+    ad::give_grad(xn, std::move(g));
+  });
+  return out;
 }
 
 ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng) {
   core::Tensor mask = dropout_mask(x.shape(), p, training, rng);
   if (mask.numel() == 0) return x;  // identity: no copy, no tape entry
-  core::Tensor y(x.shape());
-  const float* px = x.value().data();
-  const float* pm = mask.data();
-  float* py = y.data();
-  for_each_index(y.numel(), [&](int64_t i) { py[i] = px[i] * pm[i]; });
-  const bool rec = ad::needs_grad({&x});
-  ad::Var out = ad::make_result(std::move(y), rec, "nn::dropout");
-  if (!rec) return out;
-  detail::NodePtr xn = x.node(), on = out.node();
-  auto saved = std::make_shared<core::Tensor>(std::move(mask));
-  ad::tape().record([xn, on, saved]() {
-    const core::Tensor* dy = detail::out_grad(on);
-    if (!dy) return;
-    core::Tensor g(on->value.shape());
-    const float* d = dy->data();
-    const float* pm = saved->data();
-    float* pg = g.data();
-    for_each_index(g.numel(), [&](int64_t i) { pg[i] = d[i] * pm[i]; });
-    detail::give_grad(xn, std::move(g));
-  });
-  return out;
+  return dropout_with_mask(x, mask);
 }
 
 }  // namespace rc::nn

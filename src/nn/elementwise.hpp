@@ -1,7 +1,7 @@
-// The few elementwise layer ops the model needs outside the fused layers, forward and backward
-// side by side: same-shape add (GC_Block's identity skip), ELU (derivative formed from the
+// The few elementwise layer ops the model needs outside the fused layers, on the tape (the
+// forward and backward math is kernels/activations.hpp): same-shape add (GC_Block's identity skip), ELU (derivative formed from the
 // output, as torch does for the reference's in-place ELU), tanh and inverted dropout.
-// No broadcasting here (ad::add has it); shapes must match exactly.
+// No broadcasting: shapes must match exactly. p must be in [0, 1).
 #pragma once
 
 #include "autodiff/var.hpp"
@@ -15,6 +15,8 @@ ad::Var tanh(const ad::Var& x);                    // d = 1 - y^2
 // Train and p > 0: x * mask / (1 - p), mask from one rng.uniform() per element in row-major
 // order (kept if u >= p). Otherwise the identity (no draws).
 ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng);
+// x * mask for a given scale mask of x's shape (golden tests inject the oracle's masks).
+ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask);
 // The scale mask (0 or 1/(1-p)) dropout would use; empty tensor if dropout is the identity.
 core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng);
 

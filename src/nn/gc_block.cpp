@@ -1,18 +1,16 @@
-// Fused GraphConv + flatBN + tanh + dropout layer and the GC blocks (see gc_block.hpp).
+// The GC layer on the tape (fused kernel or composite chain) and the GC blocks (see gc_block.hpp).
 #include "nn/gc_block.hpp"
 
-#include <atomic>
-#include <cmath>
 #include <memory>
 
-#include "core/thread_pool.hpp"
+#include "kernels/gc_layer.hpp"
 #include "nn/elementwise.hpp"
+#include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/scratch.hpp"
 
 namespace rc::nn {
 namespace {
-std::atomic<bool> g_fused{true};
-constexpr int64_t kGrain = 1 << 14;
 
 // What the fused layer keeps for its backward.
 struct GcSaved {
@@ -22,21 +20,19 @@ struct GcSaved {
   core::Tensor y;       // tanh output (only when dropout is active; else the output itself)
   core::Tensor mask;    // dropout scale mask (empty = identity)
 };
+
 }  // namespace
 
-void set_fused_gc_layer(bool on) { g_fused = on; }
-bool fused_gc_layer() { return g_fused; }
-
-ad::Var gc_layer_composite(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training,
-                           float p_drop, core::Rng& rng) {
+ad::Var gc_layer_composite(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training, float p_drop,
+                           core::Rng& rng) {
   ad::Var z = gc.forward(h);
   ad::Var u = batch_norm(z, bn.weight, bn.bias, bn.buffers, bn.channels(), training, bn.eps, bn.momentum);
   return nn::dropout(nn::tanh(u), p_drop, training, rng);
 }
 
-ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training, float p_drop,
-                 core::Rng& rng) {
-  if (!g_fused) return gc_layer_composite(h, gc, bn, training, p_drop, rng);
+ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training, float p_drop, core::Rng& rng,
+                 LayerPath path) {
+  if (path == LayerPath::Composite) return gc_layer_composite(h, gc, bn, training, p_drop, rng);
   const char* op = "nn::gc_layer";
   const core::Tensor& hv = h.value();
   detail::check_ndim(hv, 3, op, "h");
@@ -44,78 +40,57 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   detail::check_dim(gc.in(), in, op, "GraphConv in features");
   detail::check_dim(gc.att.value().numel(), K * K, op, "att size (K*K)");
   detail::check_dim(bn.channels(), K * out, op, "BatchNorm channels (K * out)");
+  check_batch_norm_state(bn.buffers, B, K * out, training);
   const bool rec = ad::needs_grad({&h, &gc.weight, &gc.att, &gc.bias, &bn.weight, &bn.bias});
   const int64_t n = B * K * out;
+  kernels::GcLayerWeights w;
+  w.weight = gc.weight.value().data(), w.att = gc.att.value().data(), w.bias = gc.bias.value().data();
+  w.bn_weight = bn.weight.value().data(), w.bn_bias = bn.bias.value().data();
+  w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
+  w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
+  core::Tensor mask = dropout_mask({B, K, out}, p_drop, training, rng);
+  const bool dropped = mask.numel() != 0;
   auto saved = rec ? std::make_shared<GcSaved>() : nullptr;
-  float* S;
-  float* xhat;
-  float* invstd;
+  // Without a tape S and xhat are temporaries; with one they are kept.
+  ScratchLease tmp(rec ? 0 : size_t(2 * n));
+  float* S = tmp.data();
+  float* xhat = tmp.data() + n;
+  float* invstd = nullptr;
   if (rec) {
     saved->S = core::Tensor({B, K, out});
     saved->xhat = core::Tensor({B, K, out});
     saved->invstd = core::Tensor({K * out});
     S = saved->S.data(), xhat = saved->xhat.data(), invstd = saved->invstd.data();
-  } else {
-    S = detail::scratch(3, size_t(n));
-    xhat = detail::scratch(4, size_t(n));
-    invstd = detail::scratch(5, size_t(K * out));
   }
   core::Tensor y({B, K, out});
-  // Eq. 1: z = att (h W) + bias, written into xhat's buffer and normalised there in place
-  graph_conv_forward(hv.data(), B, K, in, out, gc.weight.value().data(), gc.att.value().data(),
-                     gc.bias.value().data(), S, xhat);
-  // flatBN over the B rows of K*out columns, then tanh
-  batch_norm_forward(xhat, B, K * out, bn.weight.value().data(), bn.bias.value().data(),
-                     bn.buffers, training, bn.eps, bn.momentum, xhat, y.data(), invstd);
-  float* py = y.data();
-  core::parallel_for(n, kGrain, [&](int64_t i0, int64_t i1) {
-    for (int64_t i = i0; i < i1; ++i) py[i] = std::tanh(py[i]);
-  });
-  core::Tensor mask = dropout_mask(y.shape(), p_drop, training, rng);
-  core::Tensor result_value;
-  if (mask.numel() != 0) {
-    result_value = core::Tensor(y.shape());
-    const float* pm = mask.data();
-    float* pr = result_value.data();
-    core::parallel_for(n, kGrain, [&](int64_t i0, int64_t i1) {
-      for (int64_t i = i0; i < i1; ++i) pr[i] = py[i] * pm[i];
-    });
+  core::Tensor result_value = dropped ? core::Tensor({B, K, out}) : core::Tensor();
+  kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? mask.data() : nullptr, S,
+                            xhat, invstd, y.data(), dropped ? result_value.data() : y.data());
+  if (training) ++bn.buffers.num_batches_tracked;
+  if (dropped) {
     if (rec) saved->y = std::move(y), saved->mask = std::move(mask);
   } else {
     result_value = std::move(y);
   }
   ad::Var result = ad::make_result(std::move(result_value), rec, op);
   if (!rec) return result;
-  detail::NodePtr hn = h.node(), wn = gc.weight.node(), an = gc.att.node(), bn_ = gc.bias.node(),
-                  gn = bn.weight.node(), betan = bn.bias.node(), on = result.node();
-  ad::tape().record([=]() {
-    const core::Tensor* dout = detail::out_grad(on);
-    if (!dout) return;
-    const bool dropped = saved->mask.numel() != 0;
-    const float* yv = dropped ? saved->y.data() : on->value.data();
-    const float* d = dout->data();
-    const float* pm = dropped ? saved->mask.data() : nullptr;
-    // d tanh: du = dy (1 - y^2), dy = dout * mask
-    float* du = detail::scratch(6, size_t(n));
-    core::parallel_for(n, kGrain, [&](int64_t i0, int64_t i1) {
-      for (int64_t i = i0; i < i1; ++i) {
-        const float dy = dropped ? d[i] * pm[i] : d[i];
-        du[i] = dy * (1.0f - yv[i] * yv[i]);
-      }
-    });
-    core::Tensor* dgamma = detail::grad_target(gn);
-    core::Tensor* dbeta = detail::grad_target(betan);
-    float* dz = detail::scratch(7, size_t(n));
-    batch_norm_backward(du, saved->xhat.data(), saved->invstd.data(), gn->value.data(), B, K * out,
-                        training, dz, false, dgamma ? dgamma->data() : nullptr,
-                        dbeta ? dbeta->data() : nullptr);
-    core::Tensor* dh = detail::grad_target(hn);
-    core::Tensor* dw = detail::grad_target(wn);
-    core::Tensor* da = detail::grad_target(an);
-    core::Tensor* db = detail::grad_target(bn_);
-    graph_conv_backward(dz, hn->value.data(), saved->S.data(), B, K, in, out, wn->value.data(),
-                        an->value.data(), dh ? dh->data() : nullptr, true, dw ? dw->data() : nullptr,
-                        da ? da->data() : nullptr, db ? db->data() : nullptr);
+  ad::record(result, [=, hn = h.node(), wn = gc.weight.node(), an = gc.att.node(), bn_ = gc.bias.node(),
+                      gn = bn.weight.node(), betan = bn.bias.node()](const ad::Node& o) {
+    const bool masked = saved->mask.numel() != 0;
+    kernels::GcLayerWeights wb = w;
+    wb.weight = wn->value.data(), wb.att = an->value.data(), wb.bn_weight = gn->value.data();
+    kernels::GcLayerGrads g;
+    auto ptr = [](core::Tensor* t) { return t ? t->data() : nullptr; };
+    g.dh = ptr(ad::grad_target(hn));
+    g.dweight = ptr(ad::grad_target(wn));
+    g.datt = ptr(ad::grad_target(an));
+    g.dbias = ptr(ad::grad_target(bn_));
+    g.dbn_weight = ptr(ad::grad_target(gn));
+    g.dbn_bias = ptr(ad::grad_target(betan));
+    ScratchLease scratch(kernels::gc_layer_backward_scratch(B, K, out));
+    kernels::gc_layer_backward(pool_exec(), o.grad.data(), masked ? saved->mask.data() : nullptr,
+                               masked ? saved->y.data() : o.value.data(), saved->xhat.data(), saved->invstd.data(),
+                               saved->S.data(), hn->value.data(), B, K, in, out, wb, training, g, scratch.data());
   });
   return result;
 }
@@ -131,9 +106,9 @@ void GCBlock::init(core::Rng& rng) {
   gc2.init_uniform(rng);
 }
 
-ad::Var GCBlock::forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng) {
-  ad::Var z = gc_layer(h, gc1, bn1, training, p_drop, rng);
-  z = gc_layer(z, gc2, bn2, training, p_drop, rng);
+ad::Var GCBlock::forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path) {
+  ad::Var z = gc_layer(h, gc1, bn1, training, p_drop, rng, path);
+  z = gc_layer(z, gc2, bn2, training, p_drop, rng, path);
   return nn::add(z, h);  // identity skip every two layers
 }
 
@@ -152,9 +127,9 @@ void GCStack::init(core::Rng& rng) {
   for (GCBlock& b : blocks) b.init(rng);
 }
 
-ad::Var GCStack::forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng) {
+ad::Var GCStack::forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path) {
   ad::Var z = h;
-  for (GCBlock& b : blocks) z = b.forward(z, training, p_drop, rng);
+  for (GCBlock& b : blocks) z = b.forward(z, training, p_drop, rng, path);
   return z;
 }
 

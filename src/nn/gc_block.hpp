@@ -1,8 +1,8 @@
 // The GCN trunk's building blocks (SPEC "Building blocks"; paper Eq. 1 and Sec. 3.2):
-//   gc_layer:  dropout(tanh(flatBN(GraphConv(h))))  -- one fused op, forward and backward in
-//              one place (GraphConv + BatchNorm over the K*F (node, feature) columns + tanh +
-//              dropout), so the hot path keeps 3 saved tensors and no per-step temporaries;
-//              tests check it against the composition of the separate ops.
+//   gc_layer:  dropout(tanh(flatBN(GraphConv(h))))  -- one fused op on the tape over the fused
+//              kernel (kernels/gc_layer.hpp: GraphConv + BatchNorm over the K*F (node, feature)
+//              columns + tanh + dropout), keeping 3 saved tensors (4 with dropout); tests check
+//              it against LayerPath::Composite, the chain of the separate ops.
 //   GCBlock:   z = gc_layer(gc1, bn1, h); z = gc_layer(gc2, bn2, z); return z + h  (GC_Block)
 //   GCStack:   three GCBlocks .0 .1 .2 (gc_block_c, and the first part of end_gcn_1)
 //   GCIn:      start_gcn = gc_layer(GraphConv T->F, bn1d)  (PreGCN)
@@ -19,9 +19,13 @@
 
 namespace rc::nn {
 
+// Which implementation a GC layer runs: the fused kernel (kernels/gc_layer.hpp, the default) or
+// the chain of separate ops it is tested against. Same numbers either way.
+enum class LayerPath { Fused, Composite };
+
 // h [B,K,a] -> [B,K,b]. bn has K*b channels (flattened (node, feature) columns).
 ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training, float p_drop,
-                 core::Rng& rng);
+                 core::Rng& rng, LayerPath path = LayerPath::Fused);
 // The same computation composed of the separate ops (graph_conv, batch_norm, tanh, dropout);
 // the reference the fused op is tested against.
 ad::Var gc_layer_composite(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training,
@@ -33,7 +37,7 @@ struct GCBlock {
   GCBlock() = default;
   GCBlock(int width, int nodes, float bn_eps, double bn_momentum);
   void init(core::Rng& rng);
-  ad::Var forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng);
+  ad::Var forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path);
   void visit(StateVisitor& v, const std::string& prefix);  // gc1, bn1, gc2, bn2
 };
 
@@ -42,7 +46,7 @@ struct GCStack {
   GCStack() = default;
   GCStack(int width, int nodes, float bn_eps, double bn_momentum, int count = 3);
   void init(core::Rng& rng);
-  ad::Var forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng);
+  ad::Var forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path);
   void visit(StateVisitor& v, const std::string& prefix);  // prefix + "0." ...
 };
 
@@ -52,14 +56,11 @@ struct GCIn {
   GCIn() = default;
   GCIn(int in, int out, int nodes, float bn_eps, double bn_momentum);
   void init(core::Rng& rng) { gcn.init_uniform(rng); }
-  ad::Var forward(const ad::Var& x, bool training, float p_drop, core::Rng& rng) {
-    return gc_layer(x, gcn, bn1d, training, p_drop, rng);
+  ad::Var forward(const ad::Var& x, bool training, float p_drop, core::Rng& rng, LayerPath path) {
+    return gc_layer(x, gcn, bn1d, training, p_drop, rng, path);
   }
   void visit(StateVisitor& v, const std::string& prefix);  // gcn., bn1d.
 };
 
-// Process-wide switch for tests and the crosscheck: false makes gc_layer run the composite.
-void set_fused_gc_layer(bool on);
-bool fused_gc_layer();
 
 }  // namespace rc::nn

@@ -1,11 +1,11 @@
-// Linear layer forward/backward (see linear.hpp).
+// Linear layer on the tape (see linear.hpp); the math is kernels/linear.cpp.
 #include "nn/linear.hpp"
 
 #include <cmath>
 
-#include "core/gemm.hpp"
+#include "kernels/linear.hpp"
+#include "nn/exec.hpp"
 #include "nn/op_util.hpp"
-#include "nn/reduce.hpp"
 
 namespace rc::nn {
 
@@ -22,46 +22,18 @@ ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) {
   core::Shape shape = xv.shape();
   shape.back() = out;
   core::Tensor y(shape);
-  // y = x W^T (one GEMM over all rows), then + b
-  core::GemmArgs g;
-  g.trans_b = true;
-  g.m = rows, g.n = out, g.k = in;
-  g.a = xv.data(), g.lda = in;
-  g.b = w.data(), g.ldb = in;
-  g.c = y.data(), g.ldc = out;
-  core::gemm(g);
-  if (bias.defined()) {
-    const float* b = bias.value().data();
-    float* yp = y.data();
-    for (int64_t r = 0; r < rows; ++r)
-      for (int64_t o = 0; o < out; ++o) yp[r * out + o] += b[o];
-  }
+  const float* bp = bias.defined() ? bias.value().data() : nullptr;
+  kernels::linear_forward(pool_exec(), xv.data(), rows, in, out, w.data(), bp, y.data());
   const bool rec = ad::needs_grad({&x, &weight, &bias});
   ad::Var result = ad::make_result(std::move(y), rec, op);
   if (!rec) return result;
-  detail::NodePtr xn = x.node(), wn = weight.node(), bn = bias.defined() ? bias.node() : nullptr,
-                  on = result.node();
-  ad::tape().record([xn, wn, bn, on, rows, in, out]() {
-    const core::Tensor* dy = detail::out_grad(on);
-    if (!dy) return;
-    if (core::Tensor* dx = detail::grad_target(xn)) {  // dx += dy W
-      core::GemmArgs g;
-      g.m = rows, g.n = in, g.k = out;
-      g.a = dy->data(), g.lda = out;
-      g.b = wn->value.data(), g.ldb = in;
-      g.beta = 1.0f, g.c = dx->data(), g.ldc = in;
-      core::gemm(g);
-    }
-    if (core::Tensor* dw = detail::grad_target(wn)) {  // dW += dy^T x
-      core::GemmArgs g;
-      g.trans_a = true;
-      g.m = out, g.n = in, g.k = rows;
-      g.a = dy->data(), g.lda = out;
-      g.b = xn->value.data(), g.ldb = in;
-      g.beta = 1.0f, g.c = dw->data(), g.ldc = in;
-      core::gemm(g);
-    }
-    if (core::Tensor* db = detail::grad_target(bn)) add_column_sums(dy->data(), rows, out, db->data());
+  ad::record(result, [xn = x.node(), wn = weight.node(), bn = bias.defined() ? bias.node() : nullptr, rows, in,
+                      out](const ad::Node& o) {
+    core::Tensor* dx = ad::grad_target(xn);
+    core::Tensor* dw = ad::grad_target(wn);
+    core::Tensor* db = ad::grad_target(bn);
+    kernels::linear_backward(pool_exec(), o.grad.data(), xn->value.data(), rows, in, out, wn->value.data(),
+                             dx ? dx->data() : nullptr, dw ? dw->data() : nullptr, db ? db->data() : nullptr);
   });
   return result;
 }

@@ -1,9 +1,5 @@
-// Adam and clip_grad_value (contract and formulas: optim.hpp).
-//
-// Each update line below is one torch op of _single_tensor_adam (torch 1.13), in its order;
-// std::fma marks the ops whose vectorised CPU kernels fuse a multiply-add (add with alpha,
-// addcmul), so results match torch bit for bit on FMA hardware (checked on 10^5 elements over
-// three steps). The file is built with -ffp-contract=off, so no other operation is fused.
+// Adam and clip_grad_value over the model's parameters (contract: optim.hpp); the arithmetic
+// is kernels/adam.cpp (checked bit for bit against torch on 10^5 elements over three steps).
 #include "nn/optim.hpp"
 
 #include <cmath>
@@ -11,6 +7,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "kernels/adam.hpp"
 
 namespace rc::nn {
 
@@ -34,13 +31,9 @@ Adam::Adam(std::vector<ad::Var> params, AdamConfig config) : params_(std::move(p
 }
 
 void Adam::step() {
-  // Scalars as torch forms them: Python doubles, rounded to float32 where they meet a tensor.
-  const float wd = static_cast<float>(config_.weight_decay);
-  const float beta1 = static_cast<float>(config_.beta1);
-  const float one_minus_beta1 = static_cast<float>(1.0 - config_.beta1);
-  const float beta2 = static_cast<float>(config_.beta2);
-  const float one_minus_beta2 = static_cast<float>(1.0 - config_.beta2);
-  const float eps = static_cast<float>(config_.eps);
+  kernels::AdamHyper h;
+  h.lr = config_.lr, h.beta1 = config_.beta1, h.beta2 = config_.beta2, h.eps = config_.eps;
+  h.weight_decay = config_.weight_decay;
   for (size_t i = 0; i < params_.size(); ++i) {
     ad::Var& param = params_[i];
     if (!param.has_grad()) continue;   // torch: p.grad is None -> skipped
@@ -49,22 +42,7 @@ void Adam::step() {
     core::check_same_shape(grad.shape(), p.shape(), "Adam::step (gradient vs parameter)");
     core::check_same_shape(exp_avg_[i].shape(), p.shape(), "Adam::step (state vs parameter)");
     const int64_t t = ++param_steps_[i];
-    const double bias_correction1 = 1.0 - std::pow(config_.beta1, static_cast<double>(t));
-    const double bias_correction2 = 1.0 - std::pow(config_.beta2, static_cast<double>(t));
-    const float neg_step_size = static_cast<float>(-(config_.lr / bias_correction1));
-    const float bias_correction2_sqrt = static_cast<float>(std::sqrt(bias_correction2));
-    float* pv = p.data();
-    const float* gv = grad.data();
-    float* m = exp_avg_[i].data();
-    float* v = exp_avg_sq_[i].data();
-    const int64_t n = p.numel();
-    for (int64_t k = 0; k < n; ++k) {
-      const float g = config_.weight_decay != 0.0 ? std::fma(pv[k], wd, gv[k]) : gv[k];  // grad.add(p, alpha=wd)
-      m[k] = std::fma(g, one_minus_beta1, m[k] * beta1);          // exp_avg.mul_(b1).add_(g, alpha=1-b1)
-      v[k] = std::fma(one_minus_beta2 * g, g, v[k] * beta2);      // exp_avg_sq.mul_(b2).addcmul_(g, g, value=1-b2)
-      const float denom = std::sqrt(v[k]) / bias_correction2_sqrt + eps;  // (v.sqrt() / sqrt(bc2)).add_(eps)
-      pv[k] = pv[k] + (neg_step_size * m[k]) / denom;             // p.addcdiv_(m, denom, value=-lr/bc1)
-    }
+    kernels::adam_step(h, t, p.data(), grad.data(), exp_avg_[i].data(), exp_avg_sq_[i].data(), p.numel());
   }
   ++step_count;
 }
@@ -100,12 +78,7 @@ void clip_grad_value(std::vector<ad::Var>& params, float clip) {
   for (ad::Var& param : params) {
     if (!param.has_grad()) continue;
     core::Tensor& g = param.grad_buffer();
-    float* d = g.data();
-    for (int64_t k = 0; k < g.numel(); ++k) {
-      // clamp_(-clip, clip); comparisons are false for NaN, which therefore passes through
-      if (d[k] < -clip) d[k] = -clip;
-      else if (d[k] > clip) d[k] = clip;
-    }
+    kernels::clip_by_value(g.data(), g.numel(), clip);
   }
 }
 

@@ -3,9 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "autodiff/op_util.hpp"
-#include "autodiff/ops.hpp"
 #include "gradcheck_util.hpp"
+#include "test_ops.hpp"
 
 namespace rc::ad {
 namespace {
@@ -18,7 +17,7 @@ Var bad_square(const Var& x) {
   Var res = make_result(std::move(out), rec, "bad_square");
   if (rec) {
     auto xn = x.node();
-    detail::record(res, [xn](const Node& o) {
+    record(res, [xn](const Node& o) {
       Tensor g(xn->value.shape());
       for (int64_t i = 0; i < g.numel(); ++i) g[i] = o.grad[i] * xn->value[i];
       xn->accumulate_grad(std::move(g));
@@ -39,14 +38,14 @@ TEST(AutodiffGradcheck, DetectsWrongDerivative) {
 TEST(AutodiffGradcheck, RejectsAllZeroGradient) {
   // clamp far outside its range: gradient exactly 0 everywhere (and numerically 0 too).
   const Tensor x({3}, {5.0f, 6.0f, 7.0f});
-  const GradcheckResult r = gradcheck([](const std::vector<Var>& v) { return clamp(v[0], -1.0f, 1.0f); }, {x});
+  const GradcheckResult r = gradcheck([](const std::vector<Var>& v) { return testing::clamp(v[0], -1.0f, 1.0f); }, {x});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.message.find("all zeros"), std::string::npos) << r.message;
 }
 
 TEST(AutodiffGradcheck, AcceptsCorrectDerivativeAndReportsWorst) {
   const Tensor x = testing::rand({4}, 2);
-  const GradcheckResult r = gradcheck([](const std::vector<Var>& v) { return square(v[0]); }, {x});
+  const GradcheckResult r = gradcheck([](const std::vector<Var>& v) { return testing::square(v[0]); }, {x});
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.worst_error, 1e-3);
   EXPECT_EQ(r.input, 0u);

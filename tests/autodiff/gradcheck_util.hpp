@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "autodiff/gradcheck.hpp"
-#include "autodiff/ops.hpp"
 
 namespace rc::ad::testing {
 
@@ -52,8 +51,7 @@ inline void expect_same_function(const GradcheckFn& fused, const GradcheckFn& co
     std::vector<Var> leaves;
     for (const Tensor& t : inputs) leaves.emplace_back(t, true);
     Var y = (*fns[k])(leaves);
-    Tensor w = rand(y.shape(), 77);
-    backward(sum_all(mul(y, Var(w))));
+    tape().backward(y, rand(y.shape(), 77));  // gradients of sum(y * w)
     values.push_back(y.value());
     for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
   }

@@ -4,14 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include "autodiff/ops.hpp"
 #include "core/error.hpp"
 #include "gradcheck_util.hpp"
+#include "test_ops.hpp"
 
 namespace rc::ad {
 namespace {
 
-using testing::expect_values;
+using namespace testing;  // the test-only ops (test_ops.hpp) and helpers
 
 TEST(AutodiffVar, ValueUsedTwice) {
   // b = a + a; c = b * b = 4 a^2 -> dc/da = 8 a.

@@ -16,9 +16,9 @@
 namespace rc::model {
 namespace {
 
-void expect_bundle_passes(const std::string& path) {
+void expect_bundle_passes(const std::string& path, nn::LayerPath layers = nn::LayerPath::Fused) {
   const core::Bundle b = core::read_tns(path);
-  const CrosscheckReport rep = compare_bundle_results(b, compute_bundle_results(b));
+  const CrosscheckReport rep = compare_bundle_results(b, compute_bundle_results(b, layers));
   int shown = 0;
   for (const CrosscheckLine& l : rep.lines)
     if (!l.ok && shown++ < 10) ADD_FAILURE() << l.name << ": max_abs " << l.max_abs << " > tol " << l.tol << "  " << l.note;
@@ -51,9 +51,7 @@ INSTANTIATE_TEST_SUITE_P(Committed, GoldenBundle,
 TEST(Crosscheck, CompositeGcLayersPassToo) {
   const std::string path = rc::testing::shared_dir() + "/oracle/bundles/tiny.tns";
   RC_REQUIRE_PATH(path);
-  nn::set_fused_gc_layer(false);
-  expect_bundle_passes(path);
-  nn::set_fused_gc_layer(true);
+  expect_bundle_passes(path, nn::LayerPath::Composite);
 }
 
 // Further bundles (e.g. larger ones made with make_bundle.py) from a folder, if given.

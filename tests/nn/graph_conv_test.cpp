@@ -41,8 +41,8 @@ TEST(GraphConv, GradientsMatchFiniteDifferences) {
 
 // Runs one layer + a weighted sum + backward; returns output and all gradients.
 std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor& h0, int threads) {
+  const int saved_threads = core::num_threads();
   core::set_num_threads(threads);
-  set_fused_gc_layer(fused);
   core::Rng init(21);
   GraphConv gc(4, 6, 5);
   gc.init_uniform(init);
@@ -50,11 +50,9 @@ std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor
   bn.weight.mutable_value() = ad::uniform_tensor({30}, init, 0.5f, 1.5f);
   ad::Var h(h0, true);
   core::Rng drop(5);
-  ad::Var y = gc_layer(h, gc, bn, true, p_drop, drop);
-  const ad::Var w(ad::uniform_tensor(y.shape(), init));
-  ad::backward(ad::sum_all(ad::mul(y, w)));
-  set_fused_gc_layer(true);
-  core::set_num_threads(2);
+  ad::Var y = gc_layer(h, gc, bn, true, p_drop, drop, fused ? LayerPath::Fused : LayerPath::Composite);
+  ad::tape().backward(y, ad::uniform_tensor(y.shape(), init));  // d/d. of sum(y * w)
+  core::set_num_threads(saved_threads);
   return {y.value(), h.grad(), gc.weight.grad(), gc.att.grad(), gc.bias.grad(), bn.weight.grad(), bn.bias.grad(),
           bn.buffers.running_mean, bn.buffers.running_var};
 }

@@ -1,5 +1,5 @@
-// GEMM entry points (contract: gemm.hpp): argument checks, the naive reference, and the
-// cache-blocked driver that packs A and B into panels for the micro-kernel (gemm_kernel.cpp).
+// GEMM entry points (contract: gemm.hpp): argument validation, the naive reference, and the
+// cache-blocked driver that packs A and B into panels for the micro-kernel (gemm_micro.cpp).
 //
 // Blocking (Goto/BLIS style): C is cut into macro tiles of up to kMC x kNC; the threads take
 // tiles (of all batch items) one at a time and split nothing else. K is cut into fixed blocks of kKC, so
@@ -7,21 +7,17 @@
 // from the micro-kernel. Edge tiles are zero-padded to the register block and computed by the
 // same kernel, so an element's arithmetic never depends on where its tile lies, on the tile
 // size or on the thread count.
-#include "core/gemm.hpp"
+#include "kernels/gemm.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <string>
-#include <vector>
 
-#include "core/error.hpp"
-#include "core/gemm_kernel.hpp"
-#include "core/thread_pool.hpp"
+#include "kernels/gemm_micro.hpp"
 
-namespace rc::core {
+namespace rc::kernels {
 namespace {
 
 using detail::kGemmMR;
@@ -31,41 +27,11 @@ constexpr int64_t kKC = 256;                 // K block: fixes the summation ord
 constexpr int64_t kMC = 16 * kGemmMR;        // rows of A packed per macro tile (L2)
 constexpr int64_t kNC = 8 * kGemmNR;         // columns of B packed per macro tile
 
-void check_args(const GemmArgs& g, const char* who) {
-  const std::string w(who);
-  if (g.m < 0 || g.n < 0 || g.k < 0) {
-    fail(w + ": negative dimension (m=" + std::to_string(g.m) + " n=" + std::to_string(g.n) +
-         " k=" + std::to_string(g.k) + ")");
-  }
-  const int64_t a_rows = g.trans_a ? g.k : g.m, a_cols = g.trans_a ? g.m : g.k;
-  const int64_t b_rows = g.trans_b ? g.n : g.k, b_cols = g.trans_b ? g.k : g.n;
-  if (a_rows > 0 && a_cols > 0) {
-    if (g.a == nullptr) fail(w + ": A is null");
-    if (g.lda < a_cols) fail(w + ": lda=" + std::to_string(g.lda) + " is smaller than A's row length " + std::to_string(a_cols));
-  }
-  if (b_rows > 0 && b_cols > 0) {
-    if (g.b == nullptr) fail(w + ": B is null");
-    if (g.ldb < b_cols) fail(w + ": ldb=" + std::to_string(g.ldb) + " is smaller than B's row length " + std::to_string(b_cols));
-  }
-  if (g.m > 0 && g.n > 0) {
-    if (g.c == nullptr) fail(w + ": C is null");
-    if (g.ldc < g.n) fail(w + ": ldc=" + std::to_string(g.ldc) + " is smaller than n=" + std::to_string(g.n));
-  }
-}
-
 inline float a_at(const GemmArgs& g, int64_t i, int64_t p) {
   return g.trans_a ? g.a[p * g.lda + i] : g.a[i * g.lda + p];
 }
 inline float b_at(const GemmArgs& g, int64_t p, int64_t j) {
   return g.trans_b ? g.b[j * g.ldb + p] : g.b[p * g.ldb + j];
-}
-
-// 64-byte aligned scratch owned by each thread, grown on demand (never shrunk).
-float* scratch(std::vector<float>& buf, int64_t floats) {
-  const size_t need = static_cast<size_t>(floats) + 16;
-  if (buf.size() < need) buf.assign(need, 0.0f);
-  auto addr = reinterpret_cast<std::uintptr_t>(buf.data());
-  return buf.data() + ((64 - (addr & 63)) & 63) / sizeof(float);
 }
 
 // Packs op(A)[i0 .. i0+mc, p0 .. p0+kc) as ceil(mc/MR) panels of kc x MR (zero rows past mc).
@@ -131,17 +97,11 @@ void scale_only(const GemmArgs& g) {
   }
 }
 
-struct Scratch {
-  std::vector<float> a, b;
-};
-
 // One macro tile: rows [i0, i0+mc), columns [j0, j0+nc) of C.
-void compute_tile(const GemmArgs& g, int64_t i0, int64_t mc, int64_t j0, int64_t nc, Scratch& s) {
-  const int64_t kc_max = std::min(kKC, g.k);
-  const int64_t mc_pad = (mc + kGemmMR - 1) / kGemmMR * kGemmMR;
-  const int64_t nc_pad = (nc + kGemmNR - 1) / kGemmNR * kGemmNR;
-  float* apack = scratch(s.a, mc_pad * kc_max);
-  float* bpack = scratch(s.b, nc_pad * kc_max);
+// `pack` holds kMC*kKC + kNC*kKC floats, 64-byte aligned.
+void compute_tile(const GemmArgs& g, int64_t i0, int64_t mc, int64_t j0, int64_t nc, float* pack) {
+  float* apack = pack;
+  float* bpack = pack + kMC * kKC;
   alignas(64) float edge[kGemmMR * kGemmNR];
   for (int64_t p0 = 0; p0 < g.k; p0 += kKC) {
     const int64_t kc = std::min(kKC, g.k - p0);
@@ -192,7 +152,14 @@ void choose_tiles(int64_t m, int64_t n, int64_t tiles_wanted, int64_t& mc, int64
   }
 }
 
-void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t stride_b, int64_t stride_c) {
+float* aligned_pack(const Exec& ex) {
+  float* p = ex.thread_scratch(ex.self, gemm_scratch_floats());
+  const auto addr = reinterpret_cast<std::uintptr_t>(p);
+  return p + ((64 - (addr & 63)) & 63) / sizeof(float);
+}
+
+void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t stride_a, int64_t stride_b,
+                 int64_t stride_c) {
   if (g.m == 0 || g.n == 0 || count == 0) return;
   if (g.k == 0) {
     for (int64_t b = 0; b < count; ++b) {
@@ -202,7 +169,7 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
     }
     return;
   }
-  const int threads = num_threads();
+  const int threads = ex.run ? ex.threads : 1;
   const double flops = 2.0 * static_cast<double>(g.m) * static_cast<double>(g.n) *
                        static_cast<double>(g.k) * static_cast<double>(count);
   // Below ~20 MFLOP (~0.15 ms on one core) waking the pool costs about what it saves (measured on
@@ -214,7 +181,7 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
   const int64_t tiles_m = (g.m + mc - 1) / mc, tiles_n = (g.n + nc - 1) / nc;
   const int64_t per_item = tiles_m * tiles_n;
   auto body = [&](int64_t t0, int64_t t1) {
-    thread_local Scratch s;
+    float* pack = aligned_pack(ex);
     for (int64_t t = t0; t < t1; ++t) {
       const int64_t item = t / per_item, tile = t % per_item;
       GemmArgs gi = g;
@@ -222,7 +189,7 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
       gi.b = g.b + item * stride_b;
       gi.c = g.c + item * stride_c;
       const int64_t i0 = (tile / tiles_n) * mc, j0 = (tile % tiles_n) * nc;
-      compute_tile(gi, i0, std::min(mc, g.m - i0), j0, std::min(nc, g.n - j0), s);
+      compute_tile(gi, i0, std::min(mc, g.m - i0), j0, std::min(nc, g.n - j0), pack);
     }
   };
   const int64_t total = count * per_item;
@@ -234,15 +201,55 @@ void run_batched(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t str
   // work on the machine simply takes fewer tiles. Each tile is still computed whole by one
   // thread, so the results do not depend on which thread took it.
   std::atomic<int64_t> next_tile{0};
-  parallel_for(threads, 1, [&](int64_t, int64_t) {
+  for_range(ex, threads, 1, [&](int64_t, int64_t) {
     for (int64_t t = next_tile.fetch_add(1); t < total; t = next_tile.fetch_add(1)) body(t, t + 1);
   });
 }
 
 }  // namespace
 
+const char* gemm_error_text(GemmError e) {
+  switch (e) {
+    case GemmError::Ok: return "ok";
+    case GemmError::NegativeDim: return "negative dimension";
+    case GemmError::NullA: return "A is null";
+    case GemmError::SmallLda: return "lda is smaller than A's row length";
+    case GemmError::NullB: return "B is null";
+    case GemmError::SmallLdb: return "ldb is smaller than B's row length";
+    case GemmError::NullC: return "C is null";
+    case GemmError::SmallLdc: return "ldc is smaller than n";
+    case GemmError::NegativeCount: return "negative batch count";
+    case GemmError::NegativeStride: return "negative operand stride";
+    case GemmError::OverlappingC: return "stride_c makes the C matrices overlap (need >= m*ldc)";
+  }
+  return "unknown gemm error";
+}
+
+GemmError gemm_check(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t stride_b, int64_t stride_c) {
+  if (g.m < 0 || g.n < 0 || g.k < 0) return GemmError::NegativeDim;
+  const int64_t a_rows = g.trans_a ? g.k : g.m, a_cols = g.trans_a ? g.m : g.k;
+  const int64_t b_rows = g.trans_b ? g.n : g.k, b_cols = g.trans_b ? g.k : g.n;
+  if (a_rows > 0 && a_cols > 0) {
+    if (g.a == nullptr) return GemmError::NullA;
+    if (g.lda < a_cols) return GemmError::SmallLda;
+  }
+  if (b_rows > 0 && b_cols > 0) {
+    if (g.b == nullptr) return GemmError::NullB;
+    if (g.ldb < b_cols) return GemmError::SmallLdb;
+  }
+  if (g.m > 0 && g.n > 0) {
+    if (g.c == nullptr) return GemmError::NullC;
+    if (g.ldc < g.n) return GemmError::SmallLdc;
+  }
+  if (count < 0) return GemmError::NegativeCount;
+  if (stride_a < 0 || stride_b < 0) return GemmError::NegativeStride;
+  if (count > 1 && stride_c < g.m * g.ldc && g.m > 0 && g.n > 0) return GemmError::OverlappingC;
+  return GemmError::Ok;
+}
+
+size_t gemm_scratch_floats() { return size_t((kMC + kNC) * kKC + 16); }
+
 void gemm_naive(const GemmArgs& g) {
-  check_args(g, "gemm_naive");
   for (int64_t i = 0; i < g.m; ++i) {
     for (int64_t j = 0; j < g.n; ++j) {
       float acc = 0.0f;
@@ -254,21 +261,11 @@ void gemm_naive(const GemmArgs& g) {
   }
 }
 
-void gemm(const GemmArgs& args) {
-  check_args(args, "gemm");
-  run_batched(args, 1, 0, 0, 0);
-}
+void gemm(const Exec& ex, const GemmArgs& args) { run_batched(ex, args, 1, 0, 0, 0); }
 
-void gemm_batched(const GemmArgs& args, int64_t count, int64_t stride_a, int64_t stride_b,
+void gemm_batched(const Exec& ex, const GemmArgs& args, int64_t count, int64_t stride_a, int64_t stride_b,
                   int64_t stride_c) {
-  check_args(args, "gemm_batched");
-  if (count < 0) fail("gemm_batched: negative batch count " + std::to_string(count));
-  if (count > 1 && stride_c < args.m * args.ldc && args.m > 0 && args.n > 0) {
-    fail("gemm_batched: stride_c=" + std::to_string(stride_c) + " makes the C matrices overlap (need >= m*ldc = " +
-         std::to_string(args.m * args.ldc) + ")");
-  }
-  if (stride_a < 0 || stride_b < 0) fail("gemm_batched: negative operand stride");
-  run_batched(args, count, stride_a, stride_b, stride_c);
+  run_batched(ex, args, count, stride_a, stride_b, stride_c);
 }
 
-}  // namespace rc::core
+}  // namespace rc::kernels

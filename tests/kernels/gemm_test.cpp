@@ -1,4 +1,5 @@
-// Tests for core::gemm / gemm_batched against the plain triple loop gemm_naive: odd shapes (1,
+// Tests for kernels::gemm / gemm_batched (through the checked, pool-backed nn::gemm and on a
+// serial Exec) against the plain triple loop gemm_naive: odd shapes (1,
 // primes, sizes that are not multiples of the register or cache blocks), every transpose
 // combination, alpha/beta (beta = 0 must ignore NaN in C), leading dimensions larger than the
 // rows, K beyond one K block, and bit-identical results for 1, 2, 3 and 7 threads.
@@ -12,12 +13,18 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/gemm.hpp"
+#include "kernels/gemm.hpp"
+#include "nn/exec.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
 
 namespace rc::core {
 namespace {
+
+using kernels::GemmArgs;
+using kernels::gemm_naive;
+using nn::gemm;
+using nn::gemm_batched;
 
 // Restores the thread count a test changed.
 class ThreadCountGuard {
@@ -327,7 +334,8 @@ TEST(Gemm, RejectsBadArguments) {
   EXPECT_THROW(gemm(bad), rc::Error);
   bad = g;
   bad.ldc = 1;
-  EXPECT_THROW(gemm_naive(bad), rc::Error);
+  EXPECT_EQ(kernels::gemm_check(bad), kernels::GemmError::SmallLdc);
+  EXPECT_THROW(gemm(bad), rc::Error);
   bad = g;
   bad.m = -1;
   EXPECT_THROW(gemm(bad), rc::Error);
@@ -336,6 +344,19 @@ TEST(Gemm, RejectsBadArguments) {
   EXPECT_THROW(gemm(bad), rc::Error);
   EXPECT_THROW(gemm_batched(g, -1, 0, 6, 4), rc::Error);
   EXPECT_THROW(gemm_batched(g, 2, 0, 6, 1), rc::Error);   // overlapping C matrices
+}
+
+// The embedded core's way: a default (serial) Exec whose only hook hands out one caller-owned
+// scratch block. Same bits as the pool-backed call.
+TEST(Gemm, SerialExecWithCallerScratchMatchesPool) {
+  static std::vector<float> block(kernels::gemm_scratch_floats());
+  kernels::Exec serial;
+  serial.thread_scratch = [](void*, size_t floats) -> float* { return floats <= block.size() ? block.data() : nullptr; };
+  Problem pr(false, true, 97, 131, 300, 3, 1.0f, 0.0f, 11);
+  std::vector<float> via_pool = pr.c0, via_serial = pr.c0;
+  gemm(pr.args(via_pool));
+  kernels::gemm(serial, pr.args(via_serial));
+  EXPECT_EQ(via_pool, via_serial);
 }
 
 }  // namespace

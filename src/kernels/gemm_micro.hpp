@@ -1,4 +1,4 @@
-// Internal interface between the GEMM driver (gemm.cpp) and its micro-kernel (gemm_kernel.cpp).
+// Internal interface between the GEMM driver (gemm.cpp) and its micro-kernel (gemm_micro.cpp).
 //
 // The micro-kernel computes one kMR x kNR block of C from packed panels:
 //   acc[i][j] = sum_{p = 0..kc-1} a_panel[p*kMR + i] * b_panel[p*kNR + j]   (p ascending)
@@ -11,7 +11,7 @@
 
 #include <cstdint>
 
-namespace rc::core::detail {
+namespace rc::kernels::detail {
 
 #if defined(__AVX512F__)
 inline constexpr int kGemmMR = 9;    // 18 zmm accumulators + 2 B vectors + 1 broadcast
@@ -27,4 +27,4 @@ inline constexpr int kGemmNR = 8;
 void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, float* c, int64_t ldc,
                        float alpha, float beta, bool first);
 
-}  // namespace rc::core::detail
+}  // namespace rc::kernels::detail

@@ -1,13 +1,13 @@
-// GEMM micro-kernel: one kMR x kNR block of C from packed A and B panels (gemm_kernel.hpp).
+// GEMM micro-kernel: one kMR x kNR block of C from packed A and B panels (gemm_micro.hpp).
 //
 // Plain loops over compile-time sizes: at -O3 GCC keeps the kMR*kNR accumulators in vector
 // registers, broadcasts one A value and multiplies it with kNR/width B vectors per step. This
 // is the only file built with -ffp-contract=fast, so `acc += a*b` becomes one fused
 // multiply-add per term where the target has FMA (docs/numerics.md). Each accumulator sums its
 // kc products in ascending p, whatever the block's position in C.
-#include "core/gemm_kernel.hpp"
+#include "kernels/gemm_micro.hpp"
 
-namespace rc::core::detail {
+namespace rc::kernels::detail {
 
 void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float* __restrict b_panel,
                        float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
@@ -34,4 +34,4 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   }
 }
 
-}  // namespace rc::core::detail
+}  // namespace rc::kernels::detail

@@ -1,0 +1,94 @@
+// BatchNorm1d forward/backward (see batch_norm.hpp). Statistics per channel in double; each task
+// owns whole channel blocks, so results do not depend on the thread count.
+#include "kernels/batch_norm.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rc::kernels {
+namespace {
+constexpr int64_t kBlock = 64;  // channels per task
+
+template <class F>
+void for_channel_blocks(const Exec& ex, int64_t channels, F&& fn) {
+  const int64_t blocks = (channels + kBlock - 1) / kBlock;
+  for_range(ex, blocks, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t blk = b0; blk < b1; ++blk) fn(blk * kBlock, std::min(channels, (blk + 1) * kBlock));
+  });
+}
+}  // namespace
+
+void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
+                        const float* bias, float* rm, float* rv, bool training, double eps, double momentum,
+                        float* xhat, float* y, float* invstd) {
+  for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
+    double mean[kBlock], var[kBlock], istd[kBlock];
+    const int64_t w = c1 - c0;
+    if (training) {
+      for (int64_t c = 0; c < w; ++c) mean[c] = var[c] = 0.0;
+      for (int64_t r = 0; r < rows; ++r)
+        for (int64_t c = 0; c < w; ++c) mean[c] += double(x[r * channels + c0 + c]);
+      for (int64_t c = 0; c < w; ++c) mean[c] /= double(rows);
+      for (int64_t r = 0; r < rows; ++r)
+        for (int64_t c = 0; c < w; ++c) {
+          const double d = double(x[r * channels + c0 + c]) - mean[c];
+          var[c] += d * d;
+        }
+      for (int64_t c = 0; c < w; ++c) {
+        const double biased = var[c] / double(rows);
+        istd[c] = 1.0 / std::sqrt(biased + eps);
+        // running stats: (1 - m) old + m new, the variance unbiased
+        rm[c0 + c] = float((1.0 - momentum) * double(rm[c0 + c]) + momentum * mean[c]);
+        rv[c0 + c] = float((1.0 - momentum) * double(rv[c0 + c]) + momentum * var[c] / double(rows - 1));
+      }
+    } else {
+      for (int64_t c = 0; c < w; ++c) {
+        mean[c] = double(rm[c0 + c]);
+        istd[c] = 1.0 / std::sqrt(double(rv[c0 + c]) + eps);
+      }
+    }
+    if (invstd)
+      for (int64_t c = 0; c < w; ++c) invstd[c0 + c] = float(istd[c]);
+    for (int64_t r = 0; r < rows; ++r)
+      for (int64_t c = 0; c < w; ++c) {
+        const int64_t i = r * channels + c0 + c;
+        const float xh = float((double(x[i]) - mean[c]) * istd[c]);
+        if (xhat) xhat[i] = xh;
+        y[i] = xh * weight[c0 + c] + bias[c0 + c];
+      }
+  });
+}
+
+void batch_norm_backward(const Exec& ex, const float* dy, const float* xhat, const float* invstd,
+                         const float* weight, int64_t rows, int64_t channels, bool training, float* dx,
+                         bool accumulate, float* dweight, float* dbias) {
+  for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
+    double sdy[kBlock] = {}, sdyx[kBlock] = {};
+    const int64_t w = c1 - c0;
+    for (int64_t r = 0; r < rows; ++r)
+      for (int64_t c = 0; c < w; ++c) {
+        const int64_t i = r * channels + c0 + c;
+        sdy[c] += double(dy[i]);
+        sdyx[c] += double(dy[i]) * double(xhat[i]);
+      }
+    for (int64_t c = 0; c < w; ++c) {
+      if (dweight) dweight[c0 + c] += float(sdyx[c]);
+      if (dbias) dbias[c0 + c] += float(sdy[c]);
+    }
+    if (!dx) return;
+    double scale[kBlock], mdy[kBlock], mdyx[kBlock];
+    for (int64_t c = 0; c < w; ++c) {
+      scale[c] = double(weight[c0 + c]) * double(invstd[c0 + c]);
+      mdy[c] = training ? sdy[c] / double(rows) : 0.0;
+      mdyx[c] = training ? sdyx[c] / double(rows) : 0.0;
+    }
+    for (int64_t r = 0; r < rows; ++r)
+      for (int64_t c = 0; c < w; ++c) {
+        const int64_t i = r * channels + c0 + c;
+        const float g = float(scale[c] * (double(dy[i]) - mdy[c] - double(xhat[i]) * mdyx[c]));
+        dx[i] = accumulate ? dx[i] + g : g;
+      }
+  });
+}
+
+}  // namespace rc::kernels

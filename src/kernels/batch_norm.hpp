@@ -1,0 +1,29 @@
+// torch.nn.BatchNorm1d over rows: x holds N rows of C channels (channel = flat index mod C).
+// The encoder's MLPs use it over [B*nj, H] / [B*E, H]; flatBN (SPEC "flatBN") over [B, K*F]:
+// every (node, feature) pair has its own statistics over the batch.
+//   train: mean and biased variance per channel (double sums over rows in order), then
+//          running_mean = (1-m) running_mean + m mean, running_var = (1-m) running_var + m var_unbiased
+//   eval:  the running statistics;   y = (x - mean) / sqrt(var + eps) * weight + bias
+// Callers pass eps and momentum as the decimals torch applies (nn::decimal_of), need N >= 2 in
+// train mode, and count num_batches_tracked themselves.
+#pragma once
+
+#include <cstdint>
+
+#include "kernels/exec.hpp"
+
+namespace rc::kernels {
+
+// Writes y, and (when not null) xhat = (x - mean) * invstd and invstd per channel, both needed by
+// the backward. Train mode updates running_mean / running_var in place.
+void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
+                        const float* bias, float* running_mean, float* running_var, bool training, double eps,
+                        double momentum, float* xhat, float* y, float* invstd);
+
+// dx = (or +=, if accumulate) d/dx; dweight += sum dy xhat; dbias += sum dy. Any output may be null.
+//   train: dx = weight invstd (dy - mean(dy) - xhat mean(dy xhat));  eval: dx = weight invstd dy
+void batch_norm_backward(const Exec& ex, const float* dy, const float* xhat, const float* invstd,
+                         const float* weight, int64_t rows, int64_t channels, bool training, float* dx,
+                         bool accumulate, float* dweight, float* dbias);
+
+}  // namespace rc::kernels

@@ -1,0 +1,47 @@
+// The fused GCN layer, the trunk's hot path (SPEC "Building blocks"; paper Eq. 1, Sec. 3.2):
+//   z = att (h W) + bias            GraphConv, Eq. 1        (graph_conv.hpp)
+//   u = flatBN(z)                   BatchNorm over the K*b (node, feature) columns (batch_norm.hpp)
+//   y = tanh(u)                     (activations.hpp)
+//   out = y * mask                  dropout; mask null = identity (eval, p = 0)
+// One forward and one backward that call those kernels in order over caller-owned buffers, so a
+// layer keeps only S, xhat, invstd (and y when masked) for its backward and allocates nothing.
+// nn::gc_layer_composite chains the separate ops; the tests require both to agree.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "kernels/exec.hpp"
+
+namespace rc::kernels {
+
+struct GcLayerWeights {
+  const float* weight = nullptr;  // [in, out]
+  const float* att = nullptr;     // [K, K]
+  const float* bias = nullptr;    // [out]
+  const float* bn_weight = nullptr, * bn_bias = nullptr;  // [K*out]
+  float* running_mean = nullptr, * running_var = nullptr; // [K*out], updated in train mode
+  double bn_eps = 1e-5, bn_momentum = 0.1;                // torch's decimals (nn::decimal_of)
+};
+
+// h [B,K,in] -> out [B,K,out]. S and xhat: [B*K*out] each (xhat also holds z on the way);
+// invstd [K*out] or null; y [B*K*out]: tanh output; out may equal y when mask is null.
+void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
+                      const GcLayerWeights& w, bool training, const float* mask, float* S, float* xhat,
+                      float* invstd, float* y, float* result);
+
+// Floats of `scratch` gc_layer_backward needs.
+size_t gc_layer_backward_scratch(int64_t batch, int64_t nodes, int64_t out);
+
+struct GcLayerGrads {
+  float* dh = nullptr;        // [B,K,in], accumulated into
+  float* dweight = nullptr, * datt = nullptr, * dbias = nullptr, * dbn_weight = nullptr, * dbn_bias = nullptr;
+};
+
+// From dresult [B,K,out] and what the forward kept; every non-null gradient is accumulated.
+void gc_layer_backward(const Exec& ex, const float* dresult, const float* mask, const float* y, const float* xhat,
+                       const float* invstd, const float* S, const float* h, int64_t batch, int64_t nodes,
+                       int64_t in, int64_t out, const GcLayerWeights& w, bool training, const GcLayerGrads& g,
+                       float* scratch);
+
+}  // namespace rc::kernels
