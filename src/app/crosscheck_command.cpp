@@ -1,15 +1,15 @@
 // `reschunk crosscheck BUNDLE.tns [--out RESULT.tns] [--threads N] [--composite]`
 //
 // Loads an oracle crosscheck bundle, recomputes every expected quantity it holds with this
-// implementation (src/model/crosscheck.hpp), prints one line per quantity (name, max abs error,
+// implementation (src/crosscheck/crosscheck.hpp), prints one line per quantity (name, max abs error,
 // tolerance, ok/FAIL, worst entry) and a summary line, optionally writes the results under the
 // bundle's names (for the oracle's compare_bundle.py), and exits 1 if anything failed.
 #include <cstdio>
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
-#include "core/tns.hpp"
-#include "model/crosscheck.hpp"
+#include "io/tns.hpp"
+#include "crosscheck/crosscheck.hpp"
 #include "nn/gc_block.hpp"
 
 namespace rc::app {
@@ -23,14 +23,14 @@ int cmd_crosscheck(const Args& args) {
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
   nn::set_fused_gc_layer(!f.flag("composite"));
-  const core::Bundle expected = core::read_tns(f.str("bundle"));
-  core::Bundle results = model::compute_bundle_results(expected);
+  const core::Bundle expected = io::read_tns(f.str("bundle"));
+  core::Bundle results = crosscheck::compute_bundle_results(expected);
   if (f.has("out")) {
     results.comments.push_back("reschunk crosscheck results for " + f.str("bundle"));
-    core::write_tns(f.str("out"), results);
+    io::write_tns(f.str("out"), results);
   }
-  const model::CrosscheckReport rep = model::compare_bundle_results(expected, results);
-  for (const model::CrosscheckLine& l : rep.lines)
+  const crosscheck::CrosscheckReport rep = crosscheck::compare_bundle_results(expected, results);
+  for (const crosscheck::CrosscheckLine& l : rep.lines)
     std::printf("%-52s max_abs %.3e  tol %.3e  %-4s  %s\n", l.name.c_str(), l.max_abs, l.tol, l.ok ? "ok" : "FAIL",
                 l.note.c_str());
   std::printf("crosscheck %s: %s\n", f.str("bundle").c_str(), rep.summary.c_str());

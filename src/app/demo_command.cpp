@@ -12,9 +12,9 @@
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "eval/report.hpp"
-#include "train/checkpoint.hpp"
-#include "train/checkpoint_predictor.hpp"
-#include "train/run_config.hpp"
+#include "run/checkpoint.hpp"
+#include "eval/checkpoint_predictor.hpp"
+#include "run/run_config.hpp"
 #include "train/synthetic_eval.hpp"
 #include "train/synthetic_motion.hpp"
 #include "train/train_data.hpp"
@@ -26,8 +26,8 @@ namespace rc::app {
 namespace {
 
 // The demo's small configuration (docs/training.md "Demo"); flags and --config override it.
-train::RunConfig demo_config() {
-  train::RunConfig c = train::default_run_config("synthetic");
+run::RunConfig demo_config() {
+  run::RunConfig c = run::default_run_config("synthetic");
   c.model.hidden = 32;
   c.model.encoder_hidden = 16;
   c.model.encoder_mlp_hidden = 16;
@@ -62,15 +62,15 @@ int cmd_demo(const Args& args) {
   flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores); results do not depend on it");
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
-  train::RunConfig cfg = demo_config();
-  if (flags.has("config")) train::apply_config_file(flags.str("config"), cfg);
+  run::RunConfig cfg = demo_config();
+  if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
   if (flags.has("steps")) cfg.train.max_steps = flags.integer("steps");
   if (flags.has("batch")) cfg.train.batch = flags.integer("batch");
   if (flags.has("lr")) cfg.train.lr = flags.number("lr");
   if (flags.has("hidden")) cfg.model.hidden = static_cast<int>(flags.integer("hidden"));
   if (flags.has("seed")) cfg.train.seed = static_cast<uint64_t>(flags.integer("seed"));
   if (cfg.train.max_steps < 1) fail("reschunk demo: --steps must be >= 1");
-  train::validate_train_options(cfg.train, "reschunk demo: ");
+  run::validate_train_options(cfg.train, "reschunk demo: ");
   cfg.model.validate();
 
   const std::string out = flags.str("out");
@@ -85,7 +85,7 @@ int cmd_demo(const Args& args) {
   const train::RunSummary run = train::run_training(trainer, out, std::cout, false);
 
   const std::string ckpt = run.best_checkpoint.empty() ? run.last_checkpoint : run.best_checkpoint;
-  train::CheckpointPredictor model(train::read_checkpoint_file(ckpt), train::NoisePath::Deterministic);
+  eval::CheckpointPredictor model(io::read_checkpoint_file(ckpt), eval::NoisePath::Deterministic);
   const motion::MotionSet test = train::synthetic_test_set(cfg.train);
   const train::SyntheticWindows windows = train::synthetic_test_windows(test, data.windows);
   const eval::EvalResult r_model = train::evaluate_synthetic(windows, &model);
@@ -121,7 +121,7 @@ int cmd_demo(const Args& args) {
   viz::FigureOptions fo;
   fo.title = "demo: held-out synthetic window 0 (ground truth vs ResChunk)";
   const std::string fig = (std::filesystem::path(out) / "prediction.svg").string();
-  train::write_file_atomic(fig, viz::render_sequences(train::synthetic_skeleton(), cols, fo));
+  io::write_file_atomic(fig, viz::render_sequences(train::synthetic_skeleton(), cols, fo));
   std::cout << "wrote " << fig << ", " << (std::filesystem::path(out) / "loss.svg").string() << ", "
             << (std::filesystem::path(out) / "log.csv").string() << "\n";
 

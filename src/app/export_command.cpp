@@ -1,5 +1,5 @@
 // `reschunk export` / `reschunk import`: checkpoint <-> tns state dict with the reference
-// (PyTorch) names (train/tns_exchange.hpp, docs/checkpoint_format.md "Exchange with PyTorch").
+// (PyTorch) names (run/tns_exchange.hpp, docs/checkpoint_format.md "Exchange with PyTorch").
 //   reschunk export --checkpoint run/best.ckpt --out best.tns
 //   reschunk import --tns state_dict.tns --config model.cfg --out model.ckpt [--prefix after.]
 #include <iostream>
@@ -7,9 +7,9 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
-#include "core/tns.hpp"
-#include "train/checkpoint.hpp"
-#include "train/tns_exchange.hpp"
+#include "io/tns.hpp"
+#include "run/checkpoint.hpp"
+#include "run/tns_exchange.hpp"
 
 namespace rc::app {
 
@@ -18,9 +18,9 @@ int cmd_export(const Args& args) {
   flags.add("checkpoint", "a checkpoint (training or model)");
   flags.add("out", "tns file to write (state dict under the reference names)");
   if (!flags.parse(args)) return 0;
-  const train::CheckpointFile ckpt = train::read_checkpoint_file(flags.str("checkpoint"));
-  const core::Bundle b = train::export_to_bundle(ckpt);
-  core::write_tns(flags.str("out"), b);
+  const io::CheckpointFile ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
+  const core::Bundle b = run::export_to_bundle(ckpt);
+  io::write_tns(flags.str("out"), b);
   std::cout << "wrote " << flags.str("out") << ": " << b.names().size() << " state-dict entries\n";
   return 0;
 }
@@ -32,10 +32,10 @@ int cmd_import(const Args& args) {
   flags.add("prefix", "name prefix of the state inside the tns (e.g. after. in an oracle bundle)", "");
   flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
-  const core::Bundle b = core::read_tns(flags.str("tns"));
-  const train::CheckpointFile f = train::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
-  train::write_checkpoint_file(flags.str("out"), f);
-  std::cout << "wrote " << flags.str("out") << " (" << train::checkpoint_config(f).model.summary() << ")\n";
+  const core::Bundle b = io::read_tns(flags.str("tns"));
+  const io::CheckpointFile f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
+  io::write_checkpoint_file(flags.str("out"), f);
+  std::cout << "wrote " << flags.str("out") << " (" << run::checkpoint_config(f).model.summary() << ")\n";
   return 0;
 }
 

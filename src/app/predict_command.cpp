@@ -16,8 +16,8 @@
 #include "core/error.hpp"
 #include "motion/clip.hpp"
 #include "motion/dataset.hpp"
-#include "train/checkpoint.hpp"
-#include "train/checkpoint_predictor.hpp"
+#include "run/checkpoint.hpp"
+#include "eval/checkpoint_predictor.hpp"
 #include "train/synthetic_motion.hpp"
 
 namespace rc::app {
@@ -50,8 +50,8 @@ int cmd_predict(const Args& args) {
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string ckpt_path = flags.str("checkpoint"), in_path = flags.str("input");
-  train::CheckpointPredictor model(train::read_checkpoint_file(ckpt_path),
-                                   flags.flag("deterministic") ? train::NoisePath::Deterministic : train::NoisePath::SeededGumbel);
+  eval::CheckpointPredictor model(io::read_checkpoint_file(ckpt_path),
+                                   flags.flag("deterministic") ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
   const model::Config& mc = model.config();
   const Target target = target_for(mc.num_joints, ckpt_path);
 

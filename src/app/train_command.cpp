@@ -9,9 +9,9 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
-#include "train/checkpoint.hpp"
-#include "train/config_file.hpp"
-#include "train/run_config.hpp"
+#include "run/checkpoint.hpp"
+#include "io/config_file.hpp"
+#include "run/run_config.hpp"
 #include "train/train_data.hpp"
 #include "train/trainer.hpp"
 
@@ -23,14 +23,14 @@ namespace {
 std::string dataset_of(const Flags& flags) {
   if (flags.has("dataset")) return flags.str("dataset");
   if (flags.has("config")) {
-    for (const auto& kv : train::read_key_value_file(flags.str("config")))
+    for (const auto& kv : io::read_key_value_file(flags.str("config")))
       if (kv.key == "dataset") return kv.value;
   }
   fail("reschunk train: --dataset is required (h36m, cmu or synthetic)");
 }
 
-void apply_flags(const Flags& flags, train::RunConfig& cfg) {
-  train::TrainOptions& t = cfg.train;
+void apply_flags(const Flags& flags, run::RunConfig& cfg) {
+  run::TrainOptions& t = cfg.train;
   if (flags.has("dataset")) t.dataset = flags.str("dataset");
   if (flags.has("protocol")) t.protocol = flags.str("protocol");
   if (flags.has("epochs")) t.epochs = flags.integer("epochs");
@@ -50,7 +50,7 @@ void apply_flags(const Flags& flags, train::RunConfig& cfg) {
   if (t.max_steps < 0 || t.val_samples < 0 || t.steps_per_epoch < 0 || t.checkpoint_every < 0 || t.log_every < 1 ||
       t.time_limit_s < 0)
     fail("reschunk train: --max-steps, --val-samples, --steps-per-epoch, --checkpoint-every, --time-limit must be >= 0 and --log-every >= 1");
-  train::validate_train_options(t, "reschunk train: ");
+  run::validate_train_options(t, "reschunk train: ");
 }
 
 }  // namespace
@@ -79,19 +79,19 @@ int cmd_train(const Args& args) {
   const std::string run_dir = flags.str("out");
   const bool resume = flags.flag("resume");
 
-  train::RunConfig cfg;
-  train::CheckpointFile ckpt;
+  run::RunConfig cfg;
+  io::CheckpointFile ckpt;
   const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
   if (resume) {
     if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + last);
-    ckpt = train::read_checkpoint_file(last);
-    cfg = train::checkpoint_config(ckpt);
-    if (flags.has("config")) train::apply_config_file(flags.str("config"), cfg);
+    ckpt = io::read_checkpoint_file(last);
+    cfg = run::checkpoint_config(ckpt);
+    if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
   } else {
     if (std::filesystem::exists(last))
       fail("reschunk train: " + last + " exists; pass --resume to continue that run or choose another --out");
-    cfg = train::default_run_config(dataset_of(flags));
-    if (flags.has("config")) train::apply_config_file(flags.str("config"), cfg);
+    cfg = run::default_run_config(dataset_of(flags));
+    if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
   }
   apply_flags(flags, cfg);
   cfg.model.validate();
@@ -101,7 +101,7 @@ int cmd_train(const Args& args) {
   train::Trainer trainer(cfg, data);
   if (resume) trainer.load(ckpt);
   std::filesystem::create_directories(run_dir);
-  train::write_file_atomic((std::filesystem::path(run_dir) / "config.cfg").string(), train::format_run_config(cfg));
+  io::write_file_atomic((std::filesystem::path(run_dir) / "config.cfg").string(), run::format_run_config(cfg));
   const train::RunSummary s = train::run_training(trainer, run_dir, std::cout, resume);
   (void)s;
   return 0;

@@ -1,5 +1,5 @@
 // Turns the --model argument of `reschunk eval` / `reschunk render` into a Predictor.
-// Known: "zero-velocity" and trained checkpoints (train/checkpoint_predictor.hpp); a spec that no
+// Known: "zero-velocity" and trained checkpoints (eval/checkpoint_predictor.hpp); a spec that no
 // branch recognises is an rc::Error "unknown model". New kinds of model are one more branch.
 #pragma once
 

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "core/tns.hpp"
+#include "core/bundle.hpp"
 #include "model/reschunk.hpp"
 
 namespace rc::model {

@@ -16,7 +16,7 @@
 #include "autodiff/var.hpp"
 #include "core/rng.hpp"
 #include "core/tensor.hpp"
-#include "core/tns.hpp"
+#include "core/bundle.hpp"
 #include "model/config.hpp"
 
 namespace rc::model {

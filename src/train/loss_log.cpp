@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
 namespace rc::train {
 
@@ -86,7 +86,7 @@ LossLog::LossLog(const std::string& path, int64_t keep_up_to_step) : path_(path)
         text += format_log_row(r) + "\n";
       }
   }
-  write_file_atomic(path, text);
+  io::write_file_atomic(path, text);
   out_.open(path, std::ios::binary | std::ios::app);
   if (!out_) rc::fail(path + ": cannot open training log for appending");
 }

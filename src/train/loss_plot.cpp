@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
 namespace rc::train {
 
@@ -143,7 +143,7 @@ std::string loss_curve_svg(const std::vector<LogRow>& rows, const std::string& t
 }
 
 void write_loss_curve_svg(const std::string& path, const std::vector<LogRow>& rows, const std::string& title) {
-  write_file_atomic(path, loss_curve_svg(rows, title));
+  io::write_file_atomic(path, loss_curve_svg(rows, title));
 }
 
 }  // namespace rc::train

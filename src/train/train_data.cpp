@@ -58,12 +58,12 @@ motion::WindowConfig validation_windows(const motion::WindowConfig& train_window
   return v;
 }
 
-motion::MotionSet synthetic_test_set(const TrainOptions& t) {
+motion::MotionSet synthetic_test_set(const run::TrainOptions& t) {
   return make_synthetic_motion({t.synthetic_test, t.synthetic_frames, 3003});
 }
 
-TrainData load_train_data(const RunConfig& cfg, const std::string& data_dir) {
-  const TrainOptions& t = cfg.train;
+TrainData load_train_data(const run::RunConfig& cfg, const std::string& data_dir) {
+  const run::TrainOptions& t = cfg.train;
   TrainData d;
   const bool authors = t.protocol == "authors";
   if (t.dataset == "synthetic") {

@@ -14,7 +14,7 @@
 
 #include "motion/dataset.hpp"
 #include "motion/windows.hpp"
-#include "train/run_config.hpp"
+#include "run/run_config.hpp"
 
 namespace rc::train {
 
@@ -26,10 +26,10 @@ struct TrainData {
 
 // data_dir: the unpacked data root or the dataset folder itself (eval::resolve_data_dir rule);
 // ignored for synthetic. t_in/t_out of the model must match the windows (25 / 25).
-TrainData load_train_data(const RunConfig& cfg, const std::string& data_dir);
+TrainData load_train_data(const run::RunConfig& cfg, const std::string& data_dir);
 
 // The held-out synthetic test sequences (seed independent of training and validation).
-motion::MotionSet synthetic_test_set(const TrainOptions& t);
+motion::MotionSet synthetic_test_set(const run::TrainOptions& t);
 
 // The fixed validation windows: every record once, in order, each with a sub-window offset
 // drawn from a fixed seed, so every epoch scores the same samples.

@@ -12,7 +12,7 @@
 
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
-#include "train/checkpoint.hpp"
+#include "run/checkpoint.hpp"
 #include "train/loss_log.hpp"
 #include "train/loss_plot.hpp"
 
@@ -74,10 +74,10 @@ std::string g4(double v) {
 
 // ---- Trainer ----------------------------------------------------------------------------------
 
-Trainer::Trainer(const RunConfig& cfg, const TrainData& data)
+Trainer::Trainer(const run::RunConfig& cfg, const TrainData& data)
     : cfg_(cfg), data_(&data), noise_rng_(splitmix(cfg.train.seed ^ 0x6E6F697365ull)),
       sampler_seed_(splitmix(cfg.train.seed ^ 0x73616D706C6572ull)), early_(cfg.train.patience) {
-  validate_train_options(cfg_.train, "training options: ");
+  run::validate_train_options(cfg_.train, "training options: ");
   cfg_.model.validate();
   model_ = std::make_unique<model::ResChunk>(cfg_.model, cfg_.train.seed);
   for (auto& [name, var] : model_->named_parameters()) {
@@ -179,9 +179,9 @@ void Trainer::skip_samples(int64_t n) {
   }
 }
 
-CheckpointFile Trainer::save() const {
-  CheckpointFile f;
-  put_model(f, cfg_, *model_, kKindTraining);
+io::CheckpointFile Trainer::save() const {
+  io::CheckpointFile f;
+  run::put_model(f, cfg_, *model_, run::kKindTraining);
   f.set_i64_scalar("adam/step_count", adam_->step_count);
   f.set_i64("adam/param_steps", core::IntTensor({static_cast<int64_t>(params_.size())}, adam_->param_steps()));
   for (size_t i = 0; i < params_.size(); ++i) {
@@ -203,14 +203,14 @@ CheckpointFile Trainer::save() const {
   return f;
 }
 
-void Trainer::load(const CheckpointFile& f) {
+void Trainer::load(const io::CheckpointFile& f) {
   const std::string& src = f.source;
-  const RunConfig stored = checkpoint_config(f);
-  if (f.text("kind") != kKindTraining)
+  const run::RunConfig stored = run::checkpoint_config(f);
+  if (f.text("kind") != run::kKindTraining)
     rc::fail(src + ": a weights-only checkpoint (kind '" + f.text("kind") + "') cannot be resumed; use it with predict / eval");
   // Everything that shapes the trajectory must match; run-length options may change.
-  RunConfig a = stored, b = cfg_;
-  for (RunConfig* c : {&a, &b}) {
+  run::RunConfig a = stored, b = cfg_;
+  for (run::RunConfig* c : {&a, &b}) {
     c->train.epochs = 1;
     c->train.max_steps = 0;
     c->train.time_limit_s = 0;
@@ -218,10 +218,10 @@ void Trainer::load(const CheckpointFile& f) {
     c->train.checkpoint_every = 0;
     c->train.patience = 0;
   }
-  const std::string diff = first_difference(format_run_config(a), format_run_config(b));
+  const std::string diff = first_difference(run::format_run_config(a), run::format_run_config(b));
   if (!diff.empty()) rc::fail(src + ": checkpoint was written by a run with another configuration: " + diff);
 
-  load_model_state(f, *model_);
+  run::load_model_state(f, *model_);
 
   const int64_t step = f.i64_scalar("progress/step");
   const int64_t adam_steps = f.i64_scalar("adam/step_count");
@@ -294,7 +294,7 @@ void Trainer::load(const CheckpointFile& f) {
 RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& out, bool resumed) {
   namespace fs = std::filesystem;
   fs::create_directories(run_dir);
-  const TrainOptions& opt = tr.config().train;
+  const run::TrainOptions& opt = tr.config().train;
   const std::string log_path = (fs::path(run_dir) / "log.csv").string();
   const std::string svg_path = (fs::path(run_dir) / "loss.svg").string();
   const std::string last_path = (fs::path(run_dir) / "last.ckpt").string();
@@ -310,7 +310,7 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
   int64_t window_steps = 0;
   bool saved_now = false;
   auto save_last = [&] {
-    write_checkpoint_file(last_path, tr.save());
+    io::write_checkpoint_file(last_path, tr.save());
     write_loss_curve_svg(svg_path, log.rows(), title);
     s.last_checkpoint = last_path;
     saved_now = true;
@@ -377,7 +377,7 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
       }
       out.flush();
       if (best) {
-        write_checkpoint_file(best_path, tr.save());
+        io::write_checkpoint_file(best_path, tr.save());
         s.best_checkpoint = best_path;
       }
       save_last();

@@ -20,9 +20,9 @@
 #include "model/reschunk.hpp"
 #include "motion/windows.hpp"
 #include "nn/optim.hpp"
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "train/early_stopping.hpp"
-#include "train/run_config.hpp"
+#include "run/run_config.hpp"
 #include "train/train_data.hpp"
 
 namespace rc::train {
@@ -43,7 +43,7 @@ struct ValidationResult {
 class Trainer {
  public:
   // A fresh run. `data` must outlive the trainer.
-  Trainer(const RunConfig& cfg, const TrainData& data);
+  Trainer(const run::RunConfig& cfg, const TrainData& data);
   ~Trainer();
 
   // One optimiser step. rc::Error if the loss is not finite (the run has diverged).
@@ -53,10 +53,10 @@ class Trainer {
   ValidationResult validate();
 
   // Full state (kind "training"); load() requires a trainer built with the same model config.
-  CheckpointFile save() const;
-  void load(const CheckpointFile& file);
+  io::CheckpointFile save() const;
+  void load(const io::CheckpointFile& file);
 
-  const RunConfig& config() const { return cfg_; }
+  const run::RunConfig& config() const { return cfg_; }
   model::ResChunk& model() { return *model_; }
   const model::ResChunk& model() const { return *model_; }
   const nn::Adam& optimizer() const { return *adam_; }
@@ -71,7 +71,7 @@ class Trainer {
   void skip_samples(int64_t n);
   uint64_t sampler_fingerprint() const;
 
-  RunConfig cfg_;
+  run::RunConfig cfg_;
   const TrainData* data_;
   std::unique_ptr<model::ResChunk> model_;
   std::vector<ad::Var> params_;

@@ -8,11 +8,11 @@
 #include <filesystem>
 
 #include "app/motion_cli.hpp"
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "motion/csv_motion.hpp"
 #include "motion/skeleton.hpp"
-#include "train/checkpoint.hpp"
-#include "train/checkpoint_predictor.hpp"
+#include "run/checkpoint.hpp"
+#include "eval/checkpoint_predictor.hpp"
 
 namespace rc::testing {
 namespace {
@@ -40,15 +40,15 @@ std::string expmap_clip(int frames, int values) {
 TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   RC_REQUIRE_BINARY();
   TempDir dir;
-  train::RunConfig cfg = train::default_run_config("h36m");
+  run::RunConfig cfg = run::default_run_config("h36m");
   cfg.model.hidden = 8;
   cfg.model.encoder_hidden = 8;
   cfg.model.encoder_mlp_hidden = 8;
   model::ResChunk m(cfg.model, 4);
-  train::CheckpointFile f;
-  train::put_model(f, cfg, m, train::kKindModel);
+  io::CheckpointFile f;
+  run::put_model(f, cfg, m, run::kKindModel);
   const std::string ckpt = dir.file("m.ckpt");
-  train::write_checkpoint_file(ckpt, f);
+  io::write_checkpoint_file(ckpt, f);
   const std::string clip = dir.write("clip.txt", expmap_clip(60, 99));  // 60 frames at 50 Hz
 
   CliResult r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", clip, "--out", dir.file("pred.csv")});
@@ -68,7 +68,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
         x[(static_cast<int64_t>(3 * j) + c) * 25 + t25] = static_cast<float>(clip_value(frame, 3 + 3 * used[j] + c));
       }
   }
-  train::CheckpointPredictor p(f);
+  eval::CheckpointPredictor p(f);
   const core::Tensor want = p.predict(x, 25);
   for (int t25 = 0; t25 < 25; ++t25)
     for (size_t j = 0; j < used.size(); ++j)
@@ -103,7 +103,7 @@ TEST(ExportImportCommands, OracleBundleRoundTrip) {
   ASSERT_EQ(r.status, 0) << r.output;
   r = run_reschunk(dir, {"export", "--checkpoint", dir.file("tiny.ckpt"), "--out", dir.file("tiny_sd.tns")});
   ASSERT_EQ(r.status, 0) << r.output;
-  const core::Bundle in = core::read_tns(bundle), out = core::read_tns(dir.file("tiny_sd.tns"));
+  const core::Bundle in = io::read_tns(bundle), out = io::read_tns(dir.file("tiny_sd.tns"));
   EXPECT_GT(out.names().size(), 100u);
   for (const auto& name : out.names()) {
     ASSERT_TRUE(in.has(name)) << name;  // reference state_dict names only

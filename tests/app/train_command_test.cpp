@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "app/motion_cli.hpp"
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "train/loss_log.hpp"
 
 namespace rc::testing {
@@ -25,7 +25,7 @@ TEST(TrainCommand, TrainsResumesAndRefuses) {
   EXPECT_NE(r.output.find("validation nll_1/sample"), std::string::npos) << r.output;
   for (const char* f : {"log.csv", "loss.svg", "last.ckpt", "best.ckpt", "config.cfg"})
     EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
-  EXPECT_EQ(train::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 3);
+  EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 3);
 
   r = run_reschunk(dir, {"train", "--config", cfg, "--out", run, "--batch", "8", "--max-steps", "3"});
   EXPECT_EQ(r.status, 2);
@@ -34,7 +34,7 @@ TEST(TrainCommand, TrainsResumesAndRefuses) {
   r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "5", "--threads", "2"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("resumed at step 3"), std::string::npos) << r.output;
-  EXPECT_EQ(train::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 5);
+  EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 5);
   int train_rows = 0;
   for (const auto& row : train::read_log(run + "/log.csv")) train_rows += row.kind == "train";
   EXPECT_EQ(train_rows, 5);

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
+#include "io/tns.hpp"
 #include "model/model_test_util.hpp"
 #include "support/paths.hpp"
 
@@ -31,7 +32,7 @@ TEST(ResChunkState, PaperConfigCounts) {
 TEST(ResChunkState, NamesAndOrderEqualTheOracleStateDict) {
   const std::string path = rc::testing::shared_dir() + "/oracle/bundles/tiny.tns";
   RC_REQUIRE_PATH(path);
-  const core::Bundle b = core::read_tns(path);
+  const core::Bundle b = io::read_tns(path);
   const ResChunk m(config_from_bundle(b), 1);
   std::vector<std::string> want;  // the bundle stores the initial state right after the inputs
   bool in_state = false;
@@ -71,7 +72,7 @@ TEST(ResChunkState, SaveLoadRoundTripAndErrors) {
   b.load_state(s, "m.");
   core::Bundle t;
   b.save_state(t, "m.");
-  EXPECT_EQ(core::format_tns(s), core::format_tns(t));
+  EXPECT_EQ(io::format_tns(s), io::format_tns(t));
 
   core::Bundle missing = s;
   core::Bundle dropped;

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "support/paths.hpp"
-#include "train/run_config.hpp"
+#include "run/run_config.hpp"
 #include "train/trainer.hpp"
 
 namespace rc::train {
@@ -35,9 +35,9 @@ TrainData cmu_like_data() {
   return d;
 }
 
-RunConfig load_small(const std::string& file) {
-  RunConfig c = default_run_config("cmu");
-  apply_config_file(config_path(file), c);
+run::RunConfig load_small(const std::string& file) {
+  run::RunConfig c = run::default_run_config("cmu");
+  run::apply_config_file(config_path(file), c);
   c.model.hidden = 8;
   c.model.encoder_hidden = 8;
   c.model.encoder_mlp_hidden = 8;
@@ -56,18 +56,18 @@ TEST(AblationConfigs, EachLoadsAndTrainsOneStep) {
   const TrainData data = cmu_like_data();
   struct Case {
     const char* file;
-    void (*check)(const RunConfig&, const model::ResChunk&, const StepResult&);
+    void (*check)(const run::RunConfig&, const model::ResChunk&, const StepResult&);
   };
   const Case cases[] = {
       {"paper_cmu.cfg",
-       [](const RunConfig& c, const model::ResChunk& m, const StepResult& r) {
+       [](const run::RunConfig& c, const model::ResChunk& m, const StepResult& r) {
          EXPECT_EQ(c.model.chunk_lengths(), (std::vector<int>{5, 4, 4, 4, 4, 4}));
          EXPECT_TRUE(has_param(m, "joint_grouping."));
          EXPECT_GT(r.kl, 0);
          EXPECT_GT(r.nll_2, 0);
        }},
       {"ablation_1L.cfg",
-       [](const RunConfig& c, const model::ResChunk& m, const StepResult& r) {
+       [](const run::RunConfig& c, const model::ResChunk& m, const StepResult& r) {
          EXPECT_TRUE(c.model.single_scale);
          EXPECT_FALSE(has_param(m, "joint_grouping."));
          EXPECT_FALSE(has_param(m, "end_gcn_2."));
@@ -75,7 +75,7 @@ TEST(AblationConfigs, EachLoadsAndTrainsOneStep) {
          EXPECT_EQ(r.nll_2, 0);
        }},
       {"ablation_fixed.cfg",
-       [](const RunConfig& c, const model::ResChunk& m, const StepResult& r) {
+       [](const run::RunConfig& c, const model::ResChunk& m, const StepResult& r) {
          ASSERT_EQ(c.model.fixed_labels.size(), 24u);
          EXPECT_FALSE(has_param(m, "joint_grouping."));  // no encoder, no KL
          EXPECT_TRUE(has_param(m, "end_gcn_2."));        // the coarse branch stays
@@ -83,24 +83,24 @@ TEST(AblationConfigs, EachLoadsAndTrainsOneStep) {
          EXPECT_GT(r.nll_2, 0);
        }},
       {"ablation_1ch.cfg",
-       [](const RunConfig& c, const model::ResChunk&, const StepResult&) {
+       [](const run::RunConfig& c, const model::ResChunk&, const StepResult&) {
          EXPECT_TRUE(c.model.one_chunk_global_residual);
          EXPECT_EQ(c.model.chunk_lengths(), std::vector<int>{25});
        }},
       {"ablation_4ch.cfg",
-       [](const RunConfig& c, const model::ResChunk&, const StepResult&) {
+       [](const run::RunConfig& c, const model::ResChunk&, const StepResult&) {
          EXPECT_EQ(c.model.chunk_lengths(), (std::vector<int>{7, 6, 6, 6}));
        }},
       {"ablation_7ch.cfg",
-       [](const RunConfig& c, const model::ResChunk&, const StepResult&) {
+       [](const run::RunConfig& c, const model::ResChunk&, const StepResult&) {
          EXPECT_EQ(c.model.chunk_lengths(), (std::vector<int>{7, 3, 3, 3, 3, 3, 3}));
        }},
       {"ablation_nopono.cfg",
-       [](const RunConfig& c, const model::ResChunk&, const StepResult&) { EXPECT_FALSE(c.model.use_pono); }},
+       [](const run::RunConfig& c, const model::ResChunk&, const StepResult&) { EXPECT_FALSE(c.model.use_pono); }},
   };
   for (const Case& tc : cases) {
     SCOPED_TRACE(tc.file);
-    const RunConfig cfg = load_small(tc.file);
+    const run::RunConfig cfg = load_small(tc.file);
     EXPECT_EQ(cfg.train.dataset, "cmu");
     EXPECT_EQ(cfg.model.num_joints, 24);
     Trainer t(cfg, data);
@@ -118,8 +118,8 @@ TEST(AblationConfigs, EveryShippedConfigParses) {
   for (const auto& e : std::filesystem::directory_iterator(config_path(""))) {
     if (e.path().extension() != ".cfg") continue;
     SCOPED_TRACE(e.path().string());
-    RunConfig c = default_run_config("synthetic");
-    EXPECT_NO_THROW(apply_config_file(e.path().string(), c));
+    run::RunConfig c = run::default_run_config("synthetic");
+    EXPECT_NO_THROW(run::apply_config_file(e.path().string(), c));
     ++n;
   }
   EXPECT_GE(n, 10);

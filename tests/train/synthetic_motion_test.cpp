@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "train/fixed_groups.hpp"
+#include "run/fixed_groups.hpp"
 
 namespace rc::train {
 namespace {
@@ -75,9 +75,9 @@ TEST(SyntheticMotion, ForwardKinematicsKeepsBoneLengths) {
 
 TEST(FixedGroups, TorsoAndLimbCounts) {
   auto count = [](const std::vector<int>& v, int label) { return std::count(v.begin(), v.end(), label); };
-  const auto h = limbs_torso_labels(21, "");
-  const auto c = limbs_torso_labels(24, "");
-  const auto s = limbs_torso_labels(11, "");
+  const auto h = run::limbs_torso_labels(21, "");
+  const auto c = run::limbs_torso_labels(24, "");
+  const auto s = run::limbs_torso_labels(11, "");
   ASSERT_EQ(h.size(), 21u);
   ASSERT_EQ(c.size(), 24u);
   ASSERT_EQ(s.size(), 11u);
@@ -86,7 +86,7 @@ TEST(FixedGroups, TorsoAndLimbCounts) {
   EXPECT_EQ(count(s, 0), 3);
   EXPECT_EQ(h[0], 0);
   EXPECT_EQ(h[14], 1);  // LeftArm
-  EXPECT_THROW(limbs_torso_labels(5, "x: "), rc::Error);
+  EXPECT_THROW(run::limbs_torso_labels(5, "x: "), rc::Error);
 }
 
 }  // namespace

@@ -10,14 +10,14 @@
 
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
-#include "train/checkpoint.hpp"
+#include "run/checkpoint.hpp"
 #include "train/loss_log.hpp"
 
 namespace rc::train {
 namespace {
 
-RunConfig small_config() {
-  RunConfig c = default_run_config("synthetic");
+run::RunConfig small_config() {
+  run::RunConfig c = run::default_run_config("synthetic");
   c.model.hidden = 8;
   c.model.encoder_hidden = 8;
   c.model.encoder_mlp_hidden = 8;
@@ -32,18 +32,18 @@ RunConfig small_config() {
 }
 
 // Bit-level equality of every model state entry and Adam moment; names the first difference.
-std::string first_state_difference(const CheckpointFile& a, const CheckpointFile& b) {
+std::string first_state_difference(const io::CheckpointFile& a, const io::CheckpointFile& b) {
   for (const auto& name : a.names()) {
     if (name.rfind("model/", 0) != 0 && name.rfind("adam/", 0) != 0 && name.rfind("rng/", 0) != 0) continue;
     if (!b.has(name)) return name + " missing";
-    if (a.type(name) == EntryType::F32) {
+    if (a.type(name) == io::EntryType::F32) {
       const auto& x = a.f32(name);
       const auto& y = b.f32(name);
       if (x.shape() != y.shape() || std::memcmp(x.data(), y.data(), sizeof(float) * static_cast<size_t>(x.numel())) != 0)
         return name;
-    } else if (a.type(name) == EntryType::I64) {
+    } else if (a.type(name) == io::EntryType::I64) {
       if (a.i64(name).values() != b.i64(name).values()) return name;
-    } else if (a.type(name) == EntryType::U64) {
+    } else if (a.type(name) == io::EntryType::U64) {
       if (a.u64(name) != b.u64(name)) return name;
     }
   }
@@ -51,7 +51,7 @@ std::string first_state_difference(const CheckpointFile& a, const CheckpointFile
 }
 
 TEST(Trainer, ResumeGivesTheIdenticalTrajectory) {
-  const RunConfig cfg = small_config();
+  const run::RunConfig cfg = small_config();
   const TrainData data = load_train_data(cfg, "");
   const int n = 8;  // crosses two epoch boundaries (3 steps per epoch) and a sampler reshuffle
   Trainer straight(cfg, data);
@@ -64,15 +64,15 @@ TEST(Trainer, ResumeGivesTheIdenticalTrajectory) {
     Trainer first(cfg, data);
     for (int i = 0; i < n / 2; ++i) losses_resumed.push_back(first.step().loss);
     first.validate();  // must not disturb the trajectory
-    bytes = encode_checkpoint(first.save());
+    bytes = io::encode_checkpoint(first.save());
   }
   Trainer second(cfg, data);
-  second.load(decode_checkpoint(bytes, "half.ckpt"));
+  second.load(io::decode_checkpoint(bytes, "half.ckpt"));
   EXPECT_EQ(second.steps_done(), n / 2);
   for (int i = n / 2; i < n; ++i) losses_resumed.push_back(second.step().loss);
 
   EXPECT_EQ(losses_resumed, losses_straight);
-  const CheckpointFile a = straight.save(), b = second.save();
+  const io::CheckpointFile a = straight.save(), b = second.save();
   EXPECT_EQ(first_state_difference(a, b), "");
   EXPECT_EQ(a.i64_scalar("sampler/samples_drawn"), b.i64_scalar("sampler/samples_drawn"));
   EXPECT_EQ(a.u64("sampler/fingerprint"), b.u64("sampler/fingerprint"));
@@ -83,7 +83,7 @@ TEST(Trainer, ResumeGivesTheIdenticalTrajectory) {
 }
 
 TEST(Trainer, SameNumbersForAnyThreadCount) {
-  const RunConfig cfg = small_config();
+  const run::RunConfig cfg = small_config();
   const TrainData data = load_train_data(cfg, "");
   const int before = core::num_threads();
   core::set_num_threads(1);
@@ -96,7 +96,7 @@ TEST(Trainer, SameNumbersForAnyThreadCount) {
   EXPECT_EQ(first_state_difference(one.save(), two.save()), "");
 }
 
-std::string load_error(const RunConfig& cfg, const TrainData& data, const CheckpointFile& f) {
+std::string load_error(const run::RunConfig& cfg, const TrainData& data, const io::CheckpointFile& f) {
   try {
     Trainer t(cfg, data);
     t.load(f);
@@ -107,61 +107,61 @@ std::string load_error(const RunConfig& cfg, const TrainData& data, const Checkp
 }
 
 TEST(Trainer, RefusesCheckpointsThatDoNotFit) {
-  const RunConfig cfg = small_config();
+  const run::RunConfig cfg = small_config();
   const TrainData data = load_train_data(cfg, "");
   Trainer t(cfg, data);
   t.step();
   t.step();
-  const CheckpointFile good = decode_checkpoint(encode_checkpoint(t.save()), "run/last.ckpt");
+  const io::CheckpointFile good = io::decode_checkpoint(io::encode_checkpoint(t.save()), "run/last.ckpt");
   EXPECT_EQ(load_error(cfg, data, good), "");
 
-  CheckpointFile shape = good;
+  io::CheckpointFile shape = good;
   shape.set_f32("model/start_gcn.gcn.weight", core::Tensor({3, 3}));
   EXPECT_NE(load_error(cfg, data, shape).find("start_gcn.gcn.weight"), std::string::npos) << load_error(cfg, data, shape);
 
-  CheckpointFile missing = good;
+  io::CheckpointFile missing = good;
   missing.erase("model/end_gcn_2.gcn.bias");
   EXPECT_NE(load_error(cfg, data, missing).find("lacks 'model/end_gcn_2.gcn.bias'"), std::string::npos);
 
-  CheckpointFile extra = good;
+  io::CheckpointFile extra = good;
   extra.set_f32("model/gc_block_99.0.gc1.weight", core::Tensor({1}));
   EXPECT_NE(load_error(cfg, data, extra).find("'model/gc_block_99.0.gc1.weight' is not a state of the configured model"),
             std::string::npos);
 
-  CheckpointFile steps = good;
+  io::CheckpointFile steps = good;
   steps.set_i64_scalar("adam/step_count", 5);
   EXPECT_NE(load_error(cfg, data, steps).find("adam/step_count = 5 but progress/step = 2"), std::string::npos);
 
-  CheckpointFile moment = good;
+  io::CheckpointFile moment = good;
   moment.set_f32("adam/exp_avg/end_gcn_2.gcn.bias", core::Tensor({2}));
   EXPECT_NE(load_error(cfg, data, moment).find("'adam/exp_avg/end_gcn_2.gcn.bias' has shape [2]"), std::string::npos);
 
-  CheckpointFile drawn = good;
+  io::CheckpointFile drawn = good;
   drawn.set_i64_scalar("sampler/samples_drawn", 17);
   EXPECT_NE(load_error(cfg, data, drawn).find("sampler/samples_drawn = 17"), std::string::npos);
 
-  CheckpointFile rng = good;
+  io::CheckpointFile rng = good;
   rng.set_u64("rng/noise", {0, 0, 0, 0});
   EXPECT_NE(load_error(cfg, data, rng).find("rng/noise"), std::string::npos);
 
-  RunConfig other = cfg;
+  run::RunConfig other = cfg;
   other.model.hidden = 16;
   EXPECT_NE(load_error(other, data, good).find("another configuration: checkpoint 'hidden = 8' vs requested 'hidden = 16'"),
             std::string::npos)
       << load_error(other, data, good);
-  RunConfig longer = cfg;
+  run::RunConfig longer = cfg;
   longer.train.epochs = 7;  // run-length options may change on resume
   longer.train.max_steps = 99;
   EXPECT_EQ(load_error(longer, data, good), "");
 
-  CheckpointFile weights_only;
+  io::CheckpointFile weights_only;
   weights_only.source = "w.ckpt";
-  put_model(weights_only, cfg, t.model(), kKindModel);
+  run::put_model(weights_only, cfg, t.model(), run::kKindModel);
   EXPECT_NE(load_error(cfg, data, weights_only).find("cannot be resumed"), std::string::npos);
 }
 
 TEST(Trainer, RunWritesLogCurveAndCheckpoints) {
-  RunConfig cfg = small_config();
+  run::RunConfig cfg = small_config();
   cfg.train.epochs = 2;
   const TrainData data = load_train_data(cfg, "");
   const auto dir = (std::filesystem::temp_directory_path() / "rc_trainer_run").string();
@@ -177,12 +177,12 @@ TEST(Trainer, RunWritesLogCurveAndCheckpoints) {
   EXPECT_EQ(rows[3].step, 3);
   EXPECT_TRUE(std::filesystem::exists(dir + "/loss.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/best.ckpt"));
-  const CheckpointFile last = read_checkpoint_file(dir + "/last.ckpt");
+  const io::CheckpointFile last = io::read_checkpoint_file(dir + "/last.ckpt");
   EXPECT_EQ(last.i64_scalar("progress/step"), 6);
   EXPECT_NE(out.str().find("samples/s"), std::string::npos);
   EXPECT_NE(out.str().find("ETA"), std::string::npos);
   // Resume with a longer budget: continues from step 6 and keeps the earlier log rows.
-  RunConfig more = cfg;
+  run::RunConfig more = cfg;
   more.train.epochs = 3;
   Trainer r(more, data);
   r.load(last);

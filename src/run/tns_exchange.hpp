@@ -10,14 +10,14 @@
 
 #include <string>
 
-#include "core/tns.hpp"
-#include "train/checkpoint_file.hpp"
-#include "train/run_config.hpp"
+#include "core/bundle.hpp"
+#include "io/checkpoint_file.hpp"
+#include "run/run_config.hpp"
 
-namespace rc::train {
+namespace rc::run {
 
-core::Bundle export_to_bundle(const CheckpointFile& checkpoint);
+core::Bundle export_to_bundle(const io::CheckpointFile& checkpoint);
 // config_file: "" = none. Returns a checkpoint of kind "model".
-CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix = "");
+io::CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix = "");
 
-}  // namespace rc::train
+}  // namespace rc::run

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-namespace rc::train {
+namespace rc::run {
 
 // Labels for model joints 0..nj-1. nj = 21 (H3.6M used joints), 24 (CMU), 11 (synthetic figure);
 // anything else is an rc::Error naming `where`.
 std::vector<int> limbs_torso_labels(int num_joints, const std::string& where);
 
-}  // namespace rc::train
+}  // namespace rc::run

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "core/tns.hpp"
+#include "core/bundle.hpp"
 
-namespace rc::model {
+namespace rc::crosscheck {
 
 core::Bundle compute_bundle_results(const core::Bundle& bundle);
 
@@ -37,4 +37,4 @@ struct CrosscheckReport {
 CrosscheckReport compare_bundle_results(const core::Bundle& expected, const core::Bundle& actual,
                                         double factor = 20.0, double rtol = 1e-6);
 
-}  // namespace rc::model
+}  // namespace rc::crosscheck

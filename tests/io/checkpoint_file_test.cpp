@@ -1,6 +1,6 @@
 // Checkpoint container: round trip of every entry type, and refusal (with a message saying what
 // is wrong) of truncated, corrupted, wrong-version, wrong-magic and padded files.
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 
-namespace rc::train {
+namespace rc::io {
 namespace {
 
 CheckpointFile sample_file() {
@@ -136,4 +136,4 @@ TEST(CheckpointFile, AtomicWriteReplacesAndLeavesNoTemp) {
 }
 
 }  // namespace
-}  // namespace rc::train
+}  // namespace rc::io

@@ -1,6 +1,6 @@
 // Run configuration: authors' defaults, config-file overrides, exact round trip through the
 // checkpoint text, symbolic fixed groups, and errors naming file and line.
-#include "train/run_config.hpp"
+#include "run/run_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 
-namespace rc::train {
+namespace rc::run {
 namespace {
 
 TEST(RunConfig, AuthorsDefaults) {
@@ -71,7 +71,7 @@ TEST(RunConfig, ErrorsNameFileAndLine) {
   auto error_of = [](const std::string& text) {
     try {
       RunConfig c = default_run_config("h36m");
-      KeyValueReader r(parse_key_values(text, "bad.cfg"), "bad.cfg");
+      io::KeyValueReader r(io::parse_key_values(text, "bad.cfg"), "bad.cfg");
       apply_config(r, c);
     } catch (const rc::Error& e) {
       return std::string(e.what());
@@ -87,4 +87,4 @@ TEST(RunConfig, ErrorsNameFileAndLine) {
 }
 
 }  // namespace
-}  // namespace rc::train
+}  // namespace rc::run

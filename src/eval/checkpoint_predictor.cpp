@@ -1,19 +1,19 @@
 // Checkpoint-backed Predictor (see checkpoint_predictor.hpp).
-#include "train/checkpoint_predictor.hpp"
+#include "eval/checkpoint_predictor.hpp"
 
 #include <cstring>
 #include <fstream>
 
 #include "core/error.hpp"
-#include "train/checkpoint.hpp"
+#include "run/checkpoint.hpp"
 
-namespace rc::train {
+namespace rc::eval {
 
-CheckpointPredictor::CheckpointPredictor(const CheckpointFile& file, NoisePath path, uint64_t noise_seed)
+CheckpointPredictor::CheckpointPredictor(const io::CheckpointFile& file, NoisePath path, uint64_t noise_seed)
     : source_(file.source), path_(path), seed_(noise_seed), rng_(noise_seed) {
-  model::Config cfg = checkpoint_config(file).model;
+  model::Config cfg = run::checkpoint_config(file).model;
   cfg.eval_skip_unused = path == NoisePath::Deterministic;
-  model_ = load_model(file, &cfg);
+  model_ = run::load_model(file, &cfg);
 }
 
 std::string CheckpointPredictor::inference_note() const {
@@ -48,7 +48,7 @@ bool looks_like_checkpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char magic[8] = {};
   if (!in.read(magic, 8)) return false;
-  return std::memcmp(magic, kCheckpointMagic, 8) == 0;
+  return std::memcmp(magic, io::kCheckpointMagic, 8) == 0;
 }
 
 std::unique_ptr<CheckpointPredictor> try_make_checkpoint_predictor(const std::string& spec) {
@@ -75,7 +75,7 @@ std::unique_ptr<CheckpointPredictor> try_make_checkpoint_predictor(const std::st
     noise = NoisePath::SeededGumbel;
     seed = 0;
   }
-  return std::make_unique<CheckpointPredictor>(read_checkpoint_file(path), noise, seed);
+  return std::make_unique<CheckpointPredictor>(io::read_checkpoint_file(path), noise, seed);
 }
 
-}  // namespace rc::train
+}  // namespace rc::eval

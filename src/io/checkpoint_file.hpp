@@ -1,7 +1,7 @@
 // The checkpoint container: an ordered list of named, typed arrays (f32 / i64 / u64 tensors and
 // UTF-8 text) in a versioned little-endian binary file with a CRC-32 trailer
 // (docs/checkpoint_format.md). This file only knows bytes and names; what the names mean (model
-// state, Adam moments, RNG and sampler state) is train/checkpoint.hpp.
+// state, Adam moments, RNG and sampler state) is run/checkpoint.hpp.
 //
 // Reading refuses, with a message naming the file and the problem, anything that is not exactly
 // a complete, uncorrupted file of a version this build reads. Writing goes to a temporary file
@@ -16,7 +16,7 @@
 
 #include "core/tensor.hpp"
 
-namespace rc::train {
+namespace rc::io {
 
 inline constexpr char kCheckpointMagic[8] = {'R', 'C', 'H', 'K', 'P', 'T', '\r', '\n'};
 inline constexpr uint32_t kCheckpointVersion = 1;
@@ -75,4 +75,4 @@ CheckpointFile read_checkpoint_file(const std::string& path);
 // Writes `bytes` to path via path + ".tmp" and a rename (shared by the train outputs).
 void write_file_atomic(const std::string& path, const std::string& bytes);
 
-}  // namespace rc::train
+}  // namespace rc::io

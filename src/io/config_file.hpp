@@ -4,7 +4,7 @@
 // blank lines are ignored; keys are lower-case letters, digits, '_' and '.'; a key may appear
 // once. KeyValueReader hands out typed values and, in finish(), refuses every key nobody asked
 // for. Every error names the file and line ("cfg/a.cfg:7: ..."). This file knows no key names:
-// the model and training keys are in train/run_config.hpp.
+// the model and training keys are in run/run_config.hpp.
 #pragma once
 
 #include <cstdint>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace rc::train {
+namespace rc::io {
 
 struct KeyValue {
   std::string key, value;
@@ -50,4 +50,4 @@ class KeyValueReader {
   std::vector<bool> used_;
 };
 
-}  // namespace rc::train
+}  // namespace rc::io

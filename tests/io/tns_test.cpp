@@ -14,10 +14,15 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "support/paths.hpp"
 
-namespace rc::core {
+namespace rc::io {
+
+using core::Bundle;
+using core::IntTensor;
+using core::Shape;
+using core::Tensor;
 namespace {
 
 namespace fs = std::filesystem;
@@ -277,4 +282,4 @@ TEST(Tns, ParsesTheSmallBundleQuickly) {
 }
 
 }  // namespace
-}  // namespace rc::core
+}  // namespace rc::io

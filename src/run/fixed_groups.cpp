@@ -1,9 +1,9 @@
 // Torso / limbs labels per dataset (docs/ablations.md has the same tables with joint names).
-#include "train/fixed_groups.hpp"
+#include "run/fixed_groups.hpp"
 
 #include "core/error.hpp"
 
-namespace rc::train {
+namespace rc::run {
 
 std::vector<int> limbs_torso_labels(int num_joints, const std::string& where) {
   switch (num_joints) {
@@ -24,4 +24,4 @@ std::vector<int> limbs_torso_labels(int num_joints, const std::string& where) {
   }
 }
 
-}  // namespace rc::train
+}  // namespace rc::run

@@ -1,5 +1,5 @@
 // `key = value` configuration files: parser and typed reader with file:line errors.
-#include "train/config_file.hpp"
+#include "io/config_file.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 
-namespace rc::train {
+namespace rc::io {
 
 namespace {
 
@@ -186,4 +186,4 @@ void KeyValueReader::finish() const {
       rc::fail(source_ + ":" + std::to_string(entries_[i].line) + ": unknown key '" + entries_[i].key + "'");
 }
 
-}  // namespace rc::train
+}  // namespace rc::io

@@ -1,5 +1,5 @@
 // Crosscheck against an oracle bundle (see crosscheck.hpp).
-#include "model/crosscheck.hpp"
+#include "crosscheck/crosscheck.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,11 @@
 #include "nn/batch_norm.hpp"
 #include "nn/optim.hpp"
 
-namespace rc::model {
+namespace rc::crosscheck {
+
+using model::Config;
+using model::ResChunk;
+using model::config_from_bundle;
 namespace {
 
 const char* const kWatchedBn[] = {"joint_grouping.mlp1.bn", "start_gcn.bn1d", "end_gcn_1.0.bn1"};
@@ -287,4 +291,4 @@ CrosscheckReport compare_bundle_results(const core::Bundle& exp, const core::Bun
   return rep;
 }
 
-}  // namespace rc::model
+}  // namespace rc::crosscheck

@@ -1,11 +1,11 @@
 // `key = value` parser: comments, errors naming file and line, typed getters, unknown keys.
-#include "train/config_file.hpp"
+#include "io/config_file.hpp"
 
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
 
-namespace rc::train {
+namespace rc::io {
 namespace {
 
 std::string error_of(const std::function<void()>& fn) {
@@ -73,4 +73,4 @@ TEST(ConfigFile, BadChoiceListsAllowedValues) {
 }
 
 }  // namespace
-}  // namespace rc::train
+}  // namespace rc::io

@@ -1,9 +1,8 @@
-// tns v1 bundles: an ordered list of named f32 / i64 tensors in a text file (format spec:
-// docs/tns.md, identical to the oracle's FORMAT.md). This is how golden values, oracle
-// bundles and model exports enter and leave the project.
-//
-// Reading errors name the file, the line and what was expected. Writing goes to a temporary
-// file that is renamed into place, so a failed write never leaves a complete-looking file.
+// core::Bundle: an ordered set of named f32 / i64 tensors (insertion order kept, names unique),
+// with free-text comment lines and the name of the file it came from for error messages.
+// It is the one named-tensor container of the project: model state dicts, oracle bundles and
+// model exports are Bundles; io/tns.hpp reads and writes one as a tns text file. This header
+// does no I/O.
 #pragma once
 
 #include <map>
@@ -33,6 +32,9 @@ class Bundle {
   const std::vector<std::string>& names() const { return order_; }  // insertion order
   const Entry& entry(const std::string& name) const;
 
+  // Names are [A-Za-z0-9_.:/-]+ (what a tns file can hold).
+  static bool valid_name(const std::string& name);
+
   std::vector<std::string> comments;   // '#' lines (without the '#'), written after line 1
   std::string source;                  // file name it was read from (for error messages)
 
@@ -40,10 +42,5 @@ class Bundle {
   std::vector<std::string> order_;
   std::map<std::string, Entry> entries_;
 };
-
-Bundle read_tns(const std::string& path);
-Bundle parse_tns(const std::string& text, const std::string& source_name);
-void write_tns(const std::string& path, const Bundle& bundle);
-std::string format_tns(const Bundle& bundle);
 
 }  // namespace rc::core

@@ -1,14 +1,14 @@
 // Model + training keys of the config format (docs/training.md has the same table).
-#include "train/run_config.hpp"
+#include "run/run_config.hpp"
 
 #include <limits>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
-#include "train/fixed_groups.hpp"
+#include "run/fixed_groups.hpp"
 
-namespace rc::train {
+namespace rc::run {
 
 namespace {
 
@@ -35,7 +35,7 @@ void validate_train_options(const TrainOptions& t, const std::string& where) {
   if (t.epochs < 1) rc::fail(where + "epochs must be >= 1");
 }
 
-void apply_config(KeyValueReader& r, RunConfig& cfg) {
+void apply_config(io::KeyValueReader& r, RunConfig& cfg) {
   model::Config& m = cfg.model;
   TrainOptions& t = cfg.train;
   // Training options.
@@ -99,7 +99,7 @@ void apply_config(KeyValueReader& r, RunConfig& cfg) {
   std::string labels_text;
   bool symbolic = false;
   if (r.has("fixed_labels")) {
-    KeyValueReader probe = r;  // look at the raw text without consuming twice
+    io::KeyValueReader probe = r;  // look at the raw text without consuming twice
     probe.get_string("fixed_labels", labels_text);
     if (labels_text == "limbs_torso" || labels_text == "none") {
       r.get_string("fixed_labels", labels_text);
@@ -122,7 +122,7 @@ void apply_config(KeyValueReader& r, RunConfig& cfg) {
 }
 
 void apply_config_file(const std::string& path, RunConfig& cfg) {
-  KeyValueReader r(read_key_value_file(path), path);
+  io::KeyValueReader r(io::read_key_value_file(path), path);
   apply_config(r, cfg);
 }
 
@@ -193,10 +193,10 @@ std::string format_run_config(const RunConfig& cfg) {
 }
 
 RunConfig parse_run_config(const std::string& text, const std::string& source) {
-  KeyValueReader r(parse_key_values(text, source), source);
+  io::KeyValueReader r(io::parse_key_values(text, source), source);
   RunConfig cfg;
   apply_config(r, cfg);
   return cfg;
 }
 
-}  // namespace rc::train
+}  // namespace rc::run

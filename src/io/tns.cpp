@@ -5,7 +5,7 @@
 // bundle parses in a fraction of a second. Every malformed input becomes an rc::Error naming the
 // file, the line and what was expected. The writer prints f32 with %.9g (exact round trip) and
 // renames a finished temporary file into place.
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 
 #include <charconv>
 #include <cstdio>
@@ -17,20 +17,17 @@
 
 #include "core/error.hpp"
 
-namespace rc::core {
+namespace rc::io {
+
+using core::Bundle;
+using core::IntTensor;
+using core::Shape;
+using core::Tensor;
+using core::shape_str;
+
 namespace {
 
 constexpr int kMaxNdim = 64;
-
-bool valid_name(const std::string& s) {
-  if (s.empty()) return false;
-  for (const char ch : s) {
-    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '.' || ch == ':' || ch == '/' || ch == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
 
 inline bool is_space(char ch) {
   return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' || ch == '\f';
@@ -162,72 +159,6 @@ void format_entry(std::string& out, const std::string& name, const char* dtype, 
 
 }  // namespace
 
-bool Bundle::has(const std::string& name) const { return entries_.count(name) != 0; }
-
-bool Bundle::has_f32(const std::string& name) const {
-  auto it = entries_.find(name);
-  return it != entries_.end() && std::holds_alternative<Tensor>(it->second);
-}
-
-bool Bundle::has_i64(const std::string& name) const {
-  auto it = entries_.find(name);
-  return it != entries_.end() && std::holds_alternative<IntTensor>(it->second);
-}
-
-const Bundle::Entry& Bundle::entry(const std::string& name) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end()) {
-    fail((source.empty() ? std::string("bundle") : source) + ": no tensor named '" + name + "'");
-  }
-  return it->second;
-}
-
-const Tensor& Bundle::f32(const std::string& name) const {
-  const Entry& e = entry(name);
-  if (!std::holds_alternative<Tensor>(e)) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is i64, expected f32");
-  }
-  return std::get<Tensor>(e);
-}
-
-const IntTensor& Bundle::i64(const std::string& name) const {
-  const Entry& e = entry(name);
-  if (!std::holds_alternative<IntTensor>(e)) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is f32, expected i64");
-  }
-  return std::get<IntTensor>(e);
-}
-
-int64_t Bundle::i64_scalar(const std::string& name) const {
-  const IntTensor& t = i64(name);
-  if (t.numel() != 1) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
-         shape_str(t.shape()) + ", expected a single value");
-  }
-  return t[0];
-}
-
-float Bundle::f32_scalar(const std::string& name) const {
-  const Tensor& t = f32(name);
-  if (t.numel() != 1) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
-         shape_str(t.shape()) + ", expected a single value");
-  }
-  return t[0];
-}
-
-void Bundle::set(const std::string& name, Tensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
-  if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(t);
-}
-
-void Bundle::set(const std::string& name, IntTensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
-  if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(t);
-}
-
 Bundle parse_tns(const std::string& text, const std::string& source_name) {
   Bundle bundle;
   bundle.source = source_name;
@@ -250,7 +181,7 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
   while (cur.skip_to_token()) {
     auto [nb, ne] = cur.token("a tensor name");
     const std::string name(nb, ne);
-    if (!valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found '" + name + "'");
+    if (!core::Bundle::valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found '" + name + "'");
     if (bundle.has(name)) cur.error("duplicate tensor name '" + name + "'");
     auto [db, de] = cur.token("a dtype (f32 or i64) for '" + name + "'");
     const std::string dtype(db, de);
@@ -353,4 +284,4 @@ void write_tns(const std::string& path, const Bundle& bundle) {
   }
 }
 
-}  // namespace rc::core
+}  // namespace rc::io

@@ -14,15 +14,15 @@
 #include "core/rng.hpp"
 #include "eval/predictor.hpp"
 #include "model/reschunk.hpp"
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
-namespace rc::train {
+namespace rc::eval {
 
 enum class NoisePath { SeededGumbel, Deterministic };
 
 class CheckpointPredictor : public eval::Predictor {
  public:
-  CheckpointPredictor(const CheckpointFile& file, NoisePath path = NoisePath::SeededGumbel, uint64_t noise_seed = 0);
+  CheckpointPredictor(const io::CheckpointFile& file, NoisePath path = NoisePath::SeededGumbel, uint64_t noise_seed = 0);
 
   std::string name() const override;
   int64_t observed_frames() const override;
@@ -47,4 +47,4 @@ bool looks_like_checkpoint(const std::string& path);
 // rc::Error when it is one but cannot be loaded.
 std::unique_ptr<CheckpointPredictor> try_make_checkpoint_predictor(const std::string& spec);
 
-}  // namespace rc::train
+}  // namespace rc::eval

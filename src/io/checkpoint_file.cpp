@@ -1,7 +1,7 @@
 // Binary checkpoint container: encoder, decoder with full validation, CRC-32, atomic write.
 // Layout (docs/checkpoint_format.md): 32-byte header, entries, CRC-32 of everything before it.
 // Numbers are written little-endian byte by byte, so the file is the same on any host.
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
 #include <array>
 #include <cstring>
@@ -11,7 +11,7 @@
 
 #include "core/error.hpp"
 
-namespace rc::train {
+namespace rc::io {
 
 namespace {
 
@@ -356,4 +356,4 @@ CheckpointFile read_checkpoint_file(const std::string& path) {
   return decode_checkpoint(bytes, path);
 }
 
-}  // namespace rc::train
+}  // namespace rc::io

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "model/config.hpp"
-#include "train/config_file.hpp"
+#include "io/config_file.hpp"
 
-namespace rc::train {
+namespace rc::run {
 
 struct TrainOptions {
   std::string dataset = "synthetic";  // h36m | cmu | synthetic
@@ -46,7 +46,7 @@ RunConfig default_run_config(const std::string& dataset);
 // Applies every key the reader holds (model and training keys) to cfg, then finish()es the
 // reader (unknown keys are errors) and validates. `fixed_labels = limbs_torso` resolves with the
 // final num_joints. Errors name file and line.
-void apply_config(KeyValueReader& reader, RunConfig& cfg);
+void apply_config(io::KeyValueReader& reader, RunConfig& cfg);
 // Reads a config file on top of cfg.
 void apply_config_file(const std::string& path, RunConfig& cfg);
 // Every key with its value, one per line (the checkpoint's "config" entry); round-trips exactly.
@@ -55,4 +55,4 @@ RunConfig parse_run_config(const std::string& text, const std::string& source);
 // Checks the training options (ranges, names); rc::Error naming `where`.
 void validate_train_options(const TrainOptions& t, const std::string& where);
 
-}  // namespace rc::train
+}  // namespace rc::run

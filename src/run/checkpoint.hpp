@@ -1,5 +1,5 @@
 // What a checkpoint holds and how it maps onto a model and a training run (the byte layout is
-// train/checkpoint_file.hpp; both are described in docs/checkpoint_format.md).
+// io/checkpoint_file.hpp; both are described in docs/checkpoint_format.md).
 //   kind                      text "training" (resumable) or "model" (weights only: import, export)
 //   config                    text: the run configuration, key = value (run_config.hpp)
 //   model/<state-dict name>   every parameter and buffer under the reference names (f32; the
@@ -13,26 +13,26 @@
 #include <string>
 
 #include "model/reschunk.hpp"
-#include "train/checkpoint_file.hpp"
-#include "train/run_config.hpp"
+#include "io/checkpoint_file.hpp"
+#include "run/run_config.hpp"
 
-namespace rc::train {
+namespace rc::run {
 
 inline constexpr const char* kKindTraining = "training";
 inline constexpr const char* kKindModel = "model";
 
 // Adds kind, config and model/<name> entries.
-void put_model(CheckpointFile& file, const RunConfig& cfg, const model::ResChunk& model, const char* kind);
+void put_model(io::CheckpointFile& file, const RunConfig& cfg, const model::ResChunk& model, const char* kind);
 // The run configuration stored in a checkpoint (rc::Error naming the file if absent or invalid).
-RunConfig checkpoint_config(const CheckpointFile& file);
+RunConfig checkpoint_config(const io::CheckpointFile& file);
 // Loads the model/ entries into model: every state name required, no unknown model/ entry,
 // shapes checked (messages name the checkpoint and the entry).
-void load_model_state(const CheckpointFile& file, model::ResChunk& model);
+void load_model_state(const io::CheckpointFile& file, model::ResChunk& model);
 // Builds the model described by the checkpoint's config and loads its weights. `override_config`
 // (optional) is applied to the stored model config first (e.g. eval_skip_unused).
-std::unique_ptr<model::ResChunk> load_model(const CheckpointFile& file, const model::Config* override_config = nullptr);
+std::unique_ptr<model::ResChunk> load_model(const io::CheckpointFile& file, const model::Config* override_config = nullptr);
 
 // Reference-name state dict <-> tns bundle (reschunk export / import).
 core::Bundle model_to_bundle(const model::ResChunk& model);
 
-}  // namespace rc::train
+}  // namespace rc::run

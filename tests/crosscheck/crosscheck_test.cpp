@@ -2,22 +2,22 @@
 // small bundles in tests/golden (made with the oracle's make_bundle.py; the command is in each
 // file's '#' header) must pass the oracle's own rule (20 x float32-vs-float64 deviation +
 // 1e-6 relative; exact labels; compare_bundle.py's Adam allowances for after.*).
-#include "model/crosscheck.hpp"
+#include "crosscheck/crosscheck.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
 
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "nn/gc_block.hpp"
 #include "support/paths.hpp"
 
-namespace rc::model {
+namespace rc::crosscheck {
 namespace {
 
 void expect_bundle_passes(const std::string& path) {
-  const core::Bundle b = core::read_tns(path);
+  const core::Bundle b = io::read_tns(path);
   const CrosscheckReport rep = compare_bundle_results(b, compute_bundle_results(b));
   int shown = 0;
   for (const CrosscheckLine& l : rep.lines)
@@ -73,7 +73,7 @@ TEST(Crosscheck, ExtraBundlesFromEnvironment) {
 TEST(Crosscheck, ADeviationIsReported) {
   const std::string path = rc::testing::golden_dir() + "/j2_t6_n6.tns";
   ASSERT_TRUE(std::filesystem::exists(path));
-  const core::Bundle b = core::read_tns(path);
+  const core::Bundle b = io::read_tns(path);
   core::Bundle res = compute_bundle_results(b);
   core::Tensor p = b.f32("fwd.pred_1");
   p[3] += 1e-3f;  // far above 20 x err + 1e-6 max
@@ -95,4 +95,4 @@ TEST(Crosscheck, ADeviationIsReported) {
 }
 
 }  // namespace
-}  // namespace rc::model
+}  // namespace rc::crosscheck

@@ -1,19 +1,19 @@
 // Checkpoint <-> tns state dict (see tns_exchange.hpp).
-#include "train/tns_exchange.hpp"
+#include "run/tns_exchange.hpp"
 
 #include <sstream>
 
 #include "core/error.hpp"
 #include "model/reschunk.hpp"
-#include "train/checkpoint.hpp"
+#include "run/checkpoint.hpp"
 
-namespace rc::train {
+namespace rc::run {
 
 namespace {
 constexpr const char* kConfigComment = "reschunk-config: ";
 }
 
-core::Bundle export_to_bundle(const CheckpointFile& checkpoint) {
+core::Bundle export_to_bundle(const io::CheckpointFile& checkpoint) {
   const RunConfig cfg = checkpoint_config(checkpoint);
   auto model = load_model(checkpoint);
   core::Bundle b = model_to_bundle(*model);
@@ -25,7 +25,7 @@ core::Bundle export_to_bundle(const CheckpointFile& checkpoint) {
   return b;
 }
 
-CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix) {
+io::CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix) {
   RunConfig cfg;
   cfg.train.dataset = "synthetic";  // a weights-only checkpoint is not tied to a data set
   bool have_config = false;
@@ -55,10 +55,10 @@ CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string&
   } catch (const rc::Error& e) {
     rc::fail(bundle.source + ": the state dict does not fit the configuration (" + cfg.model.summary() + "): " + e.what());
   }
-  CheckpointFile f;
+  io::CheckpointFile f;
   f.source = bundle.source;
   put_model(f, cfg, model, kKindModel);
   return f;
 }
 
-}  // namespace rc::train
+}  // namespace rc::run

@@ -1,7 +1,7 @@
 // Weights exchange with PyTorch: an oracle bundle's initial state dict imported as a checkpoint
 // predicts the bundle's eval_init.pred (computed by the PyTorch oracle), its after.* state the
 // bundle's eval.pred; export -> import is exact; a state dict that does not fit is refused.
-#include "train/tns_exchange.hpp"
+#include "run/tns_exchange.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +9,12 @@
 #include <cstring>
 
 #include "core/error.hpp"
+#include "eval/checkpoint_predictor.hpp"
+#include "io/tns.hpp"
+#include "run/checkpoint.hpp"
 #include "support/paths.hpp"
-#include "train/checkpoint.hpp"
-#include "train/checkpoint_predictor.hpp"
 
-namespace rc::train {
+namespace rc::run {
 namespace {
 
 std::string bundle_path(const char* name) { return rc::testing::shared_dir() + "/oracle/bundles/" + name; }
@@ -39,33 +40,33 @@ void expect_matches_oracle(const core::Bundle& b, const std::string& name, const
 TEST(TnsExchange, ImportedOracleStatePredictsEvalInitPred) {
   for (const char* name : {"tiny.tns", "tiny_n4.tns"}) {
     RC_REQUIRE_PATH(bundle_path(name));
-    const core::Bundle b = core::read_tns(bundle_path(name));
+    const core::Bundle b = io::read_tns(bundle_path(name));
     // Through the file format, as `reschunk import` + `reschunk predict` would.
-    const CheckpointFile imported = decode_checkpoint(encode_checkpoint(import_from_bundle(b, "")), name);
+    const io::CheckpointFile imported = io::decode_checkpoint(io::encode_checkpoint(import_from_bundle(b, "")), name);
     EXPECT_EQ(imported.text("kind"), "model");
-    CheckpointPredictor p(imported);
+    eval::CheckpointPredictor p(imported);
     expect_matches_oracle(b, "eval_init.pred", p.predict(b.f32("x"), b.f32("x").dim(2)));
-    CheckpointPredictor det(imported, NoisePath::Deterministic);
+    eval::CheckpointPredictor det(imported, eval::NoisePath::Deterministic);
     expect_matches_oracle(b, "eval_init.pred", det.predict(b.f32("x"), b.f32("x").dim(2)));
     // The bundle's state after its training steps.
-    CheckpointPredictor after(import_from_bundle(b, "", "after."));
+    eval::CheckpointPredictor after(import_from_bundle(b, "", "after."));
     expect_matches_oracle(b, "eval.pred", after.predict(b.f32("x"), b.f32("x").dim(2)));
   }
 }
 
 TEST(TnsExchange, ExportImportRoundTripIsExact) {
   RC_REQUIRE_PATH(bundle_path("tiny.tns"));
-  const core::Bundle b = core::read_tns(bundle_path("tiny.tns"));
-  const CheckpointFile a = import_from_bundle(b, "", "after.");
-  const core::Bundle exported = core::parse_tns(core::format_tns(export_to_bundle(a)), "exported.tns");
+  const core::Bundle b = io::read_tns(bundle_path("tiny.tns"));
+  const io::CheckpointFile a = import_from_bundle(b, "", "after.");
+  const core::Bundle exported = io::parse_tns(io::format_tns(export_to_bundle(a)), "exported.tns");
   for (const auto& n : exported.names()) EXPECT_EQ(n.rfind("config.", 0), std::string::npos) << n;  // state dict only
-  const CheckpointFile back = import_from_bundle(exported, "");  // config from the comment lines
+  const io::CheckpointFile back = import_from_bundle(exported, "");  // config from the comment lines
   EXPECT_EQ(back.text("config"), a.text("config"));
   size_t compared = 0;
   for (const auto& name : a.names()) {
     if (name.rfind("model/", 0) != 0) continue;
     ++compared;
-    if (a.type(name) == EntryType::F32) {
+    if (a.type(name) == io::EntryType::F32) {
       const auto& x = a.f32(name);
       const auto& y = back.f32(name);
       ASSERT_EQ(x.shape(), y.shape()) << name;
@@ -81,7 +82,7 @@ TEST(TnsExchange, ExportImportRoundTripIsExact) {
 
 TEST(TnsExchange, RefusesStateThatDoesNotFit) {
   RC_REQUIRE_PATH(bundle_path("tiny.tns"));
-  core::Bundle b = core::read_tns(bundle_path("tiny.tns"));
+  core::Bundle b = io::read_tns(bundle_path("tiny.tns"));
   b.set("start_gcn.gcn.weight", core::Tensor({2, 2}));
   try {
     import_from_bundle(b, "");
@@ -101,4 +102,4 @@ TEST(TnsExchange, RefusesStateThatDoesNotFit) {
 }
 
 }  // namespace
-}  // namespace rc::train
+}  // namespace rc::run
