@@ -18,7 +18,7 @@ int cmd_export(const Args& args) {
   flags.add("checkpoint", "a checkpoint (training or model)");
   flags.add("out", "tns file to write (state dict under the reference names)");
   if (!flags.parse(args)) return 0;
-  const io::CheckpointFile ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
+  const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   const core::Bundle b = run::export_to_bundle(ckpt);
   io::write_tns(flags.str("out"), b);
   std::cout << "wrote " << flags.str("out") << ": " << b.names().size() << " state-dict entries\n";
@@ -33,7 +33,7 @@ int cmd_import(const Args& args) {
   flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
   const core::Bundle b = io::read_tns(flags.str("tns"));
-  const io::CheckpointFile f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
+  const core::Bundle f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
   io::write_checkpoint_file(flags.str("out"), f);
   std::cout << "wrote " << flags.str("out") << " (" << run::checkpoint_config(f).model.summary() << ")\n";
   return 0;

@@ -80,7 +80,7 @@ int cmd_train(const Args& args) {
   const bool resume = flags.flag("resume");
 
   run::RunConfig cfg;
-  io::CheckpointFile ckpt;
+  core::Bundle ckpt;
   const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
   if (resume) {
     if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + last);

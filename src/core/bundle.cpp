@@ -1,12 +1,22 @@
-// core::Bundle accessors (contract: bundle.hpp).
+// core::Bundle accessors and setters (contract: bundle.hpp).
 #include "core/bundle.hpp"
 
 #include "core/error.hpp"
 
 namespace rc::core {
 
+const char* entry_type_name(EntryType t) {
+  switch (t) {
+    case EntryType::F32: return "f32";
+    case EntryType::I64: return "i64";
+    case EntryType::U64: return "u64";
+    case EntryType::Text: return "text";
+  }
+  return "?";
+}
+
 bool Bundle::valid_name(const std::string& s) {
-  if (s.empty()) return false;
+  if (s.empty() || s.size() > kMaxNameBytes) return false;
   for (const char ch : s) {
     const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
                     ch == '_' || ch == '.' || ch == ':' || ch == '/' || ch == '-';
@@ -14,6 +24,8 @@ bool Bundle::valid_name(const std::string& s) {
   }
   return true;
 }
+
+std::string Bundle::where() const { return source.empty() ? std::string("bundle") : source; }
 
 bool Bundle::has(const std::string& name) const { return entries_.count(name) != 0; }
 
@@ -29,33 +41,37 @@ bool Bundle::has_i64(const std::string& name) const {
 
 const Bundle::Entry& Bundle::entry(const std::string& name) const {
   auto it = entries_.find(name);
+  if (it == entries_.end()) fail(where() + ": no entry named '" + name + "'");
+  return it->second;
+}
+
+EntryType Bundle::type(const std::string& name) const {
+  return static_cast<EntryType>(entry(name).index() + 1);
+}
+
+const Bundle::Entry& Bundle::get(const std::string& name, EntryType want) const {
+  auto it = entries_.find(name);
   if (it == entries_.end()) {
-    fail((source.empty() ? std::string("bundle") : source) + ": no tensor named '" + name + "'");
+    fail(where() + ": no entry named '" + name + "' (expected " + entry_type_name(want) + ")");
+  }
+  const auto found = static_cast<EntryType>(it->second.index() + 1);
+  if (found != want) {
+    fail(where() + ": entry '" + name + "' is " + entry_type_name(found) + ", expected " + entry_type_name(want));
   }
   return it->second;
 }
 
-const Tensor& Bundle::f32(const std::string& name) const {
-  const Entry& e = entry(name);
-  if (!std::holds_alternative<Tensor>(e)) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is i64, expected f32");
-  }
-  return std::get<Tensor>(e);
+const Tensor& Bundle::f32(const std::string& name) const { return std::get<Tensor>(get(name, EntryType::F32)); }
+const IntTensor& Bundle::i64(const std::string& name) const { return std::get<IntTensor>(get(name, EntryType::I64)); }
+const std::vector<uint64_t>& Bundle::u64(const std::string& name) const {
+  return std::get<U64Array>(get(name, EntryType::U64)).values;
 }
-
-const IntTensor& Bundle::i64(const std::string& name) const {
-  const Entry& e = entry(name);
-  if (!std::holds_alternative<IntTensor>(e)) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is f32, expected i64");
-  }
-  return std::get<IntTensor>(e);
-}
+const std::string& Bundle::text(const std::string& name) const { return std::get<std::string>(get(name, EntryType::Text)); }
 
 int64_t Bundle::i64_scalar(const std::string& name) const {
   const IntTensor& t = i64(name);
   if (t.numel() != 1) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
-         shape_str(t.shape()) + ", expected a single value");
+    fail(where() + ": entry '" + name + "' has shape " + shape_str(t.shape()) + ", expected a single value");
   }
   return t[0];
 }
@@ -63,22 +79,39 @@ int64_t Bundle::i64_scalar(const std::string& name) const {
 float Bundle::f32_scalar(const std::string& name) const {
   const Tensor& t = f32(name);
   if (t.numel() != 1) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
-         shape_str(t.shape()) + ", expected a single value");
+    fail(where() + ": entry '" + name + "' has shape " + shape_str(t.shape()) + ", expected a single value");
   }
   return t[0];
 }
 
-void Bundle::set(const std::string& name, Tensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
+void Bundle::put(const std::string& name, Entry e) {
+  if (!valid_name(name)) {
+    fail("bundle: invalid entry name '" + name.substr(0, 64) + "' (allowed: 1-" + std::to_string(kMaxNameBytes) +
+         " of A-Z a-z 0-9 _ . : / -)");
+  }
   if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(t);
+  entries_[name] = std::move(e);
 }
 
-void Bundle::set(const std::string& name, IntTensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
-  if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(t);
+void Bundle::set(const std::string& name, Tensor t) { put(name, std::move(t)); }
+void Bundle::set(const std::string& name, IntTensor t) { put(name, std::move(t)); }
+void Bundle::set_i64_scalar(const std::string& name, int64_t v) { put(name, IntTensor(Shape{}, v)); }
+void Bundle::set_u64(const std::string& name, std::vector<uint64_t> v) {
+  U64Array a;
+  a.shape = {static_cast<int64_t>(v.size())};
+  a.values = std::move(v);
+  put(name, std::move(a));
+}
+void Bundle::set_text(const std::string& name, std::string text) { put(name, std::move(text)); }
+
+void Bundle::erase(const std::string& name) {
+  if (!entries_.erase(name)) return;
+  for (size_t i = 0; i < order_.size(); ++i) {
+    if (order_[i] == name) {
+      order_.erase(order_.begin() + static_cast<std::ptrdiff_t>(i));
+      break;
+    }
+  }
 }
 
 }  // namespace rc::core

@@ -1,10 +1,12 @@
-// core::Bundle: an ordered set of named f32 / i64 tensors (insertion order kept, names unique),
-// with free-text comment lines and the name of the file it came from for error messages.
-// It is the one named-tensor container of the project: model state dicts, oracle bundles and
-// model exports are Bundles; io/tns.hpp reads and writes one as a tns text file. This header
-// does no I/O.
+// core::Bundle: the project's one named-tensor container. An ordered set of named entries
+// (insertion order kept, names unique), each an f32 tensor, an i64 tensor, a 1-D u64 array or a
+// UTF-8 text, plus free-text comment lines and the name of the file it came from (for error
+// messages). Model state dicts, oracle bundles, model exports and checkpoints are Bundles; the
+// I/O layer stores one as a tns text file (io/tns.hpp: f32 and i64 entries and comments) or as a
+// binary checkpoint (io/checkpoint_file.hpp: every entry type, no comments). No I/O here.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <variant>
@@ -14,31 +16,55 @@
 
 namespace rc::core {
 
+// The numbers are the checkpoint format's entry type codes (docs/checkpoint_format.md) and the
+// order of Bundle::Entry's alternatives.
+enum class EntryType : uint8_t { F32 = 1, I64 = 2, U64 = 3, Text = 4 };
+const char* entry_type_name(EntryType t);   // "f32", "i64", "u64", "text"
+
+struct U64Array {
+  Shape shape;
+  std::vector<uint64_t> values;
+};
+
 class Bundle {
  public:
-  using Entry = std::variant<Tensor, IntTensor>;
+  using Entry = std::variant<Tensor, IntTensor, U64Array, std::string>;
 
   bool has(const std::string& name) const;
   bool has_f32(const std::string& name) const;
   bool has_i64(const std::string& name) const;
-  // Throw rc::Error naming the bundle's source and the tensor if absent or of the other dtype.
+  EntryType type(const std::string& name) const;   // rc::Error if absent
+  // Accessors throw rc::Error naming the bundle's source and the entry if it is absent, of
+  // another type, or (the _scalar ones) not a single value.
   const Tensor& f32(const std::string& name) const;
   const IntTensor& i64(const std::string& name) const;
   int64_t i64_scalar(const std::string& name) const;
   float f32_scalar(const std::string& name) const;
-
-  void set(const std::string& name, Tensor t);      // replaces, keeps first insertion position
-  void set(const std::string& name, IntTensor t);
-  const std::vector<std::string>& names() const { return order_; }  // insertion order
+  const std::vector<uint64_t>& u64(const std::string& name) const;
+  const std::string& text(const std::string& name) const;
   const Entry& entry(const std::string& name) const;
+  const std::vector<std::string>& names() const { return order_; }  // insertion order
 
-  // Names are [A-Za-z0-9_.:/-]+ (what a tns file can hold).
+  // Setters replace an existing entry of the same name, keeping its position. Names must be
+  // valid_name() (what a tns file can hold); rc::Error otherwise.
+  void set(const std::string& name, Tensor t);
+  void set(const std::string& name, IntTensor t);
+  void set_i64_scalar(const std::string& name, int64_t v);
+  void set_u64(const std::string& name, std::vector<uint64_t> v);   // 1-D
+  void set_text(const std::string& name, std::string text);
+  void erase(const std::string& name);   // no-op if absent
+
+  // [A-Za-z0-9_.:/-]+, at most kMaxNameBytes bytes.
+  static constexpr size_t kMaxNameBytes = 4096;
   static bool valid_name(const std::string& name);
 
-  std::vector<std::string> comments;   // '#' lines (without the '#'), written after line 1
+  std::vector<std::string> comments;   // free-text lines (a tns file's '#' lines, without the '#')
   std::string source;                  // file name it was read from (for error messages)
 
  private:
+  void put(const std::string& name, Entry e);
+  const Entry& get(const std::string& name, EntryType want) const;
+  std::string where() const;           // source, or "bundle"
   std::vector<std::string> order_;
   std::map<std::string, Entry> entries_;
 };

@@ -9,7 +9,7 @@
 
 namespace rc::eval {
 
-CheckpointPredictor::CheckpointPredictor(const io::CheckpointFile& file, NoisePath path, uint64_t noise_seed)
+CheckpointPredictor::CheckpointPredictor(const core::Bundle& file, NoisePath path, uint64_t noise_seed)
     : source_(file.source), path_(path), seed_(noise_seed), rng_(noise_seed) {
   model::Config cfg = run::checkpoint_config(file).model;
   cfg.eval_skip_unused = path == NoisePath::Deterministic;

@@ -22,7 +22,7 @@ enum class NoisePath { SeededGumbel, Deterministic };
 
 class CheckpointPredictor : public eval::Predictor {
  public:
-  CheckpointPredictor(const io::CheckpointFile& file, NoisePath path = NoisePath::SeededGumbel, uint64_t noise_seed = 0);
+  CheckpointPredictor(const core::Bundle& file, NoisePath path = NoisePath::SeededGumbel, uint64_t noise_seed = 0);
 
   std::string name() const override;
   int64_t observed_frames() const override;

@@ -1,4 +1,4 @@
-// Binary checkpoint container: encoder, decoder with full validation, CRC-32, atomic write.
+// Binary checkpoint format of a core::Bundle: encoder, decoder with full validation, CRC-32.
 // Layout (docs/checkpoint_format.md): 32-byte header, entries, CRC-32 of everything before it.
 // Numbers are written little-endian byte by byte, so the file is the same on any host.
 #include "io/checkpoint_file.hpp"
@@ -17,7 +17,6 @@ namespace {
 
 constexpr size_t kHeaderBytes = 32;
 constexpr size_t kTrailerBytes = 4;
-constexpr uint32_t kMaxNameBytes = 4096;
 constexpr int kMaxDims = 8;
 
 class Writer {
@@ -102,67 +101,6 @@ uint64_t checked_numel(const core::Shape& shape, const std::string& where) {
 
 }  // namespace
 
-const char* entry_type_name(EntryType t) {
-  switch (t) {
-    case EntryType::F32: return "f32";
-    case EntryType::I64: return "i64";
-    case EntryType::U64: return "u64";
-    case EntryType::Text: return "text";
-  }
-  return "?";
-}
-
-// ---- CheckpointFile --------------------------------------------------------------------------
-
-void CheckpointFile::put(const std::string& name, Entry e) {
-  if (name.empty() || name.size() > kMaxNameBytes) rc::fail("checkpoint entry name must have 1.." + std::to_string(kMaxNameBytes) + " bytes");
-  if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(e);
-}
-void CheckpointFile::set_f32(const std::string& name, core::Tensor t) { put(name, std::move(t)); }
-void CheckpointFile::set_i64(const std::string& name, core::IntTensor t) { put(name, std::move(t)); }
-void CheckpointFile::set_i64_scalar(const std::string& name, int64_t v) { put(name, core::IntTensor(core::Shape{}, v)); }
-void CheckpointFile::set_u64(const std::string& name, std::vector<uint64_t> v) {
-  U64Array a;
-  a.shape = {static_cast<int64_t>(v.size())};
-  a.values = std::move(v);
-  put(name, std::move(a));
-}
-void CheckpointFile::set_text(const std::string& name, std::string text) { put(name, std::move(text)); }
-
-bool CheckpointFile::has(const std::string& name) const { return entries_.count(name) != 0; }
-
-EntryType CheckpointFile::type(const std::string& name) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end()) rc::fail(source + ": checkpoint has no entry '" + name + "'");
-  return static_cast<EntryType>(it->second.index() + 1);
-}
-
-const CheckpointFile::Entry& CheckpointFile::get(const std::string& name, EntryType want) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end()) rc::fail(source + ": checkpoint has no entry '" + name + "' (expected " + entry_type_name(want) + ")");
-  const auto found = static_cast<EntryType>(it->second.index() + 1);
-  if (found != want)
-    rc::fail(source + ": checkpoint entry '" + name + "' is " + entry_type_name(found) + ", expected " + entry_type_name(want));
-  return it->second;
-}
-
-const core::Tensor& CheckpointFile::f32(const std::string& name) const { return std::get<core::Tensor>(get(name, EntryType::F32)); }
-const core::IntTensor& CheckpointFile::i64(const std::string& name) const { return std::get<core::IntTensor>(get(name, EntryType::I64)); }
-int64_t CheckpointFile::i64_scalar(const std::string& name) const {
-  const auto& t = i64(name);
-  if (t.numel() != 1) rc::fail(source + ": checkpoint entry '" + name + "' should be a scalar, has shape " + core::shape_str(t.shape()));
-  return t[0];
-}
-const std::vector<uint64_t>& CheckpointFile::u64(const std::string& name) const { return std::get<U64Array>(get(name, EntryType::U64)).values; }
-const std::string& CheckpointFile::text(const std::string& name) const { return std::get<std::string>(get(name, EntryType::Text)); }
-
-void CheckpointFile::erase(const std::string& name) {
-  if (!entries_.erase(name)) return;
-  for (size_t i = 0; i < order_.size(); ++i)
-    if (order_[i] == name) { order_.erase(order_.begin() + static_cast<std::ptrdiff_t>(i)); break; }
-}
-
 // ---- CRC ------------------------------------------------------------------------------------
 
 uint32_t crc32(const uint8_t* data, size_t n, uint32_t crc) {
@@ -174,7 +112,8 @@ uint32_t crc32(const uint8_t* data, size_t n, uint32_t crc) {
 
 // ---- encode ---------------------------------------------------------------------------------
 
-std::vector<uint8_t> encode_checkpoint(const CheckpointFile& file) {
+std::vector<uint8_t> encode_checkpoint(const core::Bundle& file) {
+  if (!file.comments.empty()) rc::fail(file.source + ": a checkpoint stores no comments; use a text entry");
   Writer w;
   w.bytes(kCheckpointMagic, 8);
   w.u32(kCheckpointVersion);
@@ -182,26 +121,26 @@ std::vector<uint8_t> encode_checkpoint(const CheckpointFile& file) {
   w.u64(0);  // total size, patched below
   w.u64(file.names().size());
   for (const auto& name : file.names()) {
-    const EntryType t = file.type(name);
+    const core::EntryType t = file.type(name);
     w.u32(static_cast<uint32_t>(name.size()));
     w.bytes(name.data(), name.size());
     w.u8(static_cast<uint8_t>(t));
     core::Shape shape;
     switch (t) {
-      case EntryType::F32: shape = file.f32(name).shape(); break;
-      case EntryType::I64: shape = file.i64(name).shape(); break;
-      case EntryType::U64: shape = {static_cast<int64_t>(file.u64(name).size())}; break;
-      case EntryType::Text: shape = {static_cast<int64_t>(file.text(name).size())}; break;
+      case core::EntryType::F32: shape = file.f32(name).shape(); break;
+      case core::EntryType::I64: shape = file.i64(name).shape(); break;
+      case core::EntryType::U64: shape = {static_cast<int64_t>(file.u64(name).size())}; break;
+      case core::EntryType::Text: shape = {static_cast<int64_t>(file.text(name).size())}; break;
     }
     RC_ASSERT(shape.size() <= static_cast<size_t>(kMaxDims), "checkpoint entry with more than 8 dims: " + name);
     w.u8(static_cast<uint8_t>(shape.size()));
     w.u16(0);
     for (int64_t d : shape) w.u64(static_cast<uint64_t>(d));
     switch (t) {
-      case EntryType::F32: { const auto& v = file.f32(name); w.f32_array(v.data(), static_cast<size_t>(v.numel())); break; }
-      case EntryType::I64: for (int64_t v : file.i64(name).values()) w.u64(static_cast<uint64_t>(v)); break;
-      case EntryType::U64: for (uint64_t v : file.u64(name)) w.u64(v); break;
-      case EntryType::Text: { const auto& s = file.text(name); w.bytes(s.data(), s.size()); break; }
+      case core::EntryType::F32: { const auto& v = file.f32(name); w.f32_array(v.data(), static_cast<size_t>(v.numel())); break; }
+      case core::EntryType::I64: for (int64_t v : file.i64(name).values()) w.u64(static_cast<uint64_t>(v)); break;
+      case core::EntryType::U64: for (uint64_t v : file.u64(name)) w.u64(v); break;
+      case core::EntryType::Text: { const auto& s = file.text(name); w.bytes(s.data(), s.size()); break; }
     }
   }
   auto& out = w.data();
@@ -214,7 +153,7 @@ std::vector<uint8_t> encode_checkpoint(const CheckpointFile& file) {
 
 // ---- decode ---------------------------------------------------------------------------------
 
-CheckpointFile decode_checkpoint(const std::vector<uint8_t>& b, const std::string& source) {
+core::Bundle decode_checkpoint(const std::vector<uint8_t>& b, const std::string& source) {
   auto le32 = [&](size_t at) { uint32_t v = 0; for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b[at + i]) << (8 * i); return v; };
   auto le64 = [&](size_t at) { uint64_t v = 0; for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b[at + i]) << (8 * i); return v; };
 
@@ -255,17 +194,18 @@ CheckpointFile decode_checkpoint(const std::vector<uint8_t>& b, const std::strin
   }
   const uint64_t count = le64(24);
 
-  CheckpointFile file;
+  core::Bundle file;
   file.source = source;
   Reader r(b, body, source);
   r.skip(kHeaderBytes);
   for (uint64_t e = 0; e < count; ++e) {
     const std::string where = source + ": entry " + std::to_string(e);
     const uint32_t name_len = r.u32("name length");
-    if (name_len == 0 || name_len > kMaxNameBytes) rc::fail(where + ": bad name length " + std::to_string(name_len));
+    if (name_len == 0 || name_len > core::Bundle::kMaxNameBytes) rc::fail(where + ": bad name length " + std::to_string(name_len));
     r.need(name_len, "name");
     std::string name(reinterpret_cast<const char*>(r.here()), name_len);
     r.skip(name_len);
+    if (!core::Bundle::valid_name(name)) rc::fail(where + ": bad entry name (allowed: A-Z a-z 0-9 _ . : / -)");
     if (file.has(name)) rc::fail(source + ": duplicate checkpoint entry '" + name + "'");
     const uint8_t type = r.u8("type");
     if (type < 1 || type > 4) rc::fail(where + " ('" + name + "'): unknown entry type " + std::to_string(type));
@@ -279,34 +219,34 @@ CheckpointFile decode_checkpoint(const std::vector<uint8_t>& b, const std::strin
       d = static_cast<int64_t>(v);
     }
     const uint64_t n = checked_numel(shape, where + " ('" + name + "')");
-    const auto et = static_cast<EntryType>(type);
-    if ((et == EntryType::U64 || et == EntryType::Text) && ndim != 1)
-      rc::fail(where + " ('" + name + "'): " + entry_type_name(et) + " entries must be 1-D");
-    const uint64_t width = et == EntryType::F32 ? 4 : et == EntryType::Text ? 1 : 8;
+    const auto et = static_cast<core::EntryType>(type);
+    if ((et == core::EntryType::U64 || et == core::EntryType::Text) && ndim != 1)
+      rc::fail(where + " ('" + name + "'): " + core::entry_type_name(et) + " entries must be 1-D");
+    const uint64_t width = et == core::EntryType::F32 ? 4 : et == core::EntryType::Text ? 1 : 8;
     r.need(static_cast<size_t>(n * width), "payload");
     switch (et) {
-      case EntryType::F32: {
+      case core::EntryType::F32: {
         core::Tensor t(shape);
         for (uint64_t i = 0; i < n; ++i) {
           const uint32_t bits = r.u32("f32");
           std::memcpy(&t.data()[i], &bits, 4);
         }
-        file.set_f32(name, std::move(t));
+        file.set(name, std::move(t));
         break;
       }
-      case EntryType::I64: {
+      case core::EntryType::I64: {
         core::IntTensor t(shape);
         for (uint64_t i = 0; i < n; ++i) t.data()[i] = static_cast<int64_t>(r.u64("i64"));
-        file.set_i64(name, std::move(t));
+        file.set(name, std::move(t));
         break;
       }
-      case EntryType::U64: {
+      case core::EntryType::U64: {
         std::vector<uint64_t> v(n);
         for (auto& x : v) x = r.u64("u64");
         file.set_u64(name, std::move(v));
         break;
       }
-      case EntryType::Text: {
+      case core::EntryType::Text: {
         std::string s(reinterpret_cast<const char*>(r.here()), n);
         r.skip(n);
         file.set_text(name, std::move(s));
@@ -343,12 +283,12 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   }
 }
 
-void write_checkpoint_file(const std::string& path, const CheckpointFile& file) {
+void write_checkpoint_file(const std::string& path, const core::Bundle& file) {
   const auto bytes = encode_checkpoint(file);
   write_file_atomic(path, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-CheckpointFile read_checkpoint_file(const std::string& path) {
+core::Bundle read_checkpoint_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) rc::fail(path + ": cannot open checkpoint for reading");
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -253,8 +253,11 @@ std::string format_tns(const Bundle& bundle) {
     const Bundle::Entry& e = bundle.entry(name);
     if (const Tensor* t = std::get_if<Tensor>(&e)) {
       format_entry(out, name, "f32", *t, format_f32);
+    } else if (const IntTensor* i = std::get_if<IntTensor>(&e)) {
+      format_entry(out, name, "i64", *i, format_i64);
     } else {
-      format_entry(out, name, "i64", std::get<IntTensor>(e), format_i64);
+      fail("format_tns: entry '" + name + "' is " + core::entry_type_name(bundle.type(name)) +
+           "; a tns file holds f32 and i64 tensors only");
     }
   }
   return out;

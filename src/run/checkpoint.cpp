@@ -7,19 +7,19 @@
 
 namespace rc::run {
 
-void put_model(io::CheckpointFile& file, const RunConfig& cfg, const model::ResChunk& model, const char* kind) {
+void put_model(core::Bundle& file, const RunConfig& cfg, const model::ResChunk& model, const char* kind) {
   file.set_text("kind", kind);
   file.set_text("config", format_run_config(cfg));
   core::Bundle state;
   model.save_state(state);
   for (const auto& name : state.names()) {
     const auto& e = state.entry(name);
-    if (std::holds_alternative<core::Tensor>(e)) file.set_f32("model/" + name, std::get<core::Tensor>(e));
-    else file.set_i64("model/" + name, std::get<core::IntTensor>(e));
+    if (std::holds_alternative<core::Tensor>(e)) file.set("model/" + name, std::get<core::Tensor>(e));
+    else file.set("model/" + name, std::get<core::IntTensor>(e));
   }
 }
 
-RunConfig checkpoint_config(const io::CheckpointFile& file) {
+RunConfig checkpoint_config(const core::Bundle& file) {
   if (!file.has("kind") || !file.has("config"))
     rc::fail(file.source + ": not a ResChunk model checkpoint (no 'kind' / 'config' entries)");
   const std::string& kind = file.text("kind");
@@ -34,7 +34,7 @@ core::Bundle model_to_bundle(const model::ResChunk& model) {
   return b;
 }
 
-void load_model_state(const io::CheckpointFile& file, model::ResChunk& model) {
+void load_model_state(const core::Bundle& file, model::ResChunk& model) {
   const auto names = model.state_names();
   const std::set<std::string> expected(names.begin(), names.end());
   core::Bundle state;
@@ -45,10 +45,10 @@ void load_model_state(const io::CheckpointFile& file, model::ResChunk& model) {
     if (!expected.count(name))
       rc::fail(file.source + ": checkpoint entry '" + entry + "' is not a state of the configured model (" +
                model.config().summary() + ")");
-    const io::EntryType t = file.type(entry);
-    if (t == io::EntryType::F32) state.set(name, file.f32(entry));
-    else if (t == io::EntryType::I64) state.set(name, file.i64(entry));
-    else rc::fail(file.source + ": checkpoint entry '" + entry + "' is " + io::entry_type_name(t) + ", expected f32 or i64");
+    const core::EntryType t = file.type(entry);
+    if (t == core::EntryType::F32) state.set(name, file.f32(entry));
+    else if (t == core::EntryType::I64) state.set(name, file.i64(entry));
+    else rc::fail(file.source + ": checkpoint entry '" + entry + "' is " + core::entry_type_name(t) + ", expected f32 or i64");
   }
   for (const auto& name : names)
     if (!state.has(name)) rc::fail(file.source + ": checkpoint lacks 'model/" + name + "' needed by the configured model");
@@ -59,7 +59,7 @@ void load_model_state(const io::CheckpointFile& file, model::ResChunk& model) {
   }
 }
 
-std::unique_ptr<model::ResChunk> load_model(const io::CheckpointFile& file, const model::Config* override_config) {
+std::unique_ptr<model::ResChunk> load_model(const core::Bundle& file, const model::Config* override_config) {
   RunConfig cfg = checkpoint_config(file);
   if (override_config) cfg.model = *override_config;
   auto m = std::make_unique<model::ResChunk>(cfg.model, cfg.train.seed);

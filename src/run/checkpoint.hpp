@@ -22,15 +22,15 @@ inline constexpr const char* kKindTraining = "training";
 inline constexpr const char* kKindModel = "model";
 
 // Adds kind, config and model/<name> entries.
-void put_model(io::CheckpointFile& file, const RunConfig& cfg, const model::ResChunk& model, const char* kind);
+void put_model(core::Bundle& file, const RunConfig& cfg, const model::ResChunk& model, const char* kind);
 // The run configuration stored in a checkpoint (rc::Error naming the file if absent or invalid).
-RunConfig checkpoint_config(const io::CheckpointFile& file);
+RunConfig checkpoint_config(const core::Bundle& file);
 // Loads the model/ entries into model: every state name required, no unknown model/ entry,
 // shapes checked (messages name the checkpoint and the entry).
-void load_model_state(const io::CheckpointFile& file, model::ResChunk& model);
+void load_model_state(const core::Bundle& file, model::ResChunk& model);
 // Builds the model described by the checkpoint's config and loads its weights. `override_config`
 // (optional) is applied to the stored model config first (e.g. eval_skip_unused).
-std::unique_ptr<model::ResChunk> load_model(const io::CheckpointFile& file, const model::Config* override_config = nullptr);
+std::unique_ptr<model::ResChunk> load_model(const core::Bundle& file, const model::Config* override_config = nullptr);
 
 // Reference-name state dict <-> tns bundle (reschunk export / import).
 core::Bundle model_to_bundle(const model::ResChunk& model);

@@ -13,7 +13,7 @@ namespace {
 constexpr const char* kConfigComment = "reschunk-config: ";
 }
 
-core::Bundle export_to_bundle(const io::CheckpointFile& checkpoint) {
+core::Bundle export_to_bundle(const core::Bundle& checkpoint) {
   const RunConfig cfg = checkpoint_config(checkpoint);
   auto model = load_model(checkpoint);
   core::Bundle b = model_to_bundle(*model);
@@ -25,7 +25,7 @@ core::Bundle export_to_bundle(const io::CheckpointFile& checkpoint) {
   return b;
 }
 
-io::CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix) {
+core::Bundle import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix) {
   RunConfig cfg;
   cfg.train.dataset = "synthetic";  // a weights-only checkpoint is not tied to a data set
   bool have_config = false;
@@ -55,7 +55,7 @@ io::CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::str
   } catch (const rc::Error& e) {
     rc::fail(bundle.source + ": the state dict does not fit the configuration (" + cfg.model.summary() + "): " + e.what());
   }
-  io::CheckpointFile f;
+  core::Bundle f;
   f.source = bundle.source;
   put_model(f, cfg, model, kKindModel);
   return f;

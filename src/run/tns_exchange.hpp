@@ -16,8 +16,8 @@
 
 namespace rc::run {
 
-core::Bundle export_to_bundle(const io::CheckpointFile& checkpoint);
+core::Bundle export_to_bundle(const core::Bundle& checkpoint);
 // config_file: "" = none. Returns a checkpoint of kind "model".
-io::CheckpointFile import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix = "");
+core::Bundle import_from_bundle(const core::Bundle& bundle, const std::string& config_file, const std::string& prefix = "");
 
 }  // namespace rc::run

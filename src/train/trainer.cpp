@@ -179,14 +179,14 @@ void Trainer::skip_samples(int64_t n) {
   }
 }
 
-io::CheckpointFile Trainer::save() const {
-  io::CheckpointFile f;
+core::Bundle Trainer::save() const {
+  core::Bundle f;
   run::put_model(f, cfg_, *model_, run::kKindTraining);
   f.set_i64_scalar("adam/step_count", adam_->step_count);
-  f.set_i64("adam/param_steps", core::IntTensor({static_cast<int64_t>(params_.size())}, adam_->param_steps()));
+  f.set("adam/param_steps", core::IntTensor({static_cast<int64_t>(params_.size())}, adam_->param_steps()));
   for (size_t i = 0; i < params_.size(); ++i) {
-    f.set_f32("adam/exp_avg/" + param_names_[i], adam_->exp_avg()[i]);
-    f.set_f32("adam/exp_avg_sq/" + param_names_[i], adam_->exp_avg_sq()[i]);
+    f.set("adam/exp_avg/" + param_names_[i], adam_->exp_avg()[i]);
+    f.set("adam/exp_avg_sq/" + param_names_[i], adam_->exp_avg_sq()[i]);
   }
   const auto s = noise_rng_.state();
   f.set_u64("rng/noise", {s[0], s[1], s[2], s[3]});
@@ -203,7 +203,7 @@ io::CheckpointFile Trainer::save() const {
   return f;
 }
 
-void Trainer::load(const io::CheckpointFile& f) {
+void Trainer::load(const core::Bundle& f) {
   const std::string& src = f.source;
   const run::RunConfig stored = run::checkpoint_config(f);
   if (f.text("kind") != run::kKindTraining)

@@ -53,8 +53,8 @@ class Trainer {
   ValidationResult validate();
 
   // Full state (kind "training"); load() requires a trainer built with the same model config.
-  io::CheckpointFile save() const;
-  void load(const io::CheckpointFile& file);
+  core::Bundle save() const;
+  void load(const core::Bundle& file);
 
   const run::RunConfig& config() const { return cfg_; }
   model::ResChunk& model() { return *model_; }

@@ -45,7 +45,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   cfg.model.encoder_hidden = 8;
   cfg.model.encoder_mlp_hidden = 8;
   model::ResChunk m(cfg.model, 4);
-  io::CheckpointFile f;
+  core::Bundle f;
   run::put_model(f, cfg, m, run::kKindModel);
   const std::string ckpt = dir.file("m.ckpt");
   io::write_checkpoint_file(ckpt, f);

@@ -13,15 +13,15 @@
 namespace rc::io {
 namespace {
 
-CheckpointFile sample_file() {
-  CheckpointFile f;
+core::Bundle sample_file() {
+  core::Bundle f;
   core::Tensor t({2, 3});
   for (int i = 0; i < 6; ++i) t[i] = 0.1f * static_cast<float>(i) - 0.25f;
   t[5] = -0.0f;
-  f.set_f32("model/a.weight", t);
-  f.set_f32("scalar", core::Tensor::scalar(3.5f));
-  f.set_i64("model/bn.num_batches_tracked", core::IntTensor(core::Shape{}, 7));
-  f.set_i64("perm", core::IntTensor({4}, std::vector<int64_t>{3, -1, 0, int64_t{1} << 40}));
+  f.set("model/a.weight", t);
+  f.set("scalar", core::Tensor::scalar(3.5f));
+  f.set("model/bn.num_batches_tracked", core::IntTensor(core::Shape{}, 7));
+  f.set("perm", core::IntTensor({4}, std::vector<int64_t>{3, -1, 0, int64_t{1} << 40}));
   f.set_u64("rng", {0xFFFFFFFFFFFFFFFFull, 1, 2, 3});
   f.set_text("config", "hidden = 8\n# comment\n");
   return f;
@@ -43,9 +43,9 @@ TEST(CheckpointFile, Crc32KnownValue) {
 }
 
 TEST(CheckpointFile, RoundTripIsExact) {
-  const CheckpointFile f = sample_file();
+  const core::Bundle f = sample_file();
   const auto bytes = encode_checkpoint(f);
-  const CheckpointFile g = decode_checkpoint(bytes, "mem");
+  const core::Bundle g = decode_checkpoint(bytes, "mem");
   ASSERT_EQ(g.names(), f.names());
   const auto& a = f.f32("model/a.weight");
   const auto& b = g.f32("model/a.weight");
@@ -66,18 +66,18 @@ TEST(CheckpointFile, RoundTripIsExact) {
 }
 
 TEST(CheckpointFile, WrongTypeAndMissingEntryNamed) {
-  const CheckpointFile g = decode_checkpoint(encode_checkpoint(sample_file()), "run/last.ckpt");
+  const core::Bundle g = decode_checkpoint(encode_checkpoint(sample_file()), "run/last.ckpt");
   try {
     g.i64("config");
     FAIL();
   } catch (const rc::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'config' is text, expected i64"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("entry 'config' is text, expected i64"), std::string::npos) << e.what();
   }
   try {
     g.f32("nope");
     FAIL();
   } catch (const rc::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("run/last.ckpt: checkpoint has no entry 'nope'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("run/last.ckpt: no entry named 'nope'"), std::string::npos) << e.what();
   }
 }
 
@@ -127,7 +127,7 @@ TEST(CheckpointFile, AtomicWriteReplacesAndLeavesNoTemp) {
   }
   write_checkpoint_file(path, sample_file());
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  const CheckpointFile g = read_checkpoint_file(path);
+  const core::Bundle g = read_checkpoint_file(path);
   EXPECT_EQ(g.text("config"), "hidden = 8\n# comment\n");
   EXPECT_EQ(g.source, path);
   // A write into a missing folder fails cleanly and creates nothing.

@@ -42,7 +42,7 @@ TEST(TnsExchange, ImportedOracleStatePredictsEvalInitPred) {
     RC_REQUIRE_PATH(bundle_path(name));
     const core::Bundle b = io::read_tns(bundle_path(name));
     // Through the file format, as `reschunk import` + `reschunk predict` would.
-    const io::CheckpointFile imported = io::decode_checkpoint(io::encode_checkpoint(import_from_bundle(b, "")), name);
+    const core::Bundle imported = io::decode_checkpoint(io::encode_checkpoint(import_from_bundle(b, "")), name);
     EXPECT_EQ(imported.text("kind"), "model");
     eval::CheckpointPredictor p(imported);
     expect_matches_oracle(b, "eval_init.pred", p.predict(b.f32("x"), b.f32("x").dim(2)));
@@ -57,16 +57,16 @@ TEST(TnsExchange, ImportedOracleStatePredictsEvalInitPred) {
 TEST(TnsExchange, ExportImportRoundTripIsExact) {
   RC_REQUIRE_PATH(bundle_path("tiny.tns"));
   const core::Bundle b = io::read_tns(bundle_path("tiny.tns"));
-  const io::CheckpointFile a = import_from_bundle(b, "", "after.");
+  const core::Bundle a = import_from_bundle(b, "", "after.");
   const core::Bundle exported = io::parse_tns(io::format_tns(export_to_bundle(a)), "exported.tns");
   for (const auto& n : exported.names()) EXPECT_EQ(n.rfind("config.", 0), std::string::npos) << n;  // state dict only
-  const io::CheckpointFile back = import_from_bundle(exported, "");  // config from the comment lines
+  const core::Bundle back = import_from_bundle(exported, "");  // config from the comment lines
   EXPECT_EQ(back.text("config"), a.text("config"));
   size_t compared = 0;
   for (const auto& name : a.names()) {
     if (name.rfind("model/", 0) != 0) continue;
     ++compared;
-    if (a.type(name) == io::EntryType::F32) {
+    if (a.type(name) == core::EntryType::F32) {
       const auto& x = a.f32(name);
       const auto& y = back.f32(name);
       ASSERT_EQ(x.shape(), y.shape()) << name;

@@ -32,18 +32,18 @@ run::RunConfig small_config() {
 }
 
 // Bit-level equality of every model state entry and Adam moment; names the first difference.
-std::string first_state_difference(const io::CheckpointFile& a, const io::CheckpointFile& b) {
+std::string first_state_difference(const core::Bundle& a, const core::Bundle& b) {
   for (const auto& name : a.names()) {
     if (name.rfind("model/", 0) != 0 && name.rfind("adam/", 0) != 0 && name.rfind("rng/", 0) != 0) continue;
     if (!b.has(name)) return name + " missing";
-    if (a.type(name) == io::EntryType::F32) {
+    if (a.type(name) == core::EntryType::F32) {
       const auto& x = a.f32(name);
       const auto& y = b.f32(name);
       if (x.shape() != y.shape() || std::memcmp(x.data(), y.data(), sizeof(float) * static_cast<size_t>(x.numel())) != 0)
         return name;
-    } else if (a.type(name) == io::EntryType::I64) {
+    } else if (a.type(name) == core::EntryType::I64) {
       if (a.i64(name).values() != b.i64(name).values()) return name;
-    } else if (a.type(name) == io::EntryType::U64) {
+    } else if (a.type(name) == core::EntryType::U64) {
       if (a.u64(name) != b.u64(name)) return name;
     }
   }
@@ -72,7 +72,7 @@ TEST(Trainer, ResumeGivesTheIdenticalTrajectory) {
   for (int i = n / 2; i < n; ++i) losses_resumed.push_back(second.step().loss);
 
   EXPECT_EQ(losses_resumed, losses_straight);
-  const io::CheckpointFile a = straight.save(), b = second.save();
+  const core::Bundle a = straight.save(), b = second.save();
   EXPECT_EQ(first_state_difference(a, b), "");
   EXPECT_EQ(a.i64_scalar("sampler/samples_drawn"), b.i64_scalar("sampler/samples_drawn"));
   EXPECT_EQ(a.u64("sampler/fingerprint"), b.u64("sampler/fingerprint"));
@@ -96,7 +96,7 @@ TEST(Trainer, SameNumbersForAnyThreadCount) {
   EXPECT_EQ(first_state_difference(one.save(), two.save()), "");
 }
 
-std::string load_error(const run::RunConfig& cfg, const TrainData& data, const io::CheckpointFile& f) {
+std::string load_error(const run::RunConfig& cfg, const TrainData& data, const core::Bundle& f) {
   try {
     Trainer t(cfg, data);
     t.load(f);
@@ -112,35 +112,35 @@ TEST(Trainer, RefusesCheckpointsThatDoNotFit) {
   Trainer t(cfg, data);
   t.step();
   t.step();
-  const io::CheckpointFile good = io::decode_checkpoint(io::encode_checkpoint(t.save()), "run/last.ckpt");
+  const core::Bundle good = io::decode_checkpoint(io::encode_checkpoint(t.save()), "run/last.ckpt");
   EXPECT_EQ(load_error(cfg, data, good), "");
 
-  io::CheckpointFile shape = good;
-  shape.set_f32("model/start_gcn.gcn.weight", core::Tensor({3, 3}));
+  core::Bundle shape = good;
+  shape.set("model/start_gcn.gcn.weight", core::Tensor({3, 3}));
   EXPECT_NE(load_error(cfg, data, shape).find("start_gcn.gcn.weight"), std::string::npos) << load_error(cfg, data, shape);
 
-  io::CheckpointFile missing = good;
+  core::Bundle missing = good;
   missing.erase("model/end_gcn_2.gcn.bias");
   EXPECT_NE(load_error(cfg, data, missing).find("lacks 'model/end_gcn_2.gcn.bias'"), std::string::npos);
 
-  io::CheckpointFile extra = good;
-  extra.set_f32("model/gc_block_99.0.gc1.weight", core::Tensor({1}));
+  core::Bundle extra = good;
+  extra.set("model/gc_block_99.0.gc1.weight", core::Tensor({1}));
   EXPECT_NE(load_error(cfg, data, extra).find("'model/gc_block_99.0.gc1.weight' is not a state of the configured model"),
             std::string::npos);
 
-  io::CheckpointFile steps = good;
+  core::Bundle steps = good;
   steps.set_i64_scalar("adam/step_count", 5);
   EXPECT_NE(load_error(cfg, data, steps).find("adam/step_count = 5 but progress/step = 2"), std::string::npos);
 
-  io::CheckpointFile moment = good;
-  moment.set_f32("adam/exp_avg/end_gcn_2.gcn.bias", core::Tensor({2}));
+  core::Bundle moment = good;
+  moment.set("adam/exp_avg/end_gcn_2.gcn.bias", core::Tensor({2}));
   EXPECT_NE(load_error(cfg, data, moment).find("'adam/exp_avg/end_gcn_2.gcn.bias' has shape [2]"), std::string::npos);
 
-  io::CheckpointFile drawn = good;
+  core::Bundle drawn = good;
   drawn.set_i64_scalar("sampler/samples_drawn", 17);
   EXPECT_NE(load_error(cfg, data, drawn).find("sampler/samples_drawn = 17"), std::string::npos);
 
-  io::CheckpointFile rng = good;
+  core::Bundle rng = good;
   rng.set_u64("rng/noise", {0, 0, 0, 0});
   EXPECT_NE(load_error(cfg, data, rng).find("rng/noise"), std::string::npos);
 
@@ -154,7 +154,7 @@ TEST(Trainer, RefusesCheckpointsThatDoNotFit) {
   longer.train.max_steps = 99;
   EXPECT_EQ(load_error(longer, data, good), "");
 
-  io::CheckpointFile weights_only;
+  core::Bundle weights_only;
   weights_only.source = "w.ckpt";
   run::put_model(weights_only, cfg, t.model(), run::kKindModel);
   EXPECT_NE(load_error(cfg, data, weights_only).find("cannot be resumed"), std::string::npos);
@@ -177,7 +177,7 @@ TEST(Trainer, RunWritesLogCurveAndCheckpoints) {
   EXPECT_EQ(rows[3].step, 3);
   EXPECT_TRUE(std::filesystem::exists(dir + "/loss.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/best.ckpt"));
-  const io::CheckpointFile last = io::read_checkpoint_file(dir + "/last.ckpt");
+  const core::Bundle last = io::read_checkpoint_file(dir + "/last.ckpt");
   EXPECT_EQ(last.i64_scalar("progress/step"), 6);
   EXPECT_NE(out.str().find("samples/s"), std::string::npos);
   EXPECT_NE(out.str().find("ETA"), std::string::npos);
