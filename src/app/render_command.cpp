@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/predictor_factory.hpp"
-#include "motion/text_io.hpp"
+#include "io/atomic_file.hpp"
 #include "viz/srnn8_figure.hpp"
 
 namespace rc::app {
@@ -38,7 +38,7 @@ int cmd_render(const Args& args) {
   const bool html = out.size() >= 5 && out.substr(out.size() - 5) == ".html";
   auto predictor = eval::make_predictor(flags.str("model"), spec.dataset);
   const std::string doc = viz::render_srnn8_figure(spec, *predictor, html);
-  motion::write_text_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
+  io::write_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
   std::cout << "wrote " << out << "\n";
   return 0;
 }

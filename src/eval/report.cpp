@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
-#include "motion/text_io.hpp"
+#include "io/atomic_file.hpp"
 
 namespace rc::eval {
 
@@ -121,7 +121,7 @@ std::string results_json(const std::vector<EvalResult>& results) {
 }
 
 void write_results_json(const std::string& path, const std::vector<EvalResult>& results) {
-  motion::write_text_file_atomic(path, results_json(results));
+  io::write_file_atomic(path, results_json(results));
 }
 
 }  // namespace rc::eval

@@ -5,11 +5,11 @@
 
 #include <array>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace rc::io {
 
@@ -261,31 +261,9 @@ core::Bundle decode_checkpoint(const std::vector<uint8_t>& b, const std::string&
 
 // ---- files ----------------------------------------------------------------------------------
 
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) rc::fail(path + ": cannot open '" + tmp + "' for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      rc::fail(path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    rc::fail(path + ": cannot rename the temporary file into place: " + ec.message());
-  }
-}
-
 void write_checkpoint_file(const std::string& path, const core::Bundle& file) {
   const auto bytes = encode_checkpoint(file);
-  write_file_atomic(path, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 core::Bundle read_checkpoint_file(const std::string& path) {

@@ -29,10 +29,7 @@ std::vector<uint8_t> encode_checkpoint(const core::Bundle& file);
 // `source` names the bytes in error messages.
 core::Bundle decode_checkpoint(const std::vector<uint8_t>& bytes, const std::string& source);
 
-void write_checkpoint_file(const std::string& path, const core::Bundle& file);  // temp + rename
+void write_checkpoint_file(const std::string& path, const core::Bundle& file);  // io/atomic_file.hpp
 core::Bundle read_checkpoint_file(const std::string& path);
-
-// Writes `bytes` to path via path + ".tmp" and a rename (shared by the train outputs).
-void write_file_atomic(const std::string& path, const std::string& bytes);
 
 }  // namespace rc::io

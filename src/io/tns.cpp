@@ -4,18 +4,17 @@
 // parsing numbers in place with std::from_chars (no stream extraction per token), so a 16 MB
 // bundle parses in a fraction of a second. Every malformed input becomes an rc::Error naming the
 // file, the line and what was expected. The writer prints f32 with %.9g (exact round trip) and
-// renames a finished temporary file into place.
+// writes through io::write_file_atomic.
 #include "io/tns.hpp"
 
 #include <charconv>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <system_error>
 
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 
 namespace rc::io {
 
@@ -263,28 +262,6 @@ std::string format_tns(const Bundle& bundle) {
   return out;
 }
 
-void write_tns(const std::string& path, const Bundle& bundle) {
-  const std::string text = format_tns(bundle);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail(path + ": cannot open temporary file '" + tmp + "' for writing");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      fail(path + ": write error (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    fail(path + ": cannot rename temporary file into place: " + ec.message());
-  }
-}
+void write_tns(const std::string& path, const Bundle& bundle) { write_file_atomic(path, format_tns(bundle)); }
 
 }  // namespace rc::io

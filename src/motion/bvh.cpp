@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "io/atomic_file.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -432,7 +433,7 @@ void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path) {
       out += '\n';
     }
   }
-  write_text_file_atomic(out_path, out);
+  io::write_file_atomic(out_path, out);
 }
 
 }  // namespace rc::motion

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "io/atomic_file.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -139,7 +140,7 @@ void write_csv_motion(const std::string& path, const CsvTable& table) {
   } catch (const rc::Error& e) {
     rc::fail(path + ": " + e.what());
   }
-  write_text_file_atomic(path, text);
+  io::write_file_atomic(path, text);
 }
 
 }  // namespace rc::motion

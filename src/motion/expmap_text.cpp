@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "io/atomic_file.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -118,7 +119,7 @@ void write_expmap_text(const std::string& path, const ExpmapSequence& seq) {
     }
     out += '\n';
   }
-  write_text_file_atomic(path, out);
+  io::write_file_atomic(path, out);
 }
 
 ExpmapSequence downsample(const ExpmapSequence& seq, int step) {

@@ -1,13 +1,10 @@
-// File helpers for the motion readers/writers (see text_io.hpp): whole-file read, atomic write
-// via temporary file + rename, strict finite-double parsing with std::from_chars.
+// Helpers for the motion readers (see text_io.hpp): whole-file read, strict finite-double
+// parsing with std::from_chars.
 #include "motion/text_io.hpp"
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -21,33 +18,6 @@ std::string read_text_file(const std::string& path) {
   ss << in.rdbuf();
   if (in.bad()) rc::fail(path + ": read error");
   return ss.str();
-}
-
-void write_text_file_atomic(const std::string& path, const std::string& content) {
-  // A random suffix keeps two concurrent writers of the same path from sharing a temp file.
-  std::random_device rd;
-  char suffix[32];
-  std::snprintf(suffix, sizeof suffix, ".tmp%08x", static_cast<unsigned>(rd()));
-  const std::string tmp = path + suffix;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) rc::fail(path + ": cannot open temporary file " + tmp + " for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      rc::fail(path + ": write error (disk full?)");
-    }
-  }
-  // std::filesystem::rename replaces an existing target on every platform (std::rename does
-  // not on Windows).
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    rc::fail(path + ": cannot rename temporary file into place (" + ec.message() + ")");
-  }
 }
 
 bool parse_finite_double(std::string_view token, double* out) {

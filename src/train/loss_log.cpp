@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
 
 namespace rc::train {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
 
 namespace rc::train {

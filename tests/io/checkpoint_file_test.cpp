@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "core/error.hpp"
 
@@ -126,7 +127,7 @@ TEST(CheckpointFile, AtomicWriteReplacesAndLeavesNoTemp) {
     std::ofstream(path) << "old";
   }
   write_checkpoint_file(path, sample_file());
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
   const core::Bundle g = read_checkpoint_file(path);
   EXPECT_EQ(g.text("config"), "hidden = 8\n# comment\n");
   EXPECT_EQ(g.source, path);

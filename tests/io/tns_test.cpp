@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -218,7 +219,7 @@ TEST(Tns, WritesAtomicallyAndReadsBack) {
   b.set("x", Tensor(Shape{2, 2}, std::vector<float>{1, 2, 3, 4}));
   write_tns(path.string(), b);
   EXPECT_TRUE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(path.string() + ".tmp"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // no temporary left
   const Bundle back = read_tns(path.string());
   EXPECT_EQ(back.f32("x").values(), b.f32("x").values());
   EXPECT_EQ(back.source, path.string());
