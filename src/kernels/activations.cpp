@@ -42,11 +42,6 @@ void elu_backward(const Exec& ex, const float* dy, const float* y, float* dx, bo
   });
 }
 
-void dropout_draw_mask(float p, core::Rng& rng, float* mask, int64_t n) {
-  const float keep = 1.0f / (1.0f - p);
-  for (int64_t i = 0; i < n; ++i) mask[i] = rng.uniform() >= p ? keep : 0.0f;
-}
-
 void dropout_forward(const Exec& ex, const float* x, const float* mask, float* y, int64_t n) {
   each(ex, n, [&](int64_t i) { y[i] = x[i] * mask[i]; });
 }

@@ -4,13 +4,12 @@
 //   elu      y = x > 0 ? x : exp(x) - 1,  dx = dy (y > 0 ? 1 : y + 1)  (encoder MLPs; the
 //            derivative from the output, as torch computes it for the reference's in-place ELU)
 //   dropout  y = x * mask, mask = 0 or 1/(1-p) per element,  dx = dy * mask (inverted dropout)
-// Dropout masks are drawn by dropout_draw_mask: one rng.uniform() per element in row-major
-// order, kept when u >= p.
+// Dropout masks are drawn by dropout_draw_mask (dropout_mask.hpp). This file needs no runtime
+// support (the embedded core links it).
 #pragma once
 
 #include <cstdint>
 
-#include "core/rng.hpp"
 #include "kernels/exec.hpp"
 
 namespace rc::kernels {
@@ -24,8 +23,6 @@ void tanh_backward(const Exec& ex, const float* dy, const float* y, float* dx, b
 void elu_forward(const Exec& ex, const float* x, float* y, int64_t n);
 void elu_backward(const Exec& ex, const float* dy, const float* y, float* dx, bool accumulate, int64_t n);
 
-// mask[i] = rng.uniform() >= p ? 1/(1-p) : 0, serially in index order (p in (0, 1)).
-void dropout_draw_mask(float p, core::Rng& rng, float* mask, int64_t n);
 void dropout_forward(const Exec& ex, const float* x, const float* mask, float* y, int64_t n);
 void dropout_backward(const Exec& ex, const float* dy, const float* mask, float* dx, bool accumulate, int64_t n);
 

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "kernels/activations.hpp"
+#include "kernels/dropout_mask.hpp"
 #include "nn/exec.hpp"
 
 namespace rc::nn {
