@@ -3,14 +3,16 @@
 // widths 256, 6 chunks, dropout 0.3), on smooth synthetic input (speed does not depend on it).
 //   train: zero_grad, train-mode forward (Gumbel noise drawn, per-sample clustering), backward,
 //          clip_grad_value 0.25, Adam step -- the oracle's PERF.md "train step".
-//   infer: eval-mode forward without gradient recording (as the reference: encoder, hard sample,
-//          clustering and coarse branch included unless --skip-unused).
+//   infer: --engine model (default): ResChunk::predict, the planned trunk-only path;
+//          --engine reference: the full eval-mode forward without a tape (as the authors' code:
+//          encoder, hard sample, clustering and coarse branch included unless --skip-unused).
 // Prints the median over --reps timed calls after --warmup untimed ones.
 // On glibc the heap is told to keep freed memory (keep_freed_memory()): the tape allocates every
 // activation afresh each step, and returning gigabytes to the OS per step means re-faulting them.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <cstdio>
 #include <vector>
 
@@ -107,13 +109,17 @@ int bench_train(const Args& args) {
 int bench_infer(const Args& args) {
   Flags f("bench infer");
   declare_common(f, "30");
-  f.add_bool("skip-unused", "leave out the encoder, clustering and coarse branch (same prediction)");
+  f.add("engine", "model: ResChunk::predict, the planned trunk-only path; reference: the full eval forward", "model");
+  f.add_bool("skip-unused", "reference engine: leave out the encoder, clustering and coarse branch (same prediction)");
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
   keep_freed_memory();
   const int64_t B = f.has("batch") ? f.integer("batch") : 1;
   const int64_t reps = f.integer("reps"), warmup = f.integer("warmup");
   if (B < 1 || reps < 1 || warmup < 0) rc::fail("bench infer: --batch, --reps must be >= 1 and --warmup >= 0");
+  const std::string engine = f.str("engine");
+  if (engine != "model" && engine != "reference")
+    rc::fail("bench infer: --engine must be model or reference, got '" + engine + "'");
   model::Config cfg;
   cfg.eval_skip_unused = f.flag("skip-unused");
   model::ResChunk m(cfg, uint64_t(f.integer("seed")));
@@ -121,11 +127,11 @@ int bench_infer(const Args& args) {
   core::Rng rng(4);
   std::vector<double> ms;
   for (int64_t i = 0; i < warmup + reps; ++i) {
-    const double t = time_ms([&] { m.predict(x, rng); });
+    const double t = time_ms([&] { engine == "model" ? m.predict(x) : m.predict_reference(x, rng); });
     if (i >= warmup) ms.push_back(t);
   }
-  std::printf("infer batch=%lld threads=%d ms=%.2f%s\n", (long long)B, core::num_threads(), median(ms),
-              cfg.eval_skip_unused ? " (grouping skipped)" : "");
+  std::printf("infer engine=%s batch=%lld threads=%d ms=%.2f%s\n", engine.c_str(), (long long)B, core::num_threads(),
+              median(ms), engine == "reference" && cfg.eval_skip_unused ? " (grouping skipped)" : "");
   return 0;
 }
 

@@ -18,7 +18,7 @@ CheckpointPredictor::CheckpointPredictor(const core::Bundle& file, NoisePath pat
 
 std::string CheckpointPredictor::inference_note() const {
   if (path_ == NoisePath::Deterministic)
-    return "deterministic path: encoder, Gumbel noise, grouping and coarse branch skipped (pred_1 does not depend on them)";
+    return "deterministic path: the planned trunk-only inference; encoder, Gumbel noise, grouping and coarse branch skipped (pred_1 does not depend on them)";
   return "seeded Gumbel noise (Rng seed " + std::to_string(seed_) + ", as the reference draws it; pred_1 does not depend on it)";
 }
 
@@ -34,7 +34,9 @@ core::Tensor CheckpointPredictor::predict(const core::Tensor& observed, int64_t 
              core::shape_str(observed.shape()));
   if (n_future < 1 || n_future > c.t_out)
     rc::fail(source_ + ": the model predicts " + std::to_string(c.t_out) + " frames, " + std::to_string(n_future) + " were asked for");
-  const core::Tensor pred = model_->predict(observed, rng_);  // [B, K, t_out]
+  // [B, K, t_out]: the planned trunk-only path, or the full reference forward drawing the noise
+  const core::Tensor pred =
+      path_ == NoisePath::Deterministic ? model_->predict(observed) : model_->predict_reference(observed, rng_);
   if (n_future == c.t_out) return pred;
   const int64_t B = pred.dim(0), K = pred.dim(1), T = pred.dim(2);
   core::Tensor out({B, K, n_future});

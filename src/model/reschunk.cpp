@@ -12,6 +12,7 @@
 #include "model/edge_sampling.hpp"
 #include "model/grouping.hpp"
 #include "model/losses.hpp"
+#include "model/planned_predict.hpp"
 #include "model/relation_encoder.hpp"
 #include "model/residual_chunks.hpp"
 #include "nn/elementwise.hpp"
@@ -30,6 +31,7 @@ struct ResChunk::Impl {
   nn::GraphConv end_out;                     // end_gcn_1.3.gcn F -> T
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
   nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
+  std::unique_ptr<PlannedPredict> planned;   // the inference path, made on first predict()
 
   int chunks() const { return int(cfg.chunk_lengths().size()); }
   bool has_coarse() const { return !cfg.single_scale; }
@@ -64,6 +66,20 @@ struct ResChunk::Impl {
     end_stack.visit(v, "end_gcn_1.");
     end_out.visit(v, "end_gcn_1." + std::to_string(end_stack.blocks.size()) + ".gcn.");
     if (end2) end2->visit(v, "end_gcn_2.gcn.");
+  }
+
+  TrunkLayers trunk() const {
+    TrunkLayers t;
+    t.start = &start_gcn;
+    for (int c = 0; c < chunks(); ++c) t.chunk_blocks.push_back(&gc_blocks[size_t(c)]);
+    t.decoder = &end_stack;
+    t.decoder_out = &end_out;
+    t.use_pono = cfg.use_pono;
+    t.pono_eps = nn::decimal_of(cfg.pono_eps);
+    t.mode = cfg.one_chunk_global_residual ? ResidualMode::ChunkLevel : cfg.residual_mode;
+    t.chunk_lengths = cfg.chunk_lengths();
+    t.nodes = cfg.nodes(), t.t_in = cfg.t_in, t.t_out = cfg.t_out, t.hidden = cfg.hidden;
+    return t;
   }
 
   // Eq. 2 gate between a chunk block's output a and its input b (NoPONO ablation: a + b).
@@ -276,7 +292,14 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
   return out;
 }
 
-core::Tensor ResChunk::predict(const core::Tensor& x, core::Rng& rng) {
+core::Tensor ResChunk::predict(const core::Tensor& x) {
+  if (!impl_->planned) impl_->planned = std::make_unique<PlannedPredict>(impl_->trunk());
+  for (int64_t i = 0; i < x.numel(); ++i)
+    if (!std::isfinite(x[i])) rc::fail("ResChunk::predict: x holds a non-finite value");
+  return impl_->planned->run(x);
+}
+
+core::Tensor ResChunk::predict_reference(const core::Tensor& x, core::Rng& rng) {
   ad::NoGradGuard no_grad;
   return forward(x, nullptr, /*training=*/false, rng).pred_1.value();
 }

@@ -78,8 +78,12 @@ class ResChunk {
                  const core::Tensor* gumbel_noise = nullptr,
                  const core::IntTensor* labels = nullptr);
 
-  // Eval mode, no gradient recording: x [B, K, T] -> pred_1 [B, K, T].
-  core::Tensor predict(const core::Tensor& x, core::Rng& rng);
+  // Eval-mode pred_1 on the planned inference path (model/planned_predict.hpp): only the trunk,
+  // kernels over a workspace sized once per batch size, no tape. x [B, K, T_in] -> [B, K, T_out].
+  core::Tensor predict(const core::Tensor& x);
+  // The same pred_1 from the full reference forward (eval mode, no tape; encoder, sample,
+  // clustering and coarse branch run unless config().eval_skip_unused, drawing from rng).
+  core::Tensor predict_reference(const core::Tensor& x, core::Rng& rng);
 
   struct Impl;
 

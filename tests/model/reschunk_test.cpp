@@ -109,7 +109,7 @@ TEST(ResChunkForward, ShapesTrainAndEvalBatchOne) {
   ad::backward(o.loss);
   for (auto& [n, p] : m.named_parameters()) EXPECT_TRUE(p.has_grad()) << n;
   const core::Tensor one = smooth_motion(1, 12, 8, 5);
-  const core::Tensor p = m.predict(one, rng);
+  const core::Tensor p = m.predict(one);
   EXPECT_EQ(p.shape(), (core::Shape{1, 12, 8}));
   EXPECT_EQ(ad::tape().size(), 0u) << "predict must not record";
 }
@@ -123,7 +123,8 @@ TEST(ResChunkForward, BadInputsAreErrors) {
   EXPECT_THROW(m.forward(bad, nullptr, false, rng), rc::Error);            // wrong T
   core::Tensor nan = x;
   nan[5] = std::nanf("");
-  EXPECT_THROW(m.predict(nan, rng), rc::Error);
+  EXPECT_THROW(m.predict(nan), rc::Error);
+  EXPECT_THROW(m.predict(bad), rc::Error);
   const core::Tensor one = smooth_motion(1, 12, 8, 1);
   EXPECT_THROW(m.forward(one, &one, true, rng), rc::Error);                // BN needs >= 2
   const core::Tensor noise({4, 3, 2});
