@@ -7,8 +7,7 @@
 //          --engine reference: the full eval-mode forward without a tape (as the authors' code:
 //          encoder, hard sample, clustering and coarse branch included unless --skip-unused).
 // Prints the median over --reps timed calls after --warmup untimed ones.
-// On glibc the heap is told to keep freed memory (keep_freed_memory()): the tape allocates every
-// activation afresh each step, and returning gigabytes to the OS per step means re-faulting them.
+// The heap keeps freed memory (app/heap_policy.hpp), as in `reschunk train`.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +17,7 @@
 
 #include "app/bench_model.hpp"
 #include "app/flags.hpp"
+#include "app/heap_policy.hpp"
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -25,9 +25,6 @@
 #include "model/reschunk.hpp"
 #include "nn/optim.hpp"
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 namespace rc::app {
 namespace {
@@ -40,15 +37,6 @@ core::Tensor synthetic_motion(int64_t B, int64_t K, int64_t T, uint64_t seed) {
     for (int64_t t = 0; t < T; ++t) x[r * T + t] = off + amp * std::sin(f * float(t));
   }
   return x;
-}
-
-// glibc only: serve every allocation from the heap and never trim it, so the next step reuses
-// the pages of the previous one instead of mapping and zero-faulting them again.
-void keep_freed_memory() {
-#if defined(__GLIBC__)
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
-#endif
 }
 
 double median(std::vector<double> v) {

@@ -8,6 +8,7 @@
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
+#include "app/heap_policy.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_file.hpp"
@@ -97,6 +98,7 @@ int cmd_train(const Args& args) {
   apply_flags(flags, cfg);
   cfg.model.validate();
 
+  keep_freed_memory();  // steps reuse the heap pages of the previous one, as in `bench train`
   const train::TrainData data = train::load_train_data(cfg, flags.str("data"));
   std::cout << data.description << "\n";
   train::Trainer trainer(cfg, data);

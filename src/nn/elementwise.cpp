@@ -1,13 +1,16 @@
 // Elementwise layer ops on the tape (see elementwise.hpp); the math is kernels/activations.cpp.
 #include "nn/elementwise.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "kernels/activations.hpp"
 #include "kernels/dropout_mask.hpp"
 #include "nn/exec.hpp"
+#include "nn/scratch.hpp"
 
 namespace rc::nn {
 
@@ -55,9 +58,18 @@ ad::Var tanh(const ad::Var& x) {
   return out;
 }
 
-core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng) {
-  if (!training || p == 0.0f) return core::Tensor();
+bool dropout_active(float p, bool training) {
+  if (!training || p == 0.0f) return false;
   if (!(p > 0.0f && p < 1.0f)) rc::fail("dropout: p must be in [0, 1), got " + std::to_string(p));
+  return true;
+}
+
+float dropout_keep_scale(float p) { return 1.0f / (1.0f - p); }
+
+void draw_dropout_mask(float p, core::Rng& rng, float* mask, int64_t n) { kernels::dropout_draw_mask(p, rng, mask, n); }
+
+core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng) {
+  if (!dropout_active(p, training)) return core::Tensor();
   core::Tensor m(shape);
   kernels::dropout_draw_mask(p, rng, m.data(), m.numel());
   return m;
@@ -80,9 +92,32 @@ ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask) {
 }
 
 ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng) {
-  core::Tensor mask = dropout_mask(x.shape(), p, training, rng);
-  if (mask.numel() == 0) return x;  // identity: no copy, no tape entry
-  return dropout_with_mask(x, mask);
+  if (!dropout_active(p, training)) return x;  // identity: no copy, no tape entry
+  // Same draws and products as dropout_with_mask(x, dropout_mask(...)); the float mask is a
+  // temporary and the tape keeps one byte per element (the kept scale is one constant).
+  const int64_t n = x.numel();
+  core::Tensor y(x.shape());
+  const bool rec = ad::needs_grad({&x});
+  auto kept = rec ? std::make_shared<std::vector<uint8_t>>(size_t(n)) : nullptr;
+  {
+    ScratchLease mask{static_cast<size_t>(n)};
+    kernels::dropout_draw_mask(p, rng, mask.data(), n);
+    kernels::dropout_forward(pool_exec(), x.value().data(), mask.data(), y.data(), n);
+    if (rec)
+      for (int64_t i = 0; i < n; ++i) (*kept)[size_t(i)] = mask.data()[i] != 0.0f;
+  }
+  ad::Var out = ad::make_result(std::move(y), rec, "nn::dropout");
+  if (!rec) return out;
+  ad::record(out, [xn = x.node(), kept, scale = dropout_keep_scale(p)](const ad::Node& o) {
+    if (!ad::wants_grad(xn)) return;
+    const int64_t m = o.value.numel();
+    ScratchLease mask{static_cast<size_t>(m)};
+    for (int64_t i = 0; i < m; ++i) mask.data()[i] = (*kept)[size_t(i)] ? scale : 0.0f;
+    core::Tensor g(o.value.shape());
+    kernels::dropout_backward(pool_exec(), o.grad.data(), mask.data(), g.data(), false, m);
+    ad::give_grad(xn, std::move(g));
+  });
+  return out;
 }
 
 }  // namespace rc::nn

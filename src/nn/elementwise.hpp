@@ -19,5 +19,11 @@ ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng);
 ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask);
 // The scale mask (0 or 1/(1-p)) dropout would use; empty tensor if dropout is the identity.
 core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng);
+// Is dropout active (train and p > 0)? Throws rc::Error unless p is in [0, 1).
+bool dropout_active(float p, bool training);
+// The kept elements' scale 1/(1-p), the same float dropout_draw_mask writes.
+float dropout_keep_scale(float p);
+// The scale mask into caller-owned memory (n floats), same draws as dropout_mask.
+void draw_dropout_mask(float p, core::Rng& rng, float* mask, int64_t n);
 
 }  // namespace rc::nn

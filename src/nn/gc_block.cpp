@@ -1,7 +1,9 @@
 // The GC layer on the tape (fused kernel or composite chain) and the GC blocks (see gc_block.hpp).
 #include "nn/gc_block.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "kernels/gc_layer.hpp"
 #include "nn/elementwise.hpp"
@@ -18,7 +20,11 @@ struct GcSaved {
   core::Tensor xhat;    // BN-normalised pre-activation
   core::Tensor invstd;  // [K*b]
   core::Tensor y;       // tanh output (only when dropout is active; else the output itself)
-  core::Tensor mask;    // dropout scale mask (empty = identity)
+  // Dropout: which elements were kept (1 byte each instead of a float scale mask; the scale
+  // 1/(1-p) is one constant, so the float mask is rebuilt exactly for the backward). Empty =
+  // identity.
+  std::vector<uint8_t> kept;
+  float keep_scale = 0.0f;
 };
 
 }  // namespace
@@ -48,10 +54,13 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   w.bn_weight = bn.weight.value().data(), w.bn_bias = bn.bias.value().data();
   w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
   w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
-  core::Tensor mask = dropout_mask({B, K, out}, p_drop, training, rng);
-  const bool dropped = mask.numel() != 0;
+  const bool dropped = dropout_active(p_drop, training);
   auto saved = rec ? std::make_shared<GcSaved>() : nullptr;
-  // Without a tape S and xhat are temporaries; with one they are kept.
+  // The float scale mask is a temporary (the tape keeps one byte per element, GcSaved::kept).
+  ScratchLease mask_lease(dropped ? size_t(n) : 0);
+  float* mask = mask_lease.data();
+  if (dropped) draw_dropout_mask(p_drop, rng, mask, n);
+  // Without a tape S and xhat are temporaries; with one they are kept (docs/memory.md).
   ScratchLease tmp(rec ? 0 : size_t(2 * n));
   float* S = tmp.data();
   float* xhat = tmp.data() + n;
@@ -64,11 +73,16 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   }
   core::Tensor y({B, K, out});
   core::Tensor result_value = dropped ? core::Tensor({B, K, out}) : core::Tensor();
-  kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? mask.data() : nullptr, S,
-                            xhat, invstd, y.data(), dropped ? result_value.data() : y.data());
+  kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? mask : nullptr, S, xhat,
+                            invstd, y.data(), dropped ? result_value.data() : y.data());
   if (training) ++bn.buffers.num_batches_tracked;
   if (dropped) {
-    if (rec) saved->y = std::move(y), saved->mask = std::move(mask);
+    if (rec) {
+      saved->y = std::move(y);
+      saved->kept.resize(size_t(n));
+      for (int64_t i = 0; i < n; ++i) saved->kept[size_t(i)] = mask[i] != 0.0f;
+      saved->keep_scale = dropout_keep_scale(p_drop);
+    }
   } else {
     result_value = std::move(y);
   }
@@ -76,7 +90,7 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   if (!rec) return result;
   ad::record(result, [=, hn = h.node(), wn = gc.weight.node(), an = gc.att.node(), bn_ = gc.bias.node(),
                       gn = bn.weight.node(), betan = bn.bias.node()](const ad::Node& o) {
-    const bool masked = saved->mask.numel() != 0;
+    const bool masked = !saved->kept.empty();
     kernels::GcLayerWeights wb = w;
     wb.weight = wn->value.data(), wb.att = an->value.data(), wb.bn_weight = gn->value.data();
     kernels::GcLayerGrads g;
@@ -87,8 +101,14 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     g.dbias = ptr(ad::grad_target(bn_));
     g.dbn_weight = ptr(ad::grad_target(gn));
     g.dbn_bias = ptr(ad::grad_target(betan));
-    ScratchLease scratch(kernels::gc_layer_backward_scratch(B, K, out));
-    kernels::gc_layer_backward(pool_exec(), o.grad.data(), masked ? saved->mask.data() : nullptr,
+    const size_t bwd_floats = kernels::gc_layer_backward_scratch(B, K, out);
+    ScratchLease scratch(bwd_floats + (masked ? size_t(n) : 0));
+    float* mask_back = masked ? scratch.data() + bwd_floats : nullptr;
+    if (masked) {
+      const float keep = saved->keep_scale;
+      for (int64_t i = 0; i < n; ++i) mask_back[i] = saved->kept[size_t(i)] ? keep : 0.0f;
+    }
+    kernels::gc_layer_backward(pool_exec(), o.grad.data(), mask_back,
                                masked ? saved->y.data() : o.value.data(), saved->xhat.data(), saved->invstd.data(),
                                saved->S.data(), hn->value.data(), B, K, in, out, wb, training, g, scratch.data());
   });

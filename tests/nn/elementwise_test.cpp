@@ -55,6 +55,26 @@ TEST(Dropout, ForwardScalesKeptValuesAndBackwardUsesTheSameMask) {
   for (int64_t i = 0; i < x0.numel(); ++i) EXPECT_EQ(x.grad()[i], seed[i] * mask[i]) << i;
 }
 
+// dropout keeps one byte per element and rebuilds the scale mask for the backward: values and
+// gradients must equal the float-mask op fed the same draws, also for a scale (1/0.7) that is
+// not a power of two and for negative upstream gradients.
+TEST(Dropout, ByteMaskEqualsTheFloatMaskOpBitForBit) {
+  core::Rng data(2);
+  const core::Tensor x0 = ad::uniform_tensor({8, 300}, data, -2.0f, 2.0f);
+  const core::Tensor seed = ad::uniform_tensor(x0.shape(), data, -1.0f, 1.0f);
+  core::Rng rng(11), replay(11);
+  ad::Var xa(x0, true), xb(x0, true);
+  const ad::Var ya = dropout(xa, 0.3f, true, rng);
+  ad::tape().backward(ya, seed);  // one tape per backward: run each op's before the next
+  const ad::Var yb = dropout_with_mask(xb, dropout_mask(x0.shape(), 0.3f, true, replay));
+  ad::tape().backward(yb, seed);
+  for (int64_t i = 0; i < x0.numel(); ++i) {
+    ASSERT_EQ(ya.value()[i], yb.value()[i]) << i;
+    ASSERT_EQ(std::signbit(xa.grad()[i]), std::signbit(xb.grad()[i])) << i;
+    ASSERT_EQ(xa.grad()[i], xb.grad()[i]) << i;
+  }
+}
+
 TEST(Dropout, IdentityInEvalModeOrWithZeroRateAndDrawsNothing) {
   core::Rng rng(5), untouched(5);
   const ad::Var x(core::Tensor({3}, {1.0f, 2.0f, 3.0f}));
