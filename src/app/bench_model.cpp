@@ -21,6 +21,7 @@
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
 #include "model/reschunk.hpp"
+#include "model/resources.hpp"
 #include "nn/optim.hpp"
 
 #if defined(__GLIBC__)
@@ -78,11 +79,12 @@ int bench_train(const Args& args) {
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
   keep_freed_memory();
-  const int64_t B = f.has("batch") ? f.integer("batch") : 128;
-  const int64_t reps = f.integer("reps"), warmup = f.integer("warmup");
+  const int64_t B = f.has("batch") ? f.integer("batch", 2, model::kMaxBatch) : 128;
+  const int64_t reps = f.integer("reps", 1, 100000), warmup = f.integer("warmup", 0, 100000);
   if (B < 2) rc::fail("bench train: --batch must be >= 2 (BatchNorm in train mode)");
   if (reps < 1 || warmup < 0) rc::fail("bench train: --reps must be >= 1 and --warmup >= 0");
   const model::Config cfg;  // paper H3.6M configuration
+  cfg.validate(B, /*training=*/true);
   model::ResChunk m(cfg, uint64_t(f.integer("seed")));
   std::vector<ad::Var> params;
   for (auto& [name, p] : m.named_parameters()) params.push_back(p);
@@ -111,11 +113,12 @@ int bench_infer(const Args& args) {
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
   keep_freed_memory();
-  const int64_t B = f.has("batch") ? f.integer("batch") : 1;
-  const int64_t reps = f.integer("reps"), warmup = f.integer("warmup");
+  const int64_t B = f.has("batch") ? f.integer("batch", 1, model::kMaxBatch) : 1;
+  const int64_t reps = f.integer("reps", 1, 100000), warmup = f.integer("warmup", 0, 100000);
   if (B < 1 || reps < 1 || warmup < 0) rc::fail("bench infer: --batch, --reps must be >= 1 and --warmup >= 0");
   model::Config cfg;
   cfg.eval_skip_unused = f.flag("skip-unused");
+  cfg.validate(B, /*training=*/false);
   model::ResChunk m(cfg, uint64_t(f.integer("seed")));
   const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2);
   core::Rng rng(4);

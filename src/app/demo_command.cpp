@@ -11,7 +11,9 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "eval/report.hpp"
+#include "model/resources.hpp"
 #include "train/checkpoint.hpp"
 #include "train/checkpoint_predictor.hpp"
 #include "train/run_config.hpp"
@@ -67,13 +69,22 @@ int cmd_demo(const Args& args) {
   if (flags.has("steps")) cfg.train.max_steps = flags.integer("steps");
   if (flags.has("batch")) cfg.train.batch = flags.integer("batch");
   if (flags.has("lr")) cfg.train.lr = flags.number("lr");
-  if (flags.has("hidden")) cfg.model.hidden = static_cast<int>(flags.integer("hidden"));
-  if (flags.has("seed")) cfg.train.seed = static_cast<uint64_t>(flags.integer("seed"));
+  if (flags.has("hidden")) {
+    const int64_t h = flags.integer("hidden");
+    if (h < 1 || h > model::kMaxWidth) fail("reschunk demo: --hidden must be in [1, " + std::to_string(model::kMaxWidth) + "], got " + std::to_string(h));
+    cfg.model.hidden = static_cast<int>(h);
+  }
+  if (flags.has("seed")) {
+    const int64_t s = flags.integer("seed");
+    if (s < 0) fail("reschunk demo: --seed must be >= 0");
+    cfg.train.seed = static_cast<uint64_t>(s);
+  }
   if (cfg.train.max_steps < 1) fail("reschunk demo: --steps must be >= 1");
   train::validate_train_options(cfg.train, "reschunk demo: ");
-  cfg.model.validate();
+  cfg.model.validate(cfg.train.batch, /*training=*/true);
 
   const std::string out = flags.str("out");
+  core::check_output_folder(out, "a folder for --out");
   std::filesystem::create_directories(out);
   for (const char* f : {"last.ckpt", "best.ckpt", "log.csv"}) std::filesystem::remove(std::filesystem::path(out) / f);
 

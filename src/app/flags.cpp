@@ -8,9 +8,17 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/thread_pool.hpp"
+#include "model/resources.hpp"
 
 namespace rc::app {
+
+Flags::Flags(std::string command) : command_(std::move(command)) {
+  add("memory-limit",
+      "refuse model configurations whose estimated memory (model + one batch) exceeds this many GiB; 0 = no limit "
+      "(default: the machine's physical memory)");
+}
 
 void Flags::add(const std::string& name, const std::string& help, std::optional<std::string> def) {
   specs_[name] = Spec{help, std::move(def), false};
@@ -43,7 +51,7 @@ bool Flags::parse(const std::vector<std::string>& args) {
         name = name.substr(0, eq);
       }
       auto it = specs_.find(name);
-      if (it == specs_.end()) fail(command_ + ": unknown flag --" + name + " (see --help)");
+      if (it == specs_.end()) fail(command_ + ": unknown flag " + core::quote_untrusted("--" + name) + " (see --help)");
       if (it->second.is_bool) {
         if (value) fail(command_ + ": flag --" + name + " takes no value");
         values_.insert_or_assign(name, std::string(1, '1'));  // (not = "1": GCC 12 -Wrestrict false positive)
@@ -56,11 +64,16 @@ bool Flags::parse(const std::vector<std::string>& args) {
       values_[name] = *value;
       continue;
     }
-    if (next_positional >= positional_.size()) fail(command_ + ": unexpected argument '" + arg + "' (see --help)");
+    if (next_positional >= positional_.size()) fail(command_ + ": unexpected argument " + core::quote_untrusted(arg) + " (see --help)");
     values_[positional_[next_positional++].first] = arg;
   }
   for (size_t p = next_positional; p < positional_.size(); ++p) {
     if (positional_[p].second) fail(command_ + ": missing argument " + positional_[p].first + " (see --help)");
+  }
+  if (values_.count("memory-limit")) {
+    const double gib = number("memory-limit");
+    if (gib < 0 || gib > 1e9) fail(command_ + ": --memory-limit expects GiB in [0, 1e9], got " + core::quote_untrusted(values_["memory-limit"]));
+    model::set_memory_limit(static_cast<uint64_t>(gib * 1073741824.0));
   }
   return true;
 }
@@ -84,8 +97,15 @@ int64_t Flags::integer(const std::string& name) const {
   char* end = nullptr;
   const long long v = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || errno == ERANGE) {
-    fail(command_ + ": --" + name + " expects an integer, got '" + text + "'");
+    fail(command_ + ": --" + name + " expects an integer, got " + core::quote_untrusted(text));
   }
+  return v;
+}
+
+int64_t Flags::integer(const std::string& name, int64_t min, int64_t max) const {
+  const int64_t v = integer(name);
+  if (v < min || v > max)
+    fail(command_ + ": --" + name + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(v));
   return v;
 }
 
@@ -95,7 +115,7 @@ double Flags::number(const std::string& name) const {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    fail(command_ + ": --" + name + " expects a finite number, got '" + text + "'");
+    fail(command_ + ": --" + name + " expects a finite number, got " + core::quote_untrusted(text));
   }
   return v;
 }

@@ -2,7 +2,8 @@
 //
 // Flags are "--name value" or "--name=value"; boolean flags are "--name". Every flag a
 // subcommand accepts is declared first, so an unknown flag, a missing value or a malformed
-// number is an rc::Error naming the flag and what was expected.
+// number is an rc::Error naming the flag and what was expected. Flag text is quoted escaped and
+// truncated in messages (it may be anything).
 #pragma once
 
 #include <cstdint>
@@ -15,8 +16,9 @@ namespace rc::app {
 
 class Flags {
  public:
-  // `command` is used in error messages ("reschunk eval: ...").
-  explicit Flags(std::string command) : command_(std::move(command)) {}
+  // `command` is used in error messages ("reschunk eval: ..."). Every command also accepts
+  // --memory-limit GIB (declared here): parse() applies it to model::set_memory_limit.
+  explicit Flags(std::string command);
 
   // Declarations: name without dashes, help text, default (empty = required/absent).
   void add(const std::string& name, const std::string& help, std::optional<std::string> def = std::nullopt);
@@ -31,6 +33,8 @@ class Flags {
   bool has(const std::string& name) const;             // given or defaulted
   std::string str(const std::string& name) const;      // throws if absent
   int64_t integer(const std::string& name) const;      // throws naming the flag if not an int
+  // The same, and rc::Error naming the flag and the range unless min <= value <= max.
+  int64_t integer(const std::string& name, int64_t min, int64_t max) const;
   double number(const std::string& name) const;        // finite double
   bool flag(const std::string& name) const;            // boolean flags
   std::string help() const;

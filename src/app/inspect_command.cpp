@@ -1,7 +1,10 @@
 // `reschunk inspect FILE`: a summary of a motion file (expmap text .txt, BVH .bvh, CSV .csv):
 // joints, frames, frame rate, value ranges per channel group and the count of NaN/Inf values.
 // Non-finite values are read (not refused) here so a damaged file can be diagnosed; any other
-// malformation is still an error naming file:line.
+// malformation is still an error naming file:line. Checkpoints (.ckpt, or any file with the
+// checkpoint magic) and tns bundles (.tns) get a summary of their entries, the model and a line
+// `step N`: the optimiser steps done (progress/step; for weights only, the train-mode batches
+// counted by start_gcn.bn1d.num_batches_tracked, which a training step increments once).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -10,11 +13,17 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
+#include "core/quote.hpp"
+#include "core/tns.hpp"
 #include "motion/bvh.hpp"
 #include "motion/csv_motion.hpp"
 #include "motion/expmap_text.hpp"
 #include "motion/skeleton.hpp"
 #include "motion/text_io.hpp"
+#include "train/checkpoint.hpp"
+#include "train/checkpoint_file.hpp"
+#include "train/checkpoint_predictor.hpp"
 
 namespace rc::app {
 
@@ -116,17 +125,72 @@ int inspect_csv(const std::string& path) {
   return 0;
 }
 
+constexpr const char* kStepCounter = "start_gcn.bn1d.num_batches_tracked";
+
+int inspect_checkpoint(const std::string& path) {
+  const train::CheckpointFile f = train::read_checkpoint_file(path);
+  std::cout << "file: " << path << "\nformat: reschunk checkpoint, version " << train::kCheckpointVersion << ", " << f.names().size()
+            << " entries\n";
+  const train::RunConfig cfg = train::checkpoint_config(f);
+  int64_t params = 0, floats = 0;
+  for (const auto& n : f.names())
+    if (f.type(n) == train::EntryType::F32) {
+      floats += f.f32(n).numel();
+      if (n.rfind("model/", 0) == 0) params += f.f32(n).numel();
+    }
+  std::cout << "kind: " << f.text("kind") << "\nmodel: " << cfg.model.summary() << "\ndataset: " << cfg.train.dataset
+            << ", batch " << cfg.train.batch << ", seed " << cfg.train.seed << "\nmodel floats: " << params << " (all f32 entries: "
+            << floats << ")\n";
+  if (f.has("progress/step")) {
+    const int64_t step = f.i64_scalar("progress/step");
+    std::cout << "step " << step << "\n";
+    if (f.has("progress/steps_per_epoch")) {
+      const int64_t spe = f.i64_scalar("progress/steps_per_epoch");
+      if (spe > 0) std::cout << "epochs done: " << step / spe << " (" << spe << " steps per epoch)\n";
+    }
+    if (f.has("sampler/samples_drawn")) std::cout << "samples drawn: " << f.i64_scalar("sampler/samples_drawn") << "\n";
+  } else if (f.has(std::string("model/") + kStepCounter)) {
+    std::cout << "step " << f.i64_scalar(std::string("model/") + kStepCounter) << " (weights only: from " << kStepCounter << ")\n";
+  } else {
+    std::cout << "step 0 (no step counter in this checkpoint)\n";
+  }
+  return 0;
+}
+
+int inspect_tns(const std::string& path) {
+  const core::Bundle b = core::read_tns(path);
+  int64_t values = 0;
+  for (const auto& n : b.names()) {
+    const core::Bundle::Entry& e = b.entry(n);
+    values += std::holds_alternative<core::Tensor>(e) ? std::get<core::Tensor>(e).numel() : std::get<core::IntTensor>(e).numel();
+  }
+  std::cout << "file: " << path << "\nformat: tns 1, " << b.names().size() << " tensors, " << values << " values, "
+            << b.comments.size() << " comment lines\n";
+  for (size_t i = 0; i < b.comments.size() && i < 4; ++i) std::cout << "# " << core::quote_untrusted(b.comments[i], 120) << "\n";
+  if (b.has_i64("progress/step") && b.i64("progress/step").numel() == 1) {
+    std::cout << "step " << b.i64_scalar("progress/step") << "\n";
+  } else if (b.has_i64(kStepCounter) && b.i64(kStepCounter).numel() == 1) {
+    std::cout << "step " << b.i64_scalar(kStepCounter) << " (from " << kStepCounter << ")\n";
+  } else {
+    std::cout << "step 0 (no step counter in this bundle)\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_inspect(const Args& args) {
   Flags flags("reschunk inspect");
-  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv");
+  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv; checkpoint (.ckpt) or tns bundle (.tns)");
   if (!flags.parse(args)) return 0;
   const std::string path = flags.str("FILE");
+  core::check_input_file(path, "a file to inspect");
+  if (has_suffix(path, ".ckpt") || train::looks_like_checkpoint(path)) return inspect_checkpoint(path);
+  if (has_suffix(path, ".tns")) return inspect_tns(path);
   if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
   if (has_suffix(path, ".csv")) return inspect_csv(path);
   if (has_suffix(path, ".txt")) return inspect_expmap(path);
-  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh or .csv");
+  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt or .tns");
 }
 
 }  // namespace rc::app

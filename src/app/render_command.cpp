@@ -31,9 +31,9 @@ int cmd_render(const Args& args) {
   spec.dataset = motion::parse_dataset(flags.str("dataset"), "--dataset");
   spec.data_dir = eval::resolve_data_dir(flags.str("data"), spec.dataset);
   spec.action = flags.str("action");
-  spec.sequence = static_cast<int>(flags.integer("sequence"));
-  spec.every_ms = static_cast<int>(flags.integer("every-ms"));
-  spec.observed_columns = static_cast<int>(flags.integer("observed"));
+  spec.sequence = static_cast<int>(flags.integer("sequence", 0, 1 << 20));
+  spec.every_ms = static_cast<int>(flags.integer("every-ms", 1, 1 << 20));
+  spec.observed_columns = static_cast<int>(flags.integer("observed", 0, 1 << 20));
   const std::string out = flags.str("out");
   const bool html = out.size() >= 5 && out.substr(out.size() - 5) == ".html";
   auto predictor = eval::make_predictor(flags.str("model"), spec.dataset);

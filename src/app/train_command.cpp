@@ -2,13 +2,18 @@
 // defaults for the dataset < --config FILE (key = value) < the flags below. Writes
 // RUN_DIR/log.csv, RUN_DIR/loss.svg, RUN_DIR/last.ckpt and RUN_DIR/best.ckpt; --resume continues
 // RUN_DIR/last.ckpt exactly where it stopped (only run-length flags may change then).
+// SIGINT / SIGTERM during training: the handler only records the signal; the training loop
+// sees it between steps, writes last.ckpt at the step reached and the command exits 130 / 143.
 //   reschunk train --dataset cmu --data build/data --out runs/cmu
+#include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "train/checkpoint.hpp"
 #include "train/config_file.hpp"
 #include "train/run_config.hpp"
@@ -18,6 +23,35 @@
 namespace rc::app {
 
 namespace {
+
+// Set by the signal handler, read between training steps. A lock-free atomic is one of the few
+// things a signal handler may touch (C++17 [support.signal]); it may run on any thread.
+std::atomic<int> g_caught_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
+
+extern "C" void record_signal(int sig) { g_caught_signal.store(sig); }
+
+// Installs the handlers for the lifetime of the object and restores the previous ones after.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_caught_signal.store(0);
+    old_int_ = std::signal(SIGINT, record_signal);
+    old_term_ = std::signal(SIGTERM, record_signal);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, old_int_ == SIG_ERR ? SIG_DFL : old_int_);
+    std::signal(SIGTERM, old_term_ == SIG_ERR ? SIG_DFL : old_term_);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
+};
+
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
 // The dataset named by --dataset or, failing that, by the config file's `dataset` key.
 std::string dataset_of(const Flags& flags) {
@@ -78,6 +112,8 @@ int cmd_train(const Args& args) {
   apply_thread_flag(flags);
   const std::string run_dir = flags.str("out");
   const bool resume = flags.flag("resume");
+  // Before anything is read or built: the run folder must be a folder (or not exist yet).
+  core::check_output_folder(run_dir, "a run folder for --out");
 
   train::RunConfig cfg;
   train::CheckpointFile ckpt;
@@ -94,7 +130,7 @@ int cmd_train(const Args& args) {
     if (flags.has("config")) train::apply_config_file(flags.str("config"), cfg);
   }
   apply_flags(flags, cfg);
-  cfg.model.validate();
+  cfg.model.validate(cfg.train.batch, /*training=*/true);
 
   const train::TrainData data = train::load_train_data(cfg, flags.str("data"));
   std::cout << data.description << "\n";
@@ -102,8 +138,16 @@ int cmd_train(const Args& args) {
   if (resume) trainer.load(ckpt);
   std::filesystem::create_directories(run_dir);
   train::write_file_atomic((std::filesystem::path(run_dir) / "config.cfg").string(), train::format_run_config(cfg));
-  const train::RunSummary s = train::run_training(trainer, run_dir, std::cout, resume);
-  (void)s;
+  // Handlers only from here: before training starts there is nothing to save, and a signal
+  // keeps its default effect.
+  InterruptGuard guard;
+  const train::RunSummary s =
+      train::run_training(trainer, run_dir, std::cout, resume, [] { return g_caught_signal.load(); });
+  if (s.interrupted_by) {
+    std::cerr << "reschunk train: interrupted by " << signal_name(s.interrupted_by) << " at step " << s.steps << "; saved "
+              << s.last_checkpoint << "; resume with: reschunk train --out " << run_dir << " --resume\n";
+    return 128 + s.interrupted_by;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
+  }
   return 0;
 }
 

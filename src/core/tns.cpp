@@ -16,14 +16,18 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
+#include "core/input_file.hpp"
 
 namespace rc::core {
 namespace {
 
 constexpr int kMaxNdim = 64;
 
+constexpr size_t kMaxNameBytes = 256;  // the reference names are below 80
+
 bool valid_name(const std::string& s) {
-  if (s.empty()) return false;
+  if (s.empty() || s.size() > kMaxNameBytes) return false;
   for (const char ch : s) {
     const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
                     ch == '_' || ch == '.' || ch == ':' || ch == '/' || ch == '-';
@@ -93,8 +97,8 @@ class Cursor {
     const char* s = (b < e && *b == '+') ? b + 1 : b;
     int64_t v = 0;
     const auto r = std::from_chars(s, e, v);
-    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: '" + std::string(b, e) + "'");
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found '" + std::string(b, e) + "'");
+    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: " + quote_untrusted(std::string_view(b, size_t(e - b))));
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
@@ -105,9 +109,9 @@ class Cursor {
     float v = 0.0f;
     const auto r = std::from_chars(s, e, v);
     if (r.ec == std::errc::result_out_of_range) {
-      error(describe(what) + " is outside the float32 range: '" + std::string(b, e) + "'");
+      error(describe(what) + " is outside the float32 range: " + quote_untrusted(std::string_view(b, size_t(e - b))));
     }
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found '" + std::string(b, e) + "'");
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
@@ -217,13 +221,13 @@ float Bundle::f32_scalar(const std::string& name) const {
 }
 
 void Bundle::set(const std::string& name, Tensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
+  if (!valid_name(name)) fail("bundle: invalid tensor name " + quote_untrusted(name) + " (allowed: A-Z a-z 0-9 _ . : / -, at most 256)");
   if (!entries_.count(name)) order_.push_back(name);
   entries_[name] = std::move(t);
 }
 
 void Bundle::set(const std::string& name, IntTensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name '" + name + "' (allowed: A-Z a-z 0-9 _ . : / -)");
+  if (!valid_name(name)) fail("bundle: invalid tensor name " + quote_untrusted(name) + " (allowed: A-Z a-z 0-9 _ . : / -, at most 256)");
   if (!entries_.count(name)) order_.push_back(name);
   entries_[name] = std::move(t);
 }
@@ -241,21 +245,21 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
   while (!first.empty() && is_space(first.back())) first.pop_back();
   if (first != "tns 1") {
     if (first.rfind("tns ", 0) == 0) {
-      fail(source_name + ":1: unsupported tns version '" + first.substr(4) + "' (this reader knows version 1)");
+      fail(source_name + ":1: unsupported tns version " + quote_untrusted(first.substr(4)) + " (this reader knows version 1)");
     }
-    fail(source_name + ":1: expected the first line to be \"tns 1\", found \"" + first.substr(0, 40) + "\"");
+    fail(source_name + ":1: expected the first line to be \"tns 1\", found " + quote_untrusted(first));
   }
   Cursor cur(eol < end ? eol + 1 : end, end, 2, source_name, &bundle.comments);
 
   while (cur.skip_to_token()) {
     auto [nb, ne] = cur.token("a tensor name");
     const std::string name(nb, ne);
-    if (!valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found '" + name + "'");
+    if (!valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found " + quote_untrusted(name) + " (at most 256 characters)");
     if (bundle.has(name)) cur.error("duplicate tensor name '" + name + "'");
     auto [db, de] = cur.token("a dtype (f32 or i64) for '" + name + "'");
     const std::string dtype(db, de);
     if (dtype != "f32" && dtype != "i64") {
-      cur.error("unknown dtype '" + dtype + "' for '" + name + "' (expected f32 or i64)");
+      cur.error("unknown dtype " + quote_untrusted(dtype) + " for '" + name + "' (expected f32 or i64)");
     }
     const int64_t ndim = cur.integer("the number of dimensions of '" + name + "'");
     if (ndim < 0 || ndim > kMaxNdim) {
@@ -298,16 +302,7 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
 }
 
 Bundle read_tns(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path + ": cannot open tns file for reading");
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail(path + ": cannot determine the file size");
-  text.resize(static_cast<size_t>(size));
-  in.seekg(0, std::ios::beg);
-  if (size > 0 && !in.read(text.data(), size)) fail(path + ": read error");
-  return parse_tns(text, path);
+  return parse_tns(read_input_file(path, "a tns file"), path);
 }
 
 std::string format_tns(const Bundle& bundle) {

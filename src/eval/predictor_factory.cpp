@@ -2,6 +2,7 @@
 #include "eval/predictor_factory.hpp"
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "eval/zero_velocity.hpp"
 #include "motion/dataset.hpp"
 #include "train/checkpoint_predictor.hpp"
@@ -18,7 +19,7 @@ std::unique_ptr<Predictor> make_predictor(const std::string& spec, motion::Datas
            std::to_string(info.used_joints->size()));
     return p;
   }
-  fail("unknown model '" + spec + "' (known: zero-velocity, or a checkpoint file written by reschunk train / import)");
+  fail("unknown model " + core::quote_untrusted(spec, 200) + " (known: zero-velocity, or a checkpoint file written by reschunk train / import)");
 }
 
 }  // namespace rc::eval

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/rng.hpp"
 
 namespace rc::eval {
@@ -24,7 +25,7 @@ std::vector<std::string> choose_actions(const motion::DatasetInfo& info, const s
     if (!known) {
       std::string list;
       for (const auto& a : info.actions) list += (list.empty() ? "" : " ") + a;
-      fail("eval: unknown " + info.name + " action '" + w + "' (expected one of: " + list + ")");
+      fail("eval: unknown " + info.name + " action " + core::quote_untrusted(w) + " (expected one of: " + list + ")");
     }
   }
   return out;
@@ -70,14 +71,14 @@ void add_all_windows(int sequence, int64_t frames, std::vector<EvalWindow>* wind
 Protocol parse_protocol(const std::string& name) {
   if (name == "srnn8") return Protocol::srnn8;
   if (name == "all-windows") return Protocol::all_windows;
-  fail("unknown protocol '" + name + "' (expected srnn8 or all-windows)");
+  fail("unknown protocol " + core::quote_untrusted(name) + " (expected srnn8 or all-windows)");
 }
 
 Metric parse_metric(const std::string& name) {
   if (name == "euler") return Metric::euler;
   if (name == "mpjpe_mm") return Metric::mpjpe_mm;
   if (name == "ref_aa") return Metric::ref_aa;
-  fail("unknown metric '" + name + "' (expected euler, mpjpe_mm or ref_aa)");
+  fail("unknown metric " + core::quote_untrusted(name) + " (expected euler, mpjpe_mm or ref_aa)");
 }
 
 std::string protocol_name(Protocol p) { return p == Protocol::srnn8 ? "srnn8" : "all-windows"; }
@@ -177,6 +178,14 @@ ProtocolWindows build_protocol(motion::DatasetId dataset, Protocol protocol, con
       }
     }
     out.actions.push_back(std::move(aw));
+  }
+  // Nothing to evaluate is an error, not a table of zeros.
+  if (out.actions.empty()) {
+    const std::string expected = h36m ? "S5/ACTION_1.txt and S5/ACTION_2.txt" : "test/ACTION/ACTION_1.txt";
+    std::string first;
+    if (!out.skipped.empty()) first = " (" + out.skipped[0].action + ": " + out.skipped[0].reason + ")";
+    fail("eval: no evaluable action in data folder '" + data_dir + "': expected " + info.name + " files " + expected +
+         " long enough for the protocol, found none" + first);
   }
   return out;
 }

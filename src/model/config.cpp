@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/tns.hpp"
 #include "model/reschunk.hpp"
+#include "model/resources.hpp"
 
 namespace rc::model {
 
@@ -26,8 +27,20 @@ int Config::coarse_tap() const {
   return n > 1 ? n - 1 : 1;
 }
 
-void Config::validate() const {
+void Config::validate(int64_t batch, bool training) const {
   auto bad = [](const std::string& what) { rc::fail("model config: " + what); };
+  auto at_most = [&](const char* key, int64_t v, int64_t max) {
+    if (v > max) bad(std::string(key) + " = " + std::to_string(v) + " is above the limit of " + std::to_string(max));
+  };
+  at_most("num_joints", num_joints, kMaxJoints);
+  at_most("t_in", t_in, kMaxFrames);
+  at_most("t_out", t_out, kMaxFrames);
+  at_most("hidden", hidden, kMaxWidth);
+  at_most("encoder_hidden", encoder_hidden, kMaxWidth);
+  at_most("encoder_mlp_hidden", encoder_mlp_hidden, kMaxWidth);
+  at_most("encoder_mlp_num_layers", encoder_mlp_num_layers, kMaxMlpLayers);
+  at_most("num_edge_types", num_edge_types, kMaxEdgeTypes);
+  if (batch < 1 || batch > kMaxBatch) bad("batch must be in [1, " + std::to_string(kMaxBatch) + "], got " + std::to_string(batch));
   if (num_joints < 2) bad("num_joints must be >= 2, got " + std::to_string(num_joints));
   if (t_in < 1 || t_out < 1) bad("t_in and t_out must be >= 1");
   if (t_in != t_out)
@@ -56,6 +69,7 @@ void Config::validate() const {
       if (l < 0 || l >= num_joints) bad("fixed_labels entries must be in [0, num_joints)");
   }
   if (single_scale && !fixed_labels.empty()) bad("single_scale (1L) has no coarse scale: fixed_labels make no sense");
+  check_memory(*this, batch, training);
 }
 
 std::string Config::summary() const {
@@ -75,7 +89,12 @@ std::string Config::summary() const {
 
 Config config_from_bundle(const core::Bundle& d) {
   Config c;
-  auto i = [&](const char* n) { return int(d.i64_scalar(n)); };
+  // Range-checked before narrowing: a corrupted 2^32 + 5 must not become 5.
+  auto i = [&](const char* n) {
+    const int64_t v = d.i64_scalar(n);
+    if (v < 0 || v > (int64_t{1} << 30)) rc::fail(d.source + ": " + n + " = " + std::to_string(v) + " is out of range");
+    return int(v);
+  };
   auto f = [&](const char* n) { return d.f32_scalar(n); };
   c.num_joints = i("config.num_joints");
   c.t_in = i("config.t_in");

@@ -6,6 +6,7 @@
 // paper Table 3. This header holds no model code.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,9 @@ struct Config {
   int edges() const;                      // E = nj (nj - 1) directed joint pairs
   std::vector<int> chunk_lengths() const; // [T - (n-1) floor(T/n), floor(T/n), ...]
   int coarse_tap() const;                 // max(1, n_chunks - 1), 1-based
-  void validate() const;                  // rc::fail with a clear message on nonsense
+  // rc::fail with a clear message on nonsense, on a dimension above its limit (resources.hpp)
+  // or when the estimated memory of the model and `batch` samples exceeds the memory limit.
+  void validate(int64_t batch = 1, bool training = false) const;
   std::string summary() const;            // one line, for logs
 };
 

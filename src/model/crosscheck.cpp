@@ -85,6 +85,9 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
   const core::Tensor& x = d.f32("x");
   const core::Tensor& y = d.f32("y");
   const core::Tensor& noise = d.f32("gumbel_noise");
+  // The batch comes from the bundle too: bound it (and the memory it needs) before any model exists.
+  if (x.ndim() != 3) rc::fail(d.source + ": x has shape " + core::shape_str(x.shape()) + ", expected [B, K, T]");
+  cfg.validate(x.dim(0), /*training=*/true);
   core::Rng rng(0);  // unused: no dropout, noise injected
   core::Bundle res;
   res.source = "results of " + d.source;
@@ -152,6 +155,7 @@ core::Bundle compute_bundle_results(const core::Bundle& d) {
   // 2. `steps` full training steps on the same batch and noise, with the first forward's groups
   {
     const int64_t steps = d.i64_scalar("config.steps");
+    if (steps < 0 || steps > 1000) rc::fail(d.source + ": config.steps = " + std::to_string(steps) + ", expected 0 to 1000");
     ResChunk m2(cfg, 0);
     m2.load_state(d);
     std::vector<ad::Var> params = param_vars(m2);

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/number_text.hpp"
 #include "motion/text_io.hpp"
 
@@ -71,10 +72,10 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
     if (header) {
       for (size_t i = 0; i < fields.size(); ++i) {
         if (!valid_name(fields[i]))
-          rc::fail(where + ": header field " + std::to_string(i + 1) + " is '" + std::string(fields[i]) +
-                   "', expected a column name (letters, digits, _ - . :)");
+          rc::fail(where + ": header field " + std::to_string(i + 1) + " is " + core::quote_untrusted(fields[i]) +
+                   ", expected a column name (letters, digits, _ - . :)");
         if (!seen.insert(std::string(fields[i])).second)
-          rc::fail(where + ": header names column '" + std::string(fields[i]) + "' twice");
+          rc::fail(where + ": header names column " + core::quote_untrusted(fields[i]) + " twice");
         t.columns.emplace_back(fields[i]);
       }
       header = false;
@@ -91,7 +92,8 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
         v = std::strtod(s.c_str(), &e);
         const bool numeric = !s.empty() && e == s.c_str() + s.size();
         if (!numeric || !allow_nonfinite)
-          rc::fail(where + ": column '" + t.columns[i] + "' is '" + s + "', expected a finite number");
+          rc::fail(where + ": column " + core::quote_untrusted(t.columns[i]) + " is " + core::quote_untrusted(s) +
+                   ", expected a finite number");
       }
       t.data.push_back(v);
     }
@@ -113,8 +115,8 @@ std::string format_csv_motion(const CsvTable& t) {
   std::set<std::string> seen;
   std::string out;
   for (size_t i = 0; i < t.columns.size(); ++i) {
-    if (!valid_name(t.columns[i])) rc::fail("csv: invalid column name '" + t.columns[i] + "'");
-    if (!seen.insert(t.columns[i]).second) rc::fail("csv: duplicate column name '" + t.columns[i] + "'");
+    if (!valid_name(t.columns[i])) rc::fail("csv: invalid column name " + core::quote_untrusted(t.columns[i]));
+    if (!seen.insert(t.columns[i]).second) rc::fail("csv: duplicate column name " + core::quote_untrusted(t.columns[i]));
     if (i) out += ',';
     out += t.columns[i];
   }
@@ -123,7 +125,7 @@ std::string format_csv_motion(const CsvTable& t) {
   for (int64_t r = 0; r < t.rows; ++r) {
     for (size_t i = 0; i < nc; ++i) {
       const double v = t.data[static_cast<size_t>(r) * nc + i];
-      if (!std::isfinite(v)) rc::fail("csv: non-finite value in row " + std::to_string(r) + ", column '" + t.columns[i] + "'");
+      if (!std::isfinite(v)) rc::fail("csv: non-finite value in row " + std::to_string(r) + ", column " + core::quote_untrusted(t.columns[i]));
       if (i) out += ',';
       out += core::shortest_text(v);
     }

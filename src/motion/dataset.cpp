@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 
 namespace rc::motion {
 
@@ -33,7 +34,7 @@ std::vector<std::string> resolve_actions(const DatasetInfo& info, const std::vec
     if (std::find(info.actions.begin(), info.actions.end(), a) == info.actions.end()) {
       std::string list;
       for (const auto& n : info.actions) list += (list.empty() ? "" : " ") + n;
-      fail(info.name + ": unknown action '" + a + "' (expected one of: " + list + ")");
+      fail(info.name + ": unknown action " + core::quote_untrusted(a) + " (expected one of: " + list + ")");
     }
   }
   return wanted;
@@ -66,7 +67,7 @@ const DatasetInfo& dataset_info(DatasetId id) {
 DatasetId parse_dataset(const std::string& name, const std::string& what) {
   if (name == "h36m") return DatasetId::h36m;
   if (name == "cmu") return DatasetId::cmu;
-  fail(what + ": unknown dataset '" + name + "' (expected h36m or cmu)");
+  fail(what + ": unknown dataset " + core::quote_untrusted(name) + " (expected h36m or cmu)");
 }
 
 H36mSplit h36m_split_paper() { return H36mSplit{{1, 6, 7, 8, 9}, {11}, {5}}; }

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/number_text.hpp"
 #include "motion/text_io.hpp"
 
@@ -22,13 +23,7 @@ std::string_view trim(std::string_view s) {
   return s.substr(b, e - b);
 }
 
-std::string show(std::string_view tok) {
-  // Built by appending: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
-  std::string out(1, '\'');
-  out.append(tok.substr(0, 40));
-  out.append(tok.size() > 40 ? "...'" : "'");
-  return out;
-}
+std::string show(std::string_view tok) { return core::quote_untrusted(tok); }
 
 ExpmapSequence parse(const std::string& text, const std::string& path, int64_t expected_values,
                      bool allow_nonfinite) {
@@ -102,6 +97,10 @@ ExpmapSequence parse_expmap_text(const std::string& text, const std::string& nam
 }
 
 void write_expmap_text(const std::string& path, const ExpmapSequence& seq) {
+  write_text_file_atomic(path, format_expmap_text(seq, path));
+}
+
+std::string format_expmap_text(const ExpmapSequence& seq, const std::string& path) {
   if (seq.frames < 0 || seq.values_per_frame <= 0 ||
       static_cast<int64_t>(seq.data.size()) != seq.frames * seq.values_per_frame)
     rc::fail(path + ": cannot write expmap text: " + std::to_string(seq.data.size()) + " values for " +
@@ -118,7 +117,7 @@ void write_expmap_text(const std::string& path, const ExpmapSequence& seq) {
     }
     out += '\n';
   }
-  write_text_file_atomic(path, out);
+  return out;
 }
 
 ExpmapSequence downsample(const ExpmapSequence& seq, int step) {

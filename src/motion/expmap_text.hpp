@@ -30,6 +30,8 @@ ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values
 ExpmapSequence parse_expmap_text(const std::string& text, const std::string& name, int64_t expected_values);
 // Writes each value as its shortest exact text (round-trips exactly) to a temporary file renamed into place.
 void write_expmap_text(const std::string& path, const ExpmapSequence& seq);
+// The text write_expmap_text writes; `name` stands for the file in messages.
+std::string format_expmap_text(const ExpmapSequence& seq, const std::string& name);
 // Keeps frames 0, step, 2 step, ... (Python x[0::step]); step >= 1.
 ExpmapSequence downsample(const ExpmapSequence& seq, int step);
 

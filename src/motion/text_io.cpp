@@ -11,16 +11,12 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace rc::motion {
 
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) rc::fail(path + ": cannot open file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) rc::fail(path + ": read error");
-  return ss.str();
+  return core::read_input_file(path, "a motion file");
 }
 
 void write_text_file_atomic(const std::string& path, const std::string& content) {

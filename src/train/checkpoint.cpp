@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 
 namespace rc::train {
 
@@ -24,7 +25,7 @@ RunConfig checkpoint_config(const CheckpointFile& file) {
     rc::fail(file.source + ": not a ResChunk model checkpoint (no 'kind' / 'config' entries)");
   const std::string& kind = file.text("kind");
   if (kind != kKindTraining && kind != kKindModel)
-    rc::fail(file.source + ": unknown checkpoint kind '" + kind + "' (expected training or model)");
+    rc::fail(file.source + ": unknown checkpoint kind " + core::quote_untrusted(kind) + " (expected training or model)");
   return parse_run_config(file.text("config"), file.source + " (config entry)");
 }
 
@@ -43,7 +44,7 @@ void load_model_state(const CheckpointFile& file, model::ResChunk& model) {
     if (entry.rfind("model/", 0) != 0) continue;
     const std::string name = entry.substr(6);
     if (!expected.count(name))
-      rc::fail(file.source + ": checkpoint entry '" + entry + "' is not a state of the configured model (" +
+      rc::fail(file.source + ": checkpoint entry " + core::quote_untrusted(entry, 120) + " is not a state of the configured model (" +
                model.config().summary() + ")");
     const EntryType t = file.type(entry);
     if (t == EntryType::F32) state.set(name, file.f32(entry));

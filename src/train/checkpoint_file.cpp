@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
+#include "core/quote.hpp"
 
 namespace rc::train {
 
@@ -266,22 +268,22 @@ CheckpointFile decode_checkpoint(const std::vector<uint8_t>& b, const std::strin
     r.need(name_len, "name");
     std::string name(reinterpret_cast<const char*>(r.here()), name_len);
     r.skip(name_len);
-    if (file.has(name)) rc::fail(source + ": duplicate checkpoint entry '" + name + "'");
+    if (file.has(name)) rc::fail(source + ": duplicate checkpoint entry " + core::quote_untrusted(name));
     const uint8_t type = r.u8("type");
-    if (type < 1 || type > 4) rc::fail(where + " ('" + name + "'): unknown entry type " + std::to_string(type));
+    if (type < 1 || type > 4) rc::fail(where + " (" + core::quote_untrusted(name) + "): unknown entry type " + std::to_string(type));
     const uint8_t ndim = r.u8("ndim");
-    if (ndim > kMaxDims) rc::fail(where + " ('" + name + "'): " + std::to_string(ndim) + " dims (at most 8)");
+    if (ndim > kMaxDims) rc::fail(where + " (" + core::quote_untrusted(name) + "): " + std::to_string(ndim) + " dims (at most 8)");
     r.u16("reserved");
     core::Shape shape(ndim);
     for (auto& d : shape) {
       const uint64_t v = r.u64("dimension");
-      if (v > (uint64_t{1} << 40)) rc::fail(where + " ('" + name + "'): implausible dimension " + std::to_string(v));
+      if (v > (uint64_t{1} << 40)) rc::fail(where + " (" + core::quote_untrusted(name) + "): implausible dimension " + std::to_string(v));
       d = static_cast<int64_t>(v);
     }
-    const uint64_t n = checked_numel(shape, where + " ('" + name + "')");
+    const uint64_t n = checked_numel(shape, where + " (" + core::quote_untrusted(name) + ")");
     const auto et = static_cast<EntryType>(type);
     if ((et == EntryType::U64 || et == EntryType::Text) && ndim != 1)
-      rc::fail(where + " ('" + name + "'): " + entry_type_name(et) + " entries must be 1-D");
+      rc::fail(where + " (" + core::quote_untrusted(name) + "): " + entry_type_name(et) + " entries must be 1-D");
     const uint64_t width = et == EntryType::F32 ? 4 : et == EntryType::Text ? 1 : 8;
     r.need(static_cast<size_t>(n * width), "payload");
     switch (et) {
@@ -349,10 +351,8 @@ void write_checkpoint_file(const std::string& path, const CheckpointFile& file) 
 }
 
 CheckpointFile read_checkpoint_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) rc::fail(path + ": cannot open checkpoint for reading");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) rc::fail(path + ": read error");
+  const std::string text = core::read_input_file(path, "a checkpoint file");
+  const std::vector<uint8_t> bytes(text.begin(), text.end());
   return decode_checkpoint(bytes, path);
 }
 

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
+#include "core/input_file.hpp"
 
 namespace rc::train {
 
@@ -54,12 +56,12 @@ std::vector<KeyValue> parse_key_values(const std::string& text, const std::strin
     if (s.empty()) continue;
     const size_t eq = s.find('=');
     const std::string at = source + ":" + std::to_string(line) + ": ";
-    if (eq == std::string::npos) rc::fail(at + "expected 'key = value', found '" + trim(raw) + "'");
+    if (eq == std::string::npos) rc::fail(at + "expected 'key = value', found " + core::quote_untrusted(trim(raw)));
     KeyValue kv{trim(s.substr(0, eq)), trim(s.substr(eq + 1)), line};
-    if (!valid_key(kv.key)) rc::fail(at + "bad key '" + kv.key + "' (lower-case letters, digits, '_' and '.' only)");
-    if (kv.value.empty()) rc::fail(at + "key '" + kv.key + "' has no value");
+    if (!valid_key(kv.key)) rc::fail(at + "bad key " + core::quote_untrusted(kv.key) + " (lower-case letters, digits, '_' and '.' only)");
+    if (kv.value.empty()) rc::fail(at + "key " + core::quote_untrusted(kv.key) + " has no value");
     if (seen.count(kv.key))
-      rc::fail(at + "key '" + kv.key + "' given twice (first on line " + std::to_string(seen[kv.key]) + ")");
+      rc::fail(at + "key " + core::quote_untrusted(kv.key) + " given twice (first on line " + std::to_string(seen[kv.key]) + ")");
     seen[kv.key] = line;
     out.push_back(std::move(kv));
   }
@@ -67,11 +69,7 @@ std::vector<KeyValue> parse_key_values(const std::string& text, const std::strin
 }
 
 std::vector<KeyValue> read_key_value_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) rc::fail(path + ": cannot open config file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_key_values(ss.str(), path);
+  return parse_key_values(core::read_input_file(path, "a config file (key = value lines)"), path);
 }
 
 KeyValueReader::KeyValueReader(std::vector<KeyValue> entries, std::string source)
@@ -100,7 +98,7 @@ bool KeyValueReader::get_int(const std::string& key, int64_t& out, int64_t min, 
   int64_t v = 0;
   if (!parse_int64(kv->value, v) || v < min || v > max)
     rc::fail(where(key) + "key '" + key + "': expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-             "], found '" + kv->value + "'");
+             "], found " + core::quote_untrusted(kv->value));
   out = v;
   return true;
 }
@@ -120,7 +118,7 @@ bool KeyValueReader::get_double(const std::string& key, double& out, double min,
   const double v = std::strtod(kv->value.c_str(), &end);
   if (errno != 0 || end != kv->value.c_str() + kv->value.size() || !std::isfinite(v) || v < min || v > max) {
     std::ostringstream os;
-    os << where(key) << "key '" << key << "': expected a number in [" << min << ", " << max << "], found '" << kv->value << "'";
+    os << where(key) << "key '" << key << "': expected a number in [" << min << ", " << max << "], found " << core::quote_untrusted(kv->value);
     rc::fail(os.str());
   }
   out = v;
@@ -140,7 +138,7 @@ bool KeyValueReader::get_bool(const std::string& key, bool& out) {
   const std::string& v = kv->value;
   if (v == "true" || v == "1" || v == "yes") out = true;
   else if (v == "false" || v == "0" || v == "no") out = false;
-  else rc::fail(where(key) + "key '" + key + "': expected true or false, found '" + v + "'");
+  else rc::fail(where(key) + "key '" + key + "': expected true or false, found " + core::quote_untrusted(v));
   return true;
 }
 
@@ -158,7 +156,7 @@ bool KeyValueReader::get_choice(const std::string& key, std::string& out, const 
     if (kv->value == a) { out = a; return true; }
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + a;
-  rc::fail(where(key) + "key '" + key + "': expected one of " + list + ", found '" + kv->value + "'");
+  rc::fail(where(key) + "key '" + key + "': expected one of " + list + ", found " + core::quote_untrusted(kv->value));
 }
 
 bool KeyValueReader::get_int_list(const std::string& key, std::vector<int>& out, int min, int max) {
@@ -172,7 +170,7 @@ bool KeyValueReader::get_int_list(const std::string& key, std::vector<int>& out,
     int64_t x = 0;
     if (!parse_int64(item, x) || x < min || x > max)
       rc::fail(where(key) + "key '" + key + "': expected a comma-separated list of integers in [" + std::to_string(min) + ", " +
-               std::to_string(max) + "], found item '" + item + "'");
+               std::to_string(max) + "], found item " + core::quote_untrusted(item));
     v.push_back(static_cast<int>(x));
   }
   if (v.empty()) rc::fail(where(key) + "key '" + key + "': empty list");
@@ -183,7 +181,7 @@ bool KeyValueReader::get_int_list(const std::string& key, std::vector<int>& out,
 void KeyValueReader::finish() const {
   for (size_t i = 0; i < entries_.size(); ++i)
     if (!used_[i])
-      rc::fail(source_ + ":" + std::to_string(entries_[i].line) + ": unknown key '" + entries_[i].key + "'");
+      rc::fail(source_ + ":" + std::to_string(entries_[i].line) + ": unknown key " + core::quote_untrusted(entries_[i].key));
 }
 
 }  // namespace rc::train

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/number_text.hpp"
 #include "train/checkpoint_file.hpp"
 
@@ -34,15 +35,11 @@ std::string format_log_row(const LogRow& r) {
 }
 
 std::vector<LogRow> read_log(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) rc::fail(path + ": cannot open training log");
   std::vector<std::string> lines;
   std::string line;
   bool last_complete = true;
   {
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
+    const std::string text = core::read_input_file(path, "a training log (log.csv)");
     last_complete = text.empty() || text.back() == '\n';
     std::istringstream is(text);
     while (std::getline(is, line)) lines.push_back(line);

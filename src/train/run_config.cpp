@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/number_text.hpp"
+#include "model/resources.hpp"
 #include "train/fixed_groups.hpp"
 
 namespace rc::train {
@@ -22,17 +24,25 @@ RunConfig default_run_config(const std::string& dataset) {
   if (dataset == "h36m") c.model.num_joints = 21;
   else if (dataset == "cmu") c.model.num_joints = 24;
   else if (dataset == "synthetic") c.model.num_joints = 11;
-  else rc::fail("--dataset: expected h36m, cmu or synthetic, found '" + dataset + "'");
+  else rc::fail("--dataset: expected h36m, cmu or synthetic, found " + core::quote_untrusted(dataset));
   return c;
 }
 
 void validate_train_options(const TrainOptions& t, const std::string& where) {
   if (t.dataset != "h36m" && t.dataset != "cmu" && t.dataset != "synthetic")
-    rc::fail(where + "dataset must be h36m, cmu or synthetic, found '" + t.dataset + "'");
-  if (t.protocol != "paper" && t.protocol != "authors") rc::fail(where + "protocol must be paper or authors, found '" + t.protocol + "'");
+    rc::fail(where + "dataset must be h36m, cmu or synthetic, found " + core::quote_untrusted(t.dataset));
+  if (t.protocol != "paper" && t.protocol != "authors") rc::fail(where + "protocol must be paper or authors, found " + core::quote_untrusted(t.protocol));
   if (t.batch < 2) rc::fail(where + "batch must be >= 2 (train-mode BatchNorm needs two samples), found " + std::to_string(t.batch));
   if (!(t.lr > 0)) rc::fail(where + "lr must be > 0");
   if (t.epochs < 1) rc::fail(where + "epochs must be >= 1");
+  if (t.batch > model::kMaxBatch) rc::fail(where + "batch must be <= " + std::to_string(model::kMaxBatch) + ", found " + std::to_string(t.batch));
+  // Synthetic data are generated in memory before training starts: bound them like a file.
+  if (t.synthetic_train < 1 || t.synthetic_val < 1 || t.synthetic_test < 1 || t.synthetic_frames < 50)
+    rc::fail(where + "synthetic_train, synthetic_val, synthetic_test must be >= 1 and synthetic_frames >= 50");
+  const double frames = (static_cast<double>(t.synthetic_train) + t.synthetic_val + t.synthetic_test) * static_cast<double>(t.synthetic_frames);
+  if (t.dataset == "synthetic" && frames > static_cast<double>(kMaxSyntheticFrames))
+    rc::fail(where + "(synthetic_train + synthetic_val + synthetic_test) x synthetic_frames = " + core::shortest_text(frames) +
+             " frames, above the limit of " + std::to_string(kMaxSyntheticFrames));
 }
 
 void apply_config(KeyValueReader& r, RunConfig& cfg) {
@@ -42,7 +52,7 @@ void apply_config(KeyValueReader& r, RunConfig& cfg) {
   r.get_choice("dataset", t.dataset, {"h36m", "cmu", "synthetic"});
   r.get_choice("protocol", t.protocol, {"paper", "authors"});
   r.get_int("epochs", t.epochs, 1, kBig);
-  r.get_int("batch", t.batch, 2, 1 << 16);
+  r.get_int("batch", t.batch, 2, model::kMaxBatch);
   r.get_double("lr", t.lr, 1e-12, 10);
   r.get_double("beta1", t.beta1, 0, 0.999999999);
   r.get_double("beta2", t.beta2, 0, 0.999999999);
@@ -61,18 +71,18 @@ void apply_config(KeyValueReader& r, RunConfig& cfg) {
   r.get_int("synthetic_train", t.synthetic_train, 1, 1 << 20);
   r.get_int("synthetic_val", t.synthetic_val, 1, 1 << 20);
   r.get_int("synthetic_test", t.synthetic_test, 1, 1 << 20);
-  r.get_int("synthetic_frames", t.synthetic_frames, 50, 1 << 24);
-  // Model (model/config.hpp).
-  r.get_int("num_joints", m.num_joints, 2, 1000);
-  r.get_int("t_in", m.t_in, 1, 10000);
-  r.get_int("t_out", m.t_out, 1, 10000);
-  r.get_int("hidden", m.hidden, 1, 1 << 16);
-  r.get_int("encoder_hidden", m.encoder_hidden, 1, 1 << 16);
-  r.get_int("encoder_mlp_hidden", m.encoder_mlp_hidden, 1, 1 << 16);
-  r.get_int("encoder_mlp_num_layers", m.encoder_mlp_num_layers, 1, 64);
-  r.get_int("num_edge_types", m.num_edge_types, 2, 64);
-  r.get_int("n_chunks", m.n_chunks, 1, 10000);
-  r.get_int("n_groups", m.n_groups, 1, 1000);
+  r.get_int("synthetic_frames", t.synthetic_frames, 50, kMaxSyntheticFrames);
+  // Model (model/config.hpp; the limits are model/resources.hpp, checked again by validate()).
+  r.get_int("num_joints", m.num_joints, 2, model::kMaxJoints);
+  r.get_int("t_in", m.t_in, 1, model::kMaxFrames);
+  r.get_int("t_out", m.t_out, 1, model::kMaxFrames);
+  r.get_int("hidden", m.hidden, 1, model::kMaxWidth);
+  r.get_int("encoder_hidden", m.encoder_hidden, 1, model::kMaxWidth);
+  r.get_int("encoder_mlp_hidden", m.encoder_mlp_hidden, 1, model::kMaxWidth);
+  r.get_int("encoder_mlp_num_layers", m.encoder_mlp_num_layers, 1, model::kMaxMlpLayers);
+  r.get_int("num_edge_types", m.num_edge_types, 2, model::kMaxEdgeTypes);
+  r.get_int("n_chunks", m.n_chunks, 1, model::kMaxFrames);
+  r.get_int("n_groups", m.n_groups, 1, model::kMaxJoints);
   r.get_double("distance_threshold", m.distance_threshold, 0, 1e30);
   r.get_float("gumbel_tau", m.gumbel_tau, 1e-6, 1e6);
   r.get_float("no_edge_prior", m.no_edge_prior, 1e-6, 1 - 1e-6);
@@ -105,7 +115,7 @@ void apply_config(KeyValueReader& r, RunConfig& cfg) {
       r.get_string("fixed_labels", labels_text);
       symbolic = true;
     } else {
-      r.get_int_list("fixed_labels", m.fixed_labels, 0, 1000);
+      r.get_int_list("fixed_labels", m.fixed_labels, 0, model::kMaxJoints);
     }
   }
   r.finish();

@@ -35,6 +35,9 @@ struct TrainOptions {
   int64_t synthetic_frames = 150;
 };
 
+// Synthetic sequences x frames generated for one run (2e6 frames of 33 floats: ~260 MB).
+inline constexpr int64_t kMaxSyntheticFrames = 2000000;
+
 struct RunConfig {
   model::Config model;
   TrainOptions train;

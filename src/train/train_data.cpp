@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "train/synthetic_motion.hpp"
 
 namespace rc::train {
@@ -96,7 +97,7 @@ TrainData load_train_data(const RunConfig& cfg, const std::string& data_dir) {
     }
     d.windows = authors ? motion::WindowConfig::authors() : motion::WindowConfig::paper();
   } else {
-    rc::fail("dataset must be h36m, cmu or synthetic, found '" + t.dataset + "'");
+    rc::fail("dataset must be h36m, cmu or synthetic, found " + core::quote_untrusted(t.dataset));
   }
   if (cfg.model.t_in != d.windows.t_in || cfg.model.t_out != d.windows.t_out)
     rc::fail("model t_in/t_out (" + std::to_string(cfg.model.t_in) + "/" + std::to_string(cfg.model.t_out) +

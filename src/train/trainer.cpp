@@ -12,6 +12,7 @@
 
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "train/checkpoint.hpp"
 #include "train/loss_log.hpp"
 #include "train/loss_plot.hpp"
@@ -78,7 +79,7 @@ Trainer::Trainer(const RunConfig& cfg, const TrainData& data)
     : cfg_(cfg), data_(&data), noise_rng_(splitmix(cfg.train.seed ^ 0x6E6F697365ull)),
       sampler_seed_(splitmix(cfg.train.seed ^ 0x73616D706C6572ull)), early_(cfg.train.patience) {
   validate_train_options(cfg_.train, "training options: ");
-  cfg_.model.validate();
+  cfg_.model.validate(cfg_.train.batch, /*training=*/true);
   model_ = std::make_unique<model::ResChunk>(cfg_.model, cfg_.train.seed);
   for (auto& [name, var] : model_->named_parameters()) {
     param_names_.push_back(name);
@@ -225,7 +226,9 @@ void Trainer::load(const CheckpointFile& f) {
 
   const int64_t step = f.i64_scalar("progress/step");
   const int64_t adam_steps = f.i64_scalar("adam/step_count");
-  if (step < 0) rc::fail(src + ": inconsistent checkpoint: progress/step = " + std::to_string(step));
+  // Bounded so that step * batch cannot overflow and resuming cannot mean skipping for ever.
+  if (step < 0 || step > (int64_t{1} << 40) / cfg_.train.batch)
+    rc::fail(src + ": inconsistent checkpoint: progress/step = " + std::to_string(step));
   if (adam_steps != step)
     rc::fail(src + ": inconsistent checkpoint: adam/step_count = " + std::to_string(adam_steps) + " but progress/step = " +
              std::to_string(step));
@@ -253,7 +256,7 @@ void Trainer::load(const CheckpointFile& f) {
       const std::string p = name.substr(name.find('/', 5) + 1);
       bool known = false;
       for (const auto& n : param_names_) known = known || n == p;
-      if (!known) rc::fail(src + ": checkpoint entry '" + name + "' names no parameter of the model");
+      if (!known) rc::fail(src + ": checkpoint entry " + core::quote_untrusted(name, 120) + " names no parameter of the model");
     }
   adam_->set_state(std::move(m), std::move(v), ps.values(), adam_steps);
 
@@ -291,7 +294,8 @@ void Trainer::load(const CheckpointFile& f) {
 
 // ---- run loop ---------------------------------------------------------------------------------
 
-RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& out, bool resumed) {
+RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& out, bool resumed,
+                        const std::function<int()>& interrupted) {
   namespace fs = std::filesystem;
   fs::create_directories(run_dir);
   const TrainOptions& opt = tr.config().train;
@@ -325,6 +329,13 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
     if (opt.max_steps > 0 && tr.steps_done() >= opt.max_steps) { s.stop_reason = "max_steps reached"; break; }
     if (tr.epoch() >= opt.epochs) { s.stop_reason = "epoch limit reached"; break; }
     if (opt.time_limit_s > 0 && session_train_s >= opt.time_limit_s) { s.stop_reason = "time limit reached"; break; }
+    if (interrupted) {
+      if (const int sig = interrupted()) {
+        s.interrupted_by = sig;
+        s.stop_reason = "interrupted";
+        break;
+      }
+    }
     saved_now = false;
     const StepResult r = tr.step();
     session_train_s += r.seconds;
@@ -397,6 +408,9 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
   out << "stopped: " << s.stop_reason << " after " << s.steps << " steps (" << s.epochs << " epochs), training time "
       << hms(s.train_seconds) << ", " << g4(s.samples_per_s) << " samples/s\n"
       << "  last checkpoint " << s.last_checkpoint << "\n";
+  if (s.interrupted_by)
+    out << "  saved " << s.last_checkpoint << " at step " << s.steps << " (weights, Adam state, RNG and sampler position);"
+        << " continue with: reschunk train --out " << run_dir << " --resume\n";
   if (!s.best_checkpoint.empty())
     out << "  best checkpoint " << s.best_checkpoint << " (epoch " << s.best_epoch << ", validation nll_1/sample " << g4(s.best_val_nll_1)
         << ")\n";

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -91,8 +92,13 @@ class Trainer {
 // RUN_DIR/loss.svg, RUN_DIR/last.ckpt (every epoch, every checkpoint_every steps and at the end)
 // and RUN_DIR/best.ckpt (best validation nll_1). Stops at epochs, max_steps, time_limit_s or
 // early stopping, whichever comes first. `resumed`: keep log rows up to the trainer's step.
+// `interrupted` (optional) is asked between steps, never inside one: a non-zero answer (the
+// signal number the program caught) ends the run after the step in progress and its epoch-end
+// validation; last.ckpt is then written at the step reached, as at any other stop, so
+// `--resume` continues bit for bit. The summary says what was saved and how to resume.
 struct RunSummary {
   std::string stop_reason;
+  int interrupted_by = 0;         // the non-zero value `interrupted` returned, else 0
   int64_t steps = 0, epochs = 0;
   double train_seconds = 0;
   double samples_per_s = 0;       // over this invocation's steps
@@ -101,6 +107,7 @@ struct RunSummary {
   std::string best_checkpoint;    // empty if none was written
   std::string last_checkpoint;
 };
-RunSummary run_training(Trainer& trainer, const std::string& run_dir, std::ostream& out, bool resumed);
+RunSummary run_training(Trainer& trainer, const std::string& run_dir, std::ostream& out, bool resumed,
+                        const std::function<int()>& interrupted = {});
 
 }  // namespace rc::train

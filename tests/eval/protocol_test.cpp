@@ -37,10 +37,12 @@ TEST(Protocol, MissingFolderAndUnknownAction) {
   rc::testing::TempDir t;
   EXPECT_TRUE(fails_with([&] { build_protocol(motion::DatasetId::cmu, Protocol::srnn8, t.path(), {"walk"}); },
                          {"walk", "basketball"}));
-  // An empty folder: every action skipped, never an exception.
-  const ProtocolWindows pw = build_protocol(motion::DatasetId::cmu, Protocol::srnn8, t.path());
-  EXPECT_TRUE(pw.actions.empty());
-  EXPECT_EQ(pw.skipped.size(), 8u);
+  // An empty folder: nothing to evaluate is an error naming the folder and the expected files,
+  // not an empty table.
+  EXPECT_TRUE(fails_with([&] { build_protocol(motion::DatasetId::cmu, Protocol::srnn8, t.path()); },
+                         {"no evaluable action", t.path(), "test/ACTION/ACTION_1.txt", "basketball: missing"}));
+  EXPECT_TRUE(fails_with([&] { build_protocol(motion::DatasetId::h36m, Protocol::srnn8, t.path()); },
+                         {"no evaluable action", t.path(), "S5/ACTION_1.txt and S5/ACTION_2.txt"}));
 }
 
 class ProtocolRealData : public ::testing::Test {
