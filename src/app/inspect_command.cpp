@@ -15,15 +15,15 @@
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "motion/bvh.hpp"
 #include "motion/csv_motion.hpp"
 #include "motion/expmap_text.hpp"
 #include "motion/skeleton.hpp"
 #include "motion/text_io.hpp"
-#include "train/checkpoint.hpp"
-#include "train/checkpoint_file.hpp"
-#include "train/checkpoint_predictor.hpp"
+#include "run/checkpoint.hpp"
+#include "io/checkpoint_file.hpp"
+#include "eval/checkpoint_predictor.hpp"
 
 namespace rc::app {
 
@@ -128,13 +128,13 @@ int inspect_csv(const std::string& path) {
 constexpr const char* kStepCounter = "start_gcn.bn1d.num_batches_tracked";
 
 int inspect_checkpoint(const std::string& path) {
-  const train::CheckpointFile f = train::read_checkpoint_file(path);
-  std::cout << "file: " << path << "\nformat: reschunk checkpoint, version " << train::kCheckpointVersion << ", " << f.names().size()
+  const io::CheckpointFile f = io::read_checkpoint_file(path);
+  std::cout << "file: " << path << "\nformat: reschunk checkpoint, version " << io::kCheckpointVersion << ", " << f.names().size()
             << " entries\n";
-  const train::RunConfig cfg = train::checkpoint_config(f);
+  const run::RunConfig cfg = run::checkpoint_config(f);
   int64_t params = 0, floats = 0;
   for (const auto& n : f.names())
-    if (f.type(n) == train::EntryType::F32) {
+    if (f.type(n) == io::EntryType::F32) {
       floats += f.f32(n).numel();
       if (n.rfind("model/", 0) == 0) params += f.f32(n).numel();
     }
@@ -158,7 +158,7 @@ int inspect_checkpoint(const std::string& path) {
 }
 
 int inspect_tns(const std::string& path) {
-  const core::Bundle b = core::read_tns(path);
+  const core::Bundle b = io::read_tns(path);
   int64_t values = 0;
   for (const auto& n : b.names()) {
     const core::Bundle::Entry& e = b.entry(n);
@@ -185,7 +185,7 @@ int cmd_inspect(const Args& args) {
   if (!flags.parse(args)) return 0;
   const std::string path = flags.str("FILE");
   core::check_input_file(path, "a file to inspect");
-  if (has_suffix(path, ".ckpt") || train::looks_like_checkpoint(path)) return inspect_checkpoint(path);
+  if (has_suffix(path, ".ckpt") || eval::looks_like_checkpoint(path)) return inspect_checkpoint(path);
   if (has_suffix(path, ".tns")) return inspect_tns(path);
   if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
   if (has_suffix(path, ".csv")) return inspect_csv(path);

@@ -16,12 +16,12 @@
 #include <vector>
 
 #include "app/motion_cli.hpp"
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "model/reschunk.hpp"
 #include "motion/temp_dir.hpp"
 #include "support/paths.hpp"
-#include "train/checkpoint.hpp"
-#include "train/run_config.hpp"
+#include "run/checkpoint.hpp"
+#include "run/run_config.hpp"
 
 namespace rc::testing {
 namespace {
@@ -78,23 +78,23 @@ std::string binary_garbage() {
 
 // A weights-only checkpoint of a small synthetic model whose config text is then replaced.
 std::string checkpoint_with_config(const TempDir& dir, const std::string& name, const std::string& extra) {
-  train::RunConfig cfg = train::default_run_config("synthetic");
+  run::RunConfig cfg = run::default_run_config("synthetic");
   cfg.model.hidden = cfg.model.encoder_hidden = cfg.model.encoder_mlp_hidden = 8;
   model::ResChunk m(cfg.model, 0);
-  train::CheckpointFile f;
-  train::put_model(f, cfg, m, train::kKindModel);
-  if (!extra.empty()) f.set_text("config", train::format_run_config(cfg) + extra);
+  io::CheckpointFile f;
+  run::put_model(f, cfg, m, run::kKindModel);
+  if (!extra.empty()) f.set_text("config", run::format_run_config(cfg) + extra);
   const std::string path = dir.file(name);
-  train::write_checkpoint_file(path, f);
+  io::write_checkpoint_file(path, f);
   return path;
 }
 
 // The config text of a checkpoint with some keys replaced: `key = value` lines appended after
 // removing the key's own line.
 std::string replaced_config(const std::vector<std::pair<std::string, std::string>>& kv) {
-  train::RunConfig cfg = train::default_run_config("synthetic");
+  run::RunConfig cfg = run::default_run_config("synthetic");
   cfg.model.hidden = cfg.model.encoder_hidden = cfg.model.encoder_mlp_hidden = 8;
-  std::string text = train::format_run_config(cfg), out;
+  std::string text = run::format_run_config(cfg), out;
   size_t p = 0;
   while (p < text.size()) {
     size_t e = text.find('\n', p);
@@ -110,22 +110,22 @@ std::string replaced_config(const std::vector<std::pair<std::string, std::string
 
 std::string checkpoint_with_replaced(const TempDir& dir, const std::string& name,
                                      const std::vector<std::pair<std::string, std::string>>& kv) {
-  train::RunConfig cfg = train::default_run_config("synthetic");
+  run::RunConfig cfg = run::default_run_config("synthetic");
   cfg.model.hidden = cfg.model.encoder_hidden = cfg.model.encoder_mlp_hidden = 8;
   model::ResChunk m(cfg.model, 0);
-  train::CheckpointFile f;
-  train::put_model(f, cfg, m, train::kKindModel);
+  io::CheckpointFile f;
+  run::put_model(f, cfg, m, run::kKindModel);
   f.set_text("config", replaced_config(kv));
   const std::string path = dir.file(name);
-  train::write_checkpoint_file(path, f);
+  io::write_checkpoint_file(path, f);
   return path;
 }
 
 std::string golden_with(const TempDir& dir, const std::string& name, const std::string& key, int64_t value) {
-  core::Bundle b = core::read_tns(golden_dir() + "/j2_t6_n6.tns");
+  core::Bundle b = io::read_tns(golden_dir() + "/j2_t6_n6.tns");
   b.set(key, core::IntTensor(core::Shape{}, value));
   const std::string path = dir.file(name);
-  core::write_tns(path, b);
+  io::write_tns(path, b);
   return path;
 }
 

@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "app/motion_cli.hpp"
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "train/loss_log.hpp"
 
 namespace rc::testing {
@@ -54,20 +54,20 @@ int train_rows(const std::string& log_csv) {
 }
 
 void expect_same_checkpoints(const std::string& a_path, const std::string& b_path) {
-  const train::CheckpointFile a = train::read_checkpoint_file(a_path), b = train::read_checkpoint_file(b_path);
+  const io::CheckpointFile a = io::read_checkpoint_file(a_path), b = io::read_checkpoint_file(b_path);
   ASSERT_EQ(a.names(), b.names());
   for (const auto& n : a.names()) {
     if (n == "progress/elapsed_s") continue;  // wall-clock time
-    const train::EntryType t = a.type(n);
+    const io::EntryType t = a.type(n);
     ASSERT_EQ(t, b.type(n)) << n;
-    if (t == train::EntryType::F32) {
+    if (t == io::EntryType::F32) {
       const auto& x = a.f32(n);
       const auto& y = b.f32(n);
       ASSERT_EQ(x.shape(), y.shape()) << n;
       EXPECT_EQ(std::memcmp(x.data(), y.data(), sizeof(float) * static_cast<size_t>(x.numel())), 0) << n << " differs";
-    } else if (t == train::EntryType::I64) {
+    } else if (t == io::EntryType::I64) {
       EXPECT_EQ(a.i64(n).values(), b.i64(n).values()) << n;
-    } else if (t == train::EntryType::U64) {
+    } else if (t == io::EntryType::U64) {
       EXPECT_EQ(a.u64(n), b.u64(n)) << n;
     } else {
       EXPECT_EQ(a.text(n), b.text(n)) << n;
@@ -126,7 +126,7 @@ void interrupt_and_resume(int sig) {
   const std::string output = read_all(log);
   ASSERT_TRUE(WIFEXITED(raw)) << "killed instead of a clean exit\n" << output;
   const int status = WEXITSTATUS(raw);
-  const train::CheckpointFile last = train::read_checkpoint_file(cut + "/last.ckpt");
+  const io::CheckpointFile last = io::read_checkpoint_file(cut + "/last.ckpt");
   const int64_t step = last.i64_scalar("progress/step");
   if (status == 0) {
     // The signal came during the last step: the run finished normally.

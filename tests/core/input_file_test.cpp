@@ -6,10 +6,10 @@
 
 #include <filesystem>
 
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "motion/temp_dir.hpp"
-#include "train/checkpoint_file.hpp"
-#include "train/config_file.hpp"
+#include "io/checkpoint_file.hpp"
+#include "io/config_file.hpp"
 
 namespace rc::core {
 namespace {
@@ -35,9 +35,9 @@ TEST(InputFile, DevicesAreReadUpToTheLimit) {
 
 TEST(InputFile, EveryReaderRefusesAFolder) {
   TempDir dir;
-  EXPECT_TRUE(fails_with([&] { read_tns(dir.path()); }, {"is a folder", "tns file"}));
-  EXPECT_TRUE(fails_with([&] { train::read_checkpoint_file(dir.path()); }, {"is a folder", "checkpoint"}));
-  EXPECT_TRUE(fails_with([&] { train::read_key_value_file(dir.path()); }, {"is a folder", "config file"}));
+  EXPECT_TRUE(fails_with([&] { io::read_tns(dir.path()); }, {"is a folder", "tns file"}));
+  EXPECT_TRUE(fails_with([&] { io::read_checkpoint_file(dir.path()); }, {"is a folder", "checkpoint"}));
+  EXPECT_TRUE(fails_with([&] { io::read_key_value_file(dir.path()); }, {"is a folder", "config file"}));
 }
 
 TEST(InputFile, OutputFolderMustNotBeAFile) {

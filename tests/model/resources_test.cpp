@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/tns.hpp"
+#include "core/bundle.hpp"
 #include "model/config.hpp"
 #include "model/reschunk.hpp"
 #include "motion/temp_dir.hpp"

@@ -5,7 +5,7 @@
 // bundle parses in a fraction of a second. Every malformed input becomes an rc::Error naming the
 // file, the line and what was expected. The writer prints f32 with %.9g (exact round trip) and
 // renames a finished temporary file into place.
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 
 #include <charconv>
 #include <cstdio>
@@ -16,25 +16,20 @@
 #include <system_error>
 
 #include "core/error.hpp"
-#include "core/quote.hpp"
 #include "core/input_file.hpp"
+#include "core/quote.hpp"
 
-namespace rc::core {
+namespace rc::io {
+
+using core::Bundle;
+using core::IntTensor;
+using core::Shape;
+using core::Tensor;
+using core::shape_str;
+
 namespace {
 
 constexpr int kMaxNdim = 64;
-
-constexpr size_t kMaxNameBytes = 256;  // the reference names are below 80
-
-bool valid_name(const std::string& s) {
-  if (s.empty() || s.size() > kMaxNameBytes) return false;
-  for (const char ch : s) {
-    const bool ok = (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '.' || ch == ':' || ch == '/' || ch == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
 
 inline bool is_space(char ch) {
   return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '\v' || ch == '\f';
@@ -97,8 +92,8 @@ class Cursor {
     const char* s = (b < e && *b == '+') ? b + 1 : b;
     int64_t v = 0;
     const auto r = std::from_chars(s, e, v);
-    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: " + quote_untrusted(std::string_view(b, size_t(e - b))));
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + quote_untrusted(std::string_view(b, size_t(e - b))));
+    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
@@ -109,9 +104,9 @@ class Cursor {
     float v = 0.0f;
     const auto r = std::from_chars(s, e, v);
     if (r.ec == std::errc::result_out_of_range) {
-      error(describe(what) + " is outside the float32 range: " + quote_untrusted(std::string_view(b, size_t(e - b))));
+      error(describe(what) + " is outside the float32 range: " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     }
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + quote_untrusted(std::string_view(b, size_t(e - b))));
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
@@ -166,72 +161,6 @@ void format_entry(std::string& out, const std::string& name, const char* dtype, 
 
 }  // namespace
 
-bool Bundle::has(const std::string& name) const { return entries_.count(name) != 0; }
-
-bool Bundle::has_f32(const std::string& name) const {
-  auto it = entries_.find(name);
-  return it != entries_.end() && std::holds_alternative<Tensor>(it->second);
-}
-
-bool Bundle::has_i64(const std::string& name) const {
-  auto it = entries_.find(name);
-  return it != entries_.end() && std::holds_alternative<IntTensor>(it->second);
-}
-
-const Bundle::Entry& Bundle::entry(const std::string& name) const {
-  auto it = entries_.find(name);
-  if (it == entries_.end()) {
-    fail((source.empty() ? std::string("bundle") : source) + ": no tensor named '" + name + "'");
-  }
-  return it->second;
-}
-
-const Tensor& Bundle::f32(const std::string& name) const {
-  const Entry& e = entry(name);
-  if (!std::holds_alternative<Tensor>(e)) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is i64, expected f32");
-  }
-  return std::get<Tensor>(e);
-}
-
-const IntTensor& Bundle::i64(const std::string& name) const {
-  const Entry& e = entry(name);
-  if (!std::holds_alternative<IntTensor>(e)) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' is f32, expected i64");
-  }
-  return std::get<IntTensor>(e);
-}
-
-int64_t Bundle::i64_scalar(const std::string& name) const {
-  const IntTensor& t = i64(name);
-  if (t.numel() != 1) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
-         shape_str(t.shape()) + ", expected a single value");
-  }
-  return t[0];
-}
-
-float Bundle::f32_scalar(const std::string& name) const {
-  const Tensor& t = f32(name);
-  if (t.numel() != 1) {
-    fail((source.empty() ? std::string("bundle") : source) + ": tensor '" + name + "' has shape " +
-         shape_str(t.shape()) + ", expected a single value");
-  }
-  return t[0];
-}
-
-void Bundle::set(const std::string& name, Tensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name " + quote_untrusted(name) + " (allowed: A-Z a-z 0-9 _ . : / -, at most 256)");
-  if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(t);
-}
-
-void Bundle::set(const std::string& name, IntTensor t) {
-  if (!valid_name(name)) fail("bundle: invalid tensor name " + quote_untrusted(name) + " (allowed: A-Z a-z 0-9 _ . : / -, at most 256)");
-  if (!entries_.count(name)) order_.push_back(name);
-  entries_[name] = std::move(t);
-}
-
 Bundle parse_tns(const std::string& text, const std::string& source_name) {
   Bundle bundle;
   bundle.source = source_name;
@@ -245,21 +174,21 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
   while (!first.empty() && is_space(first.back())) first.pop_back();
   if (first != "tns 1") {
     if (first.rfind("tns ", 0) == 0) {
-      fail(source_name + ":1: unsupported tns version " + quote_untrusted(first.substr(4)) + " (this reader knows version 1)");
+      fail(source_name + ":1: unsupported tns version " + core::quote_untrusted(first.substr(4)) + " (this reader knows version 1)");
     }
-    fail(source_name + ":1: expected the first line to be \"tns 1\", found " + quote_untrusted(first));
+    fail(source_name + ":1: expected the first line to be \"tns 1\", found " + core::quote_untrusted(first));
   }
   Cursor cur(eol < end ? eol + 1 : end, end, 2, source_name, &bundle.comments);
 
   while (cur.skip_to_token()) {
     auto [nb, ne] = cur.token("a tensor name");
     const std::string name(nb, ne);
-    if (!valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found " + quote_untrusted(name) + " (at most 256 characters)");
+    if (!core::Bundle::valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+, at most 256 characters), found " + core::quote_untrusted(name));
     if (bundle.has(name)) cur.error("duplicate tensor name '" + name + "'");
     auto [db, de] = cur.token("a dtype (f32 or i64) for '" + name + "'");
     const std::string dtype(db, de);
     if (dtype != "f32" && dtype != "i64") {
-      cur.error("unknown dtype " + quote_untrusted(dtype) + " for '" + name + "' (expected f32 or i64)");
+      cur.error("unknown dtype " + core::quote_untrusted(dtype) + " for '" + name + "' (expected f32 or i64)");
     }
     const int64_t ndim = cur.integer("the number of dimensions of '" + name + "'");
     if (ndim < 0 || ndim > kMaxNdim) {
@@ -302,7 +231,7 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
 }
 
 Bundle read_tns(const std::string& path) {
-  return parse_tns(read_input_file(path, "a tns file"), path);
+  return parse_tns(core::read_input_file(path, "a tns file"), path);
 }
 
 std::string format_tns(const Bundle& bundle) {
@@ -348,4 +277,4 @@ void write_tns(const std::string& path, const Bundle& bundle) {
   }
 }
 
-}  // namespace rc::core
+}  // namespace rc::io

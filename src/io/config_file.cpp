@@ -1,5 +1,5 @@
 // `key = value` configuration files: parser and typed reader with file:line errors.
-#include "train/config_file.hpp"
+#include "io/config_file.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "core/quote.hpp"
 #include "core/input_file.hpp"
 
-namespace rc::train {
+namespace rc::io {
 
 namespace {
 
@@ -184,4 +184,4 @@ void KeyValueReader::finish() const {
       rc::fail(source_ + ":" + std::to_string(entries_[i].line) + ": unknown key " + core::quote_untrusted(entries_[i].key));
 }
 
-}  // namespace rc::train
+}  // namespace rc::io
