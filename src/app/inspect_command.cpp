@@ -128,13 +128,13 @@ int inspect_csv(const std::string& path) {
 constexpr const char* kStepCounter = "start_gcn.bn1d.num_batches_tracked";
 
 int inspect_checkpoint(const std::string& path) {
-  const io::CheckpointFile f = io::read_checkpoint_file(path);
+  const core::Bundle f = io::read_checkpoint_file(path);
   std::cout << "file: " << path << "\nformat: reschunk checkpoint, version " << io::kCheckpointVersion << ", " << f.names().size()
             << " entries\n";
   const run::RunConfig cfg = run::checkpoint_config(f);
   int64_t params = 0, floats = 0;
   for (const auto& n : f.names())
-    if (f.type(n) == io::EntryType::F32) {
+    if (f.type(n) == core::EntryType::F32) {
       floats += f.f32(n).numel();
       if (n.rfind("model/", 0) == 0) params += f.f32(n).numel();
     }

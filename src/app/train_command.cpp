@@ -14,8 +14,10 @@
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "io/atomic_file.hpp"
 #include "run/checkpoint.hpp"
 #include "io/config_file.hpp"
+#include "run/checkpoint.hpp"
 #include "run/run_config.hpp"
 #include "train/train_data.hpp"
 #include "train/trainer.hpp"
@@ -116,7 +118,7 @@ int cmd_train(const Args& args) {
   core::check_output_folder(run_dir, "a run folder for --out");
 
   run::RunConfig cfg;
-  io::CheckpointFile ckpt;
+  core::Bundle ckpt;
   const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
   if (resume) {
     if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + last);

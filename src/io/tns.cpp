@@ -4,20 +4,19 @@
 // parsing numbers in place with std::from_chars (no stream extraction per token), so a 16 MB
 // bundle parses in a fraction of a second. Every malformed input becomes an rc::Error naming the
 // file, the line and what was expected. The writer prints f32 with %.9g (exact round trip) and
-// renames a finished temporary file into place.
+// writes through io::write_file_atomic.
 #include "io/tns.hpp"
 
 #include <charconv>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <system_error>
 
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
+#include "io/atomic_file.hpp"
 
 namespace rc::io {
 
@@ -246,35 +245,16 @@ std::string format_tns(const Bundle& bundle) {
     const Bundle::Entry& e = bundle.entry(name);
     if (const Tensor* t = std::get_if<Tensor>(&e)) {
       format_entry(out, name, "f32", *t, format_f32);
+    } else if (const IntTensor* i = std::get_if<IntTensor>(&e)) {
+      format_entry(out, name, "i64", *i, format_i64);
     } else {
-      format_entry(out, name, "i64", std::get<IntTensor>(e), format_i64);
+      fail("format_tns: entry '" + name + "' is " + core::entry_type_name(bundle.type(name)) +
+           "; a tns file holds f32 and i64 tensors only");
     }
   }
   return out;
 }
 
-void write_tns(const std::string& path, const Bundle& bundle) {
-  const std::string text = format_tns(bundle);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail(path + ": cannot open temporary file '" + tmp + "' for writing");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      fail(path + ": write error (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    fail(path + ": cannot rename temporary file into place: " + ec.message());
-  }
-}
+void write_tns(const std::string& path, const Bundle& bundle) { write_file_atomic(path, format_tns(bundle)); }
 
 }  // namespace rc::io

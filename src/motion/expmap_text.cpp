@@ -8,8 +8,9 @@
 #include <string_view>
 
 #include "core/error.hpp"
-#include "core/quote.hpp"
 #include "core/number_text.hpp"
+#include "core/quote.hpp"
+#include "io/atomic_file.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -97,7 +98,7 @@ ExpmapSequence parse_expmap_text(const std::string& text, const std::string& nam
 }
 
 void write_expmap_text(const std::string& path, const ExpmapSequence& seq) {
-  write_text_file_atomic(path, format_expmap_text(seq, path));
+  io::write_file_atomic(path, format_expmap_text(seq, path));
 }
 
 std::string format_expmap_text(const ExpmapSequence& seq, const std::string& path) {

@@ -81,7 +81,7 @@ std::string checkpoint_with_config(const TempDir& dir, const std::string& name, 
   run::RunConfig cfg = run::default_run_config("synthetic");
   cfg.model.hidden = cfg.model.encoder_hidden = cfg.model.encoder_mlp_hidden = 8;
   model::ResChunk m(cfg.model, 0);
-  io::CheckpointFile f;
+  core::Bundle f;
   run::put_model(f, cfg, m, run::kKindModel);
   if (!extra.empty()) f.set_text("config", run::format_run_config(cfg) + extra);
   const std::string path = dir.file(name);
@@ -113,7 +113,7 @@ std::string checkpoint_with_replaced(const TempDir& dir, const std::string& name
   run::RunConfig cfg = run::default_run_config("synthetic");
   cfg.model.hidden = cfg.model.encoder_hidden = cfg.model.encoder_mlp_hidden = 8;
   model::ResChunk m(cfg.model, 0);
-  io::CheckpointFile f;
+  core::Bundle f;
   run::put_model(f, cfg, m, run::kKindModel);
   f.set_text("config", replaced_config(kv));
   const std::string path = dir.file(name);
