@@ -13,10 +13,11 @@
 #include <vector>
 
 #include "core/bundle.hpp"
+#include "nn/gc_block.hpp"
 
 namespace rc::crosscheck {
 
-core::Bundle compute_bundle_results(const core::Bundle& bundle);
+core::Bundle compute_bundle_results(const core::Bundle& bundle, nn::LayerPath path = nn::LayerPath::Fused);
 
 struct CrosscheckLine {
   std::string name;
