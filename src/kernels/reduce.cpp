@@ -1,58 +1,25 @@
-// Column reductions in double and gradient accumulation (see reduce.hpp).
+// Column sums in double and gradient accumulation (see reduce.hpp).
 #include "kernels/reduce.hpp"
 
 #include <algorithm>
 
 namespace rc::kernels {
 namespace {
-
 constexpr int64_t kGrain = 1 << 14;
+}  // namespace
 
-// acc[c - c0] = sum_r f(r, c) for the columns [c0, c1) of one block, rows in ascending order.
-template <class F>
-void column_blocks(const Exec& ex, int64_t rows, int64_t cols, F&& per_block) {
+void add_column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, float* out) {
   const int64_t blocks = (cols + kColumnBlock - 1) / kColumnBlock;
   for_range(ex, blocks, 1, [&](int64_t b0, int64_t b1) {
     for (int64_t blk = b0; blk < b1; ++blk) {
       const int64_t c0 = blk * kColumnBlock, c1 = std::min(cols, c0 + kColumnBlock);
-      per_block(c0, c1, rows);
+      double acc[kColumnBlock] = {};
+      for (int64_t r = 0; r < rows; ++r) {
+        const float* row = x + r * cols;
+        for (int64_t c = c0; c < c1; ++c) acc[c - c0] += double(row[c]);
+      }
+      for (int64_t c = c0; c < c1; ++c) out[c] += static_cast<float>(acc[c - c0]);
     }
-  });
-}
-
-}  // namespace
-
-void column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, double* out) {
-  column_blocks(ex, rows, cols, [&](int64_t c0, int64_t c1, int64_t n) {
-    double acc[kColumnBlock] = {};
-    for (int64_t r = 0; r < n; ++r) {
-      const float* row = x + r * cols;
-      for (int64_t c = c0; c < c1; ++c) acc[c - c0] += double(row[c]);
-    }
-    for (int64_t c = c0; c < c1; ++c) out[c] = acc[c - c0];
-  });
-}
-
-void column_dot(const Exec& ex, const float* x, const float* y, int64_t rows, int64_t cols, double* out) {
-  column_blocks(ex, rows, cols, [&](int64_t c0, int64_t c1, int64_t n) {
-    double acc[kColumnBlock] = {};
-    for (int64_t r = 0; r < n; ++r) {
-      const float* xr = x + r * cols;
-      const float* yr = y + r * cols;
-      for (int64_t c = c0; c < c1; ++c) acc[c - c0] += double(xr[c]) * double(yr[c]);
-    }
-    for (int64_t c = c0; c < c1; ++c) out[c] = acc[c - c0];
-  });
-}
-
-void add_column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, float* out) {
-  column_blocks(ex, rows, cols, [&](int64_t c0, int64_t c1, int64_t n) {
-    double acc[kColumnBlock] = {};
-    for (int64_t r = 0; r < n; ++r) {
-      const float* row = x + r * cols;
-      for (int64_t c = c0; c < c1; ++c) acc[c - c0] += double(row[c]);
-    }
-    for (int64_t c = c0; c < c1; ++c) out[c] += static_cast<float>(acc[c - c0]);
   });
 }
 

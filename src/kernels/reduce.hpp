@@ -1,5 +1,5 @@
-// Column reductions over row-major [rows, cols] float data, accumulated in double and rounded
-// once (bias gradients, BatchNorm and PONO statistics). Work is split over column blocks only,
+// Column sums over row-major [rows, cols] float data, accumulated in double and rounded once
+// (bias gradients, GraphConv's d att over the batch). Work is split over column blocks only,
 // so every result is the same sequential sum over rows for any thread count.
 #pragma once
 
@@ -11,10 +11,6 @@ namespace rc::kernels {
 
 inline constexpr int64_t kColumnBlock = 64;  // columns per task
 
-// out[c] = sum_r x[r, c]   (double)
-void column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, double* out);
-// out[c] = sum_r x[r, c] * y[r, c]   (double)
-void column_dot(const Exec& ex, const float* x, const float* y, int64_t rows, int64_t cols, double* out);
 // out[c] += float(sum_r x[r, c])   (the bias gradient of a layer applied to every row)
 void add_column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, float* out);
 
