@@ -88,7 +88,7 @@ int bench_gemm(const Args& args) {
     for (auto& v : a) v = rng.uniform() - 0.5f;
     for (auto& v : b) v = rng.uniform() - 0.5f;
     for (const int t : thread_counts) {
-      core::set_num_threads(t);
+      const core::ScopedThreads scoped(t);
       time_one(s, a, b, c);   // warm-up (page faults, pool start)
       double best = 1e300;
       for (int64_t r = 0; r < reps; ++r) best = std::min(best, time_one(s, a, b, c));
@@ -101,7 +101,6 @@ int bench_gemm(const Args& args) {
       std::fflush(stdout);
     }
   }
-  core::set_num_threads(many);
   return 0;
 }
 

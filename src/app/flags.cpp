@@ -117,13 +117,22 @@ std::string Flags::help() const {
   return out.str();
 }
 
+int default_thread_count() {
+  // The one place the program reads RESCHUNK_THREADS: the library only takes explicit counts.
+  const char* env = std::getenv("RESCHUNK_THREADS");
+  if (env != nullptr && *env != '\0') return core::parse_thread_count(env, "RESCHUNK_THREADS");
+  return core::hardware_threads();
+}
+
 void apply_thread_flag(const Flags& flags) {
   if (flags.has("threads")) {
     const int64_t n = flags.integer("threads");
-    if (n < 1 || n > 1024) fail("--threads must be between 1 and 1024, got " + std::to_string(n));
+    if (n < 1 || n > core::kMaxThreads) {
+      fail("--threads must be between 1 and " + std::to_string(core::kMaxThreads) + ", got " + std::to_string(n));
+    }
     core::set_num_threads(static_cast<int>(n));
   } else {
-    core::set_num_threads(core::default_num_threads());
+    core::set_num_threads(default_thread_count());
   }
 }
 

@@ -49,7 +49,10 @@ class Flags {
   std::map<std::string, std::string> values_;
 };
 
-// Applies --threads (if the command declared it) else RESCHUNK_THREADS / hardware default.
+// RESCHUNK_THREADS if set (rc::Error on a bad value), else the hardware thread count.
+int default_thread_count();
+// Sets the library's thread count (core::set_num_threads) from --threads if given, else
+// default_thread_count(). Every command that computes calls it once before working.
 void apply_thread_flag(const Flags& flags);
 
 }  // namespace rc::app

@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
+#include <charconv>
 #include <condition_variable>
-#include <cstdlib>
 #include <exception>
+#include <system_error>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -23,8 +23,6 @@
 
 namespace rc::core {
 namespace {
-
-constexpr int kMaxThreads = 1024;
 
 // One parallel_for call. Shared with the workers through a shared_ptr so a worker that wakes up
 // late only sees an exhausted chunk counter, never a dangling job.
@@ -129,16 +127,12 @@ class Pool {
 };
 
 std::mutex g_pool_mutex;        // guards g_pool replacement
-std::shared_ptr<Pool> g_pool;   // created on first use; a replaced pool lives until its last user is done
+std::shared_ptr<Pool> g_pool;   // null while the count is 1; a replaced pool lives until its last user is done
 
-std::atomic<int> g_thread_count{0};  // the current pool's size, 0 before the first use
+std::atomic<int> g_thread_count{1};  // set only by set_num_threads()
 
 std::shared_ptr<Pool> pool() {
   std::lock_guard<std::mutex> lock(g_pool_mutex);
-  if (!g_pool) {
-    g_pool = std::make_shared<Pool>(default_num_threads());
-    g_thread_count.store(g_pool->threads());
-  }
   return g_pool;
 }
 
@@ -151,30 +145,26 @@ void set_num_threads(int n) {
   }
   if (t_inside_pool) fail("set_num_threads: cannot change the thread count inside parallel_for");
   std::lock_guard<std::mutex> lock(g_pool_mutex);
-  if (g_pool && g_pool->threads() == n) return;
-  g_pool = std::make_shared<Pool>(n);
+  if (g_thread_count.load() == n) return;
+  g_pool = n > 1 ? std::make_shared<Pool>(n) : nullptr;
   g_thread_count.store(n);
 }
 
-int num_threads() {
-  const int n = g_thread_count.load();   // no lock on this hot path once the pool exists
-  return n > 0 ? n : pool()->threads();
-}
+int num_threads() { return g_thread_count.load(); }
 
-int default_num_threads() {
-  const char* env = std::getenv("RESCHUNK_THREADS");
-  if (env != nullptr && *env != '\0') {
-    errno = 0;
-    char* end = nullptr;
-    const long v = std::strtol(env, &end, 10);
-    if (errno != 0 || end == env || *end != '\0' || v < 1 || v > kMaxThreads) {
-      fail(std::string("RESCHUNK_THREADS: expected an integer in [1, ") + std::to_string(kMaxThreads) +
-           "], got '" + env + "'");
-    }
-    return static_cast<int>(v);
-  }
+int hardware_threads() {
   const unsigned hw = std::thread::hardware_concurrency();
   return hw == 0 ? 1 : static_cast<int>(std::min<unsigned>(hw, kMaxThreads));
+}
+
+int parse_thread_count(const std::string& text, const std::string& what) {
+  int v = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, v);
+  if (r.ec != std::errc() || r.ptr != end || text.empty() || v < 1 || v > kMaxThreads) {
+    fail(what + ": expected an integer in [1, " + std::to_string(kMaxThreads) + "], got '" + text.substr(0, 40) + "'");
+  }
+  return v;
 }
 
 void parallel_for(int64_t n, int64_t grain, const std::function<void(int64_t, int64_t)>& fn) {
@@ -185,6 +175,10 @@ void parallel_for(int64_t n, int64_t grain, const std::function<void(int64_t, in
     return;
   }
   const std::shared_ptr<Pool> holder = pool();
+  if (!holder) {   // one thread: no pool, run inline
+    fn(0, n);
+    return;
+  }
   Pool& p = *holder;
   const int64_t chunks = std::min<int64_t>(p.threads(), std::max<int64_t>(1, n / grain));
   if (chunks <= 1) {

@@ -1,14 +1,13 @@
 // Tests for the thread pool: parallel_for covers [0, n) exactly once in disjoint ranges for any
 // thread count and grain, the cut is a function of (n, grain, threads) only, exceptions reach
-// the caller, nested and concurrent calls work, and RESCHUNK_THREADS is validated.
+// the caller, nested and concurrent calls work, ScopedThreads restores the count and thread-count
+// text is validated (the program reads RESCHUNK_THREADS: tests/app/threads_cli_test.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <mutex>
-#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -22,33 +21,6 @@
 namespace rc::core {
 namespace {
 
-class ThreadCountGuard {
- public:
-  ThreadCountGuard() : saved_(num_threads()) {}
-  ~ThreadCountGuard() { set_num_threads(saved_); }
-
- private:
-  int saved_;
-};
-
-// Sets or clears an environment variable for one scope.
-class EnvGuard {
- public:
-  EnvGuard(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) saved_ = old;
-    if (value) setenv(name, value, 1);
-    else unsetenv(name);
-  }
-  ~EnvGuard() {
-    if (saved_) setenv(name_, saved_->c_str(), 1);
-    else unsetenv(name_);
-  }
-
- private:
-  const char* name_;
-  std::optional<std::string> saved_;
-};
-
 std::vector<std::pair<int64_t, int64_t>> ranges_of(int64_t n, int64_t grain) {
   std::mutex m;
   std::vector<std::pair<int64_t, int64_t>> out;
@@ -61,7 +33,7 @@ std::vector<std::pair<int64_t, int64_t>> ranges_of(int64_t n, int64_t grain) {
 }
 
 TEST(ThreadPool, CoversEveryIndexOnceInDisjointRanges) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   for (const int t : {1, 2, 3, 7}) {
     set_num_threads(t);
     EXPECT_EQ(num_threads(), t);
@@ -91,7 +63,7 @@ TEST(ThreadPool, CoversEveryIndexOnceInDisjointRanges) {
 }
 
 TEST(ThreadPool, CutDependsOnlyOnSizesAndThreadCount) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   set_num_threads(3);
   const auto first = ranges_of(1000, 10);
   for (int rep = 0; rep < 20; ++rep) EXPECT_EQ(ranges_of(1000, 10), first);
@@ -99,7 +71,7 @@ TEST(ThreadPool, CutDependsOnlyOnSizesAndThreadCount) {
 }
 
 TEST(ThreadPool, UsesSeveralThreads) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   set_num_threads(4);
   std::mutex m;
   std::set<std::thread::id> ids;
@@ -118,7 +90,7 @@ TEST(ThreadPool, UsesSeveralThreads) {
 }
 
 TEST(ThreadPool, ExceptionsReachTheCaller) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   for (const int t : {1, 2, 5}) {
     set_num_threads(t);
     EXPECT_THROW(parallel_for(100, 1,
@@ -142,7 +114,7 @@ TEST(ThreadPool, ExceptionsReachTheCaller) {
 }
 
 TEST(ThreadPool, NestedCallsRunInline) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   set_num_threads(3);
   std::vector<std::atomic<int>> hits(30 * 40);
   parallel_for(30, 1, [&](int64_t b, int64_t e) {
@@ -160,7 +132,7 @@ TEST(ThreadPool, NestedCallsRunInline) {
 }
 
 TEST(ThreadPool, ConcurrentCallersBothComplete) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   set_num_threads(2);
   std::atomic<int64_t> total{0};
   auto work = [&] {
@@ -175,28 +147,37 @@ TEST(ThreadPool, ConcurrentCallersBothComplete) {
 }
 
 TEST(ThreadPool, RejectsBadThreadCounts) {
-  ThreadCountGuard guard;
+  const ScopedThreads guard(num_threads());
   EXPECT_THROW(set_num_threads(0), rc::Error);
   EXPECT_THROW(set_num_threads(-3), rc::Error);
   EXPECT_THROW(set_num_threads(100000), rc::Error);
 }
 
-TEST(ThreadPool, DefaultThreadCountFromEnvironment) {
+TEST(ThreadPool, ScopedThreadsRestoresTheCount) {
+  const int before = num_threads();
   {
-    EnvGuard env("RESCHUNK_THREADS", "3");
-    EXPECT_EQ(default_num_threads(), 3);
+    const ScopedThreads outer(3);
+    EXPECT_EQ(num_threads(), 3);
+    {
+      const ScopedThreads inner(1);
+      EXPECT_EQ(num_threads(), 1);
+    }
+    EXPECT_EQ(num_threads(), 3);
   }
-  {
-    EnvGuard env("RESCHUNK_THREADS", nullptr);
-    EXPECT_GE(default_num_threads(), 1);
-  }
-  for (const char* bad : {"0", "-2", "abc", "3x", "2.5", " ", "99999999999999999999"}) {
-    EnvGuard env("RESCHUNK_THREADS", bad);
+  EXPECT_EQ(num_threads(), before);
+  EXPECT_GE(hardware_threads(), 1);
+}
+
+TEST(ThreadPool, ThreadCountTextIsValidated) {
+  EXPECT_EQ(parse_thread_count("3", "RESCHUNK_THREADS"), 3);
+  EXPECT_EQ(parse_thread_count("1024", "RESCHUNK_THREADS"), 1024);
+  for (const char* bad : {"0", "-2", "abc", "3x", "2.5", " ", "", "+3", "1025", "99999999999999999999"}) {
     try {
-      default_num_threads();
-      ADD_FAILURE() << "accepted RESCHUNK_THREADS='" << bad << "'";
+      parse_thread_count(bad, "RESCHUNK_THREADS");
+      ADD_FAILURE() << "accepted '" << bad << "'";
     } catch (const rc::Error& e) {
-      EXPECT_NE(std::string(e.what()).find("RESCHUNK_THREADS"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("RESCHUNK_THREADS: expected an integer in [1, 1024]"), std::string::npos)
+          << e.what();
     }
   }
 }

@@ -133,12 +133,12 @@ TEST(EvaluatorRealData, FullFrameAndChannelPathsAgree) {
 TEST(EvaluatorRealData, SameNumbersForOneAndTwoThreads) {
   RC_REQUIRE_PATH(h36m_dir());
   ZeroVelocity zv;
-  const int before = core::num_threads();
-  core::set_num_threads(1);
-  const EvalResult one = evaluate_windows(h36m_srnn8(), Metric::euler, zv, 3);
-  core::set_num_threads(2);
-  const EvalResult two = evaluate_windows(h36m_srnn8(), Metric::euler, zv, 5);
-  core::set_num_threads(before);
+  auto run = [&](int threads, int64_t batch) {
+    const core::ScopedThreads scoped(threads);
+    return evaluate_windows(h36m_srnn8(), Metric::euler, zv, batch);
+  };
+  const EvalResult one = run(1, 3);
+  const EvalResult two = run(2, 5);
   EXPECT_EQ(one.values, two.values);  // bit-identical, also across batch sizes
   EXPECT_EQ(one.average, two.average);
 }

@@ -134,9 +134,10 @@ TEST(ResChunkForward, BadInputsAreErrors) {
 TEST(ResChunkForward, SameNumbersForAnyThreadCount) {
   const Config c = small_config();
   const core::Tensor x = smooth_motion(8, 12, 8, 1), y = smooth_motion(8, 12, 8, 1, 8);
-  std::vector<core::Tensor> got[2];
-  for (int run = 0; run < 2; ++run) {
-    core::set_num_threads(run == 0 ? 1 : 3);
+  const int thread_counts[] = {1, 2, 3, 7};
+  std::vector<core::Tensor> got[4];
+  for (int run = 0; run < 4; ++run) {
+    const core::ScopedThreads scoped(thread_counts[run]);
     ResChunk m(c, 5);
     core::Rng rng(6);
     ResChunk::Output o = m.forward(x, &y, true, rng);
@@ -145,9 +146,12 @@ TEST(ResChunkForward, SameNumbersForAnyThreadCount) {
     got[run].push_back(o.pred_2.value());
     for (auto& [n, p] : m.named_parameters()) got[run].push_back(p.grad());
   }
-  core::set_num_threads(2);
-  ASSERT_EQ(got[0].size(), got[1].size());
-  for (size_t i = 0; i < got[0].size(); ++i) EXPECT_EQ(got[0][i].values(), got[1][i].values()) << i;
+  for (int run = 1; run < 4; ++run) {
+    ASSERT_EQ(got[0].size(), got[run].size());
+    for (size_t i = 0; i < got[0].size(); ++i) {
+      EXPECT_EQ(got[0][i].values(), got[run][i].values()) << i << " threads " << thread_counts[run];
+    }
+  }
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ TEST(GraphConv, GradientsMatchFiniteDifferences) {
 
 // Runs one layer + a weighted sum + backward; returns output and all gradients.
 std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor& h0, int threads) {
-  core::set_num_threads(threads);
+  const core::ScopedThreads scoped(threads);
   set_fused_gc_layer(fused);
   core::Rng init(21);
   GraphConv gc(4, 6, 5);
@@ -54,7 +54,6 @@ std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor
   const ad::Var w(ad::uniform_tensor(y.shape(), init));
   ad::backward(ad::sum_all(ad::mul(y, w)));
   set_fused_gc_layer(true);
-  core::set_num_threads(2);
   return {y.value(), h.grad(), gc.weight.grad(), gc.att.grad(), gc.bias.grad(), bn.weight.grad(), bn.bias.grad(),
           bn.buffers.running_mean, bn.buffers.running_var};
 }

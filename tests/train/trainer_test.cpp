@@ -85,15 +85,14 @@ TEST(Trainer, ResumeGivesTheIdenticalTrajectory) {
 TEST(Trainer, SameNumbersForAnyThreadCount) {
   const run::RunConfig cfg = small_config();
   const TrainData data = load_train_data(cfg, "");
-  const int before = core::num_threads();
-  core::set_num_threads(1);
-  Trainer one(cfg, data);
-  for (int i = 0; i < 3; ++i) one.step();
-  core::set_num_threads(2);
-  Trainer two(cfg, data);
-  for (int i = 0; i < 3; ++i) two.step();
-  core::set_num_threads(before);
-  EXPECT_EQ(first_state_difference(one.save(), two.save()), "");
+  auto three_steps = [&](int threads) {
+    const core::ScopedThreads scoped(threads);
+    Trainer t(cfg, data);
+    for (int i = 0; i < 3; ++i) t.step();
+    return t.save();
+  };
+  const core::Bundle one = three_steps(1);
+  for (const int threads : {2, 3, 7}) EXPECT_EQ(first_state_difference(one, three_steps(threads)), "") << threads;
 }
 
 std::string load_error(const run::RunConfig& cfg, const TrainData& data, const core::Bundle& f) {
