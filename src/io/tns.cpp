@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
+#include "core/quote.hpp"
 #include "io/atomic_file.hpp"
 
 namespace rc::io {
@@ -89,8 +91,8 @@ class Cursor {
     const char* s = (b < e && *b == '+') ? b + 1 : b;
     int64_t v = 0;
     const auto r = std::from_chars(s, e, v);
-    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: '" + std::string(b, e) + "'");
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found '" + std::string(b, e) + "'");
+    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
@@ -101,9 +103,9 @@ class Cursor {
     float v = 0.0f;
     const auto r = std::from_chars(s, e, v);
     if (r.ec == std::errc::result_out_of_range) {
-      error(describe(what) + " is outside the float32 range: '" + std::string(b, e) + "'");
+      error(describe(what) + " is outside the float32 range: " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     }
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found '" + std::string(b, e) + "'");
+    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
@@ -171,21 +173,21 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
   while (!first.empty() && is_space(first.back())) first.pop_back();
   if (first != "tns 1") {
     if (first.rfind("tns ", 0) == 0) {
-      fail(source_name + ":1: unsupported tns version '" + first.substr(4) + "' (this reader knows version 1)");
+      fail(source_name + ":1: unsupported tns version " + core::quote_untrusted(first.substr(4)) + " (this reader knows version 1)");
     }
-    fail(source_name + ":1: expected the first line to be \"tns 1\", found \"" + first.substr(0, 40) + "\"");
+    fail(source_name + ":1: expected the first line to be \"tns 1\", found " + core::quote_untrusted(first));
   }
   Cursor cur(eol < end ? eol + 1 : end, end, 2, source_name, &bundle.comments);
 
   while (cur.skip_to_token()) {
     auto [nb, ne] = cur.token("a tensor name");
     const std::string name(nb, ne);
-    if (!core::Bundle::valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+), found '" + name + "'");
+    if (!core::Bundle::valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+, at most 256 characters), found " + core::quote_untrusted(name));
     if (bundle.has(name)) cur.error("duplicate tensor name '" + name + "'");
     auto [db, de] = cur.token("a dtype (f32 or i64) for '" + name + "'");
     const std::string dtype(db, de);
     if (dtype != "f32" && dtype != "i64") {
-      cur.error("unknown dtype '" + dtype + "' for '" + name + "' (expected f32 or i64)");
+      cur.error("unknown dtype " + core::quote_untrusted(dtype) + " for '" + name + "' (expected f32 or i64)");
     }
     const int64_t ndim = cur.integer("the number of dimensions of '" + name + "'");
     if (ndim < 0 || ndim > kMaxNdim) {
@@ -228,16 +230,7 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
 }
 
 Bundle read_tns(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path + ": cannot open tns file for reading");
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail(path + ": cannot determine the file size");
-  text.resize(static_cast<size_t>(size));
-  in.seekg(0, std::ios::beg);
-  if (size > 0 && !in.read(text.data(), size)) fail(path + ": read error");
-  return parse_tns(text, path);
+  return parse_tns(core::read_input_file(path, "a tns file"), path);
 }
 
 std::string format_tns(const Bundle& bundle) {
