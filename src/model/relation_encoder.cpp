@@ -48,8 +48,9 @@ RelationEncoder::Result RelationEncoder::forward(const core::Tensor& x, bool tra
   r.e2 = mlp4.forward(node2edge(graph, r.h2, r.e1), training, p, rng);       // v -> e, NRI skip
   ad::Var z = r.e2;
   for (size_t i = 0; i < fc_out.size(); ++i) {
-    z = fc_out[i].forward(z);
-    if (i + 1 < fc_out.size()) z = nn::elu(z);
+    const nn::Linear& l = fc_out[i];
+    // hidden layers: Linear + ELU as one op (same numbers as nn::elu(l.forward(z)))
+    z = i + 1 < fc_out.size() ? nn::linear_elu(z, l.weight, l.bias) : l.forward(z);
   }
   r.logits = z;
   return r;

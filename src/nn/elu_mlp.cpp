@@ -13,10 +13,13 @@ void EluMLP::init(core::Rng& rng) {
   l3.init_xavier(rng, 0.1f);
 }
 
-ad::Var EluMLP::forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng) {
-  ad::Var z = nn::elu(l0.forward(u));
+ad::Var EluMLP::forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng, bool fused) {
+  auto linear_then_elu = [fused](const Linear& l, const ad::Var& x) {
+    return fused ? nn::linear_elu(x, l.weight, l.bias) : nn::elu(l.forward(x));
+  };
+  ad::Var z = linear_then_elu(l0, u);
   z = nn::dropout(z, p_drop, training, rng);
-  z = nn::elu(l3.forward(z));
+  z = linear_then_elu(l3, z);
   return bn.forward(z, training);  // rows = every leading index, channels = last axis
 }
 

@@ -20,8 +20,9 @@ struct EluMLP {
   EluMLP() = default;
   EluMLP(int in, int hidden, int out, float bn_eps, double bn_momentum);
   void init(core::Rng& rng);  // xavier_normal weights, bias 0.1
-  // u [..., in] -> [..., out]
-  ad::Var forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng);
+  // u [..., in] -> [..., out]. fused: Linear + ELU as one op (nn::linear_elu), else the
+  // separate ops it is tested against; same numbers either way.
+  ad::Var forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng, bool fused = true);
   void visit(StateVisitor& v, const std::string& prefix);
 };
 

@@ -3,14 +3,19 @@
 
 #include <cmath>
 
+#include "kernels/activations.hpp"
 #include "kernels/linear.hpp"
 #include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/scratch.hpp"
 
 namespace rc::nn {
 
-ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) {
-  const char* op = "nn::linear";
+namespace {
+
+// linear, or linear_elu when `elu` is set (see linear.hpp).
+ad::Var linear_impl(const ad::Var& x, const ad::Var& weight, const ad::Var& bias, bool elu) {
+  const char* op = elu ? "nn::linear_elu" : "nn::linear";
   const core::Tensor& xv = x.value();
   const core::Tensor& w = weight.value();
   detail::check_ndim(w, 2, op, "weight");
@@ -24,18 +29,35 @@ ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) {
   core::Tensor y(shape);
   const float* bp = bias.defined() ? bias.value().data() : nullptr;
   kernels::linear_forward(pool_exec(), xv.data(), rows, in, out, w.data(), bp, y.data());
+  // ELU in place: the pre-activation is dead once ELU has read it (its backward needs y only)
+  if (elu) kernels::elu_forward(pool_exec(), y.data(), y.data(), y.numel());
   const bool rec = ad::needs_grad({&x, &weight, &bias});
   ad::Var result = ad::make_result(std::move(y), rec, op);
   if (!rec) return result;
   ad::record(result, [xn = x.node(), wn = weight.node(), bn = bias.defined() ? bias.node() : nullptr, rows, in,
-                      out](const ad::Node& o) {
+                      out, elu](const ad::Node& o) {
     core::Tensor* dx = ad::grad_target(xn);
     core::Tensor* dw = ad::grad_target(wn);
     core::Tensor* db = ad::grad_target(bn);
-    kernels::linear_backward(pool_exec(), o.grad.data(), xn->value.data(), rows, in, out, wn->value.data(),
+    // d pre-activation = dy (y > 0 ? 1 : y + 1), the values nn::elu's backward would pass on
+    ScratchLease dz(elu ? size_t(o.grad.numel()) : 0);
+    const float* dpre = o.grad.data();
+    if (elu) {
+      kernels::elu_backward(pool_exec(), o.grad.data(), o.value.data(), dz.data(), false, o.grad.numel());
+      dpre = dz.data();
+    }
+    kernels::linear_backward(pool_exec(), dpre, xn->value.data(), rows, in, out, wn->value.data(),
                              dx ? dx->data() : nullptr, dw ? dw->data() : nullptr, db ? db->data() : nullptr);
   });
   return result;
+}
+
+}  // namespace
+
+ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) { return linear_impl(x, weight, bias, false); }
+
+ad::Var linear_elu(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) {
+  return linear_impl(x, weight, bias, true);
 }
 
 Linear::Linear(int in, int out)

@@ -13,6 +13,10 @@ namespace rc::nn {
 
 // The differentiable op: x [..., in], weight [out, in], bias [out] -> [..., out].
 ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias);
+// Fused elu(linear(x, weight, bias)): the same numbers as nn::elu(nn::linear(...)) (tests require
+// it bit for bit), with ELU applied in place, so the pre-activation is never kept for the
+// backward (the ELU derivative is formed from the output).
+ad::Var linear_elu(const ad::Var& x, const ad::Var& weight, const ad::Var& bias);
 
 struct Linear {
   ad::Var weight, bias;  // [out, in], [out]

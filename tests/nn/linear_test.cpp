@@ -67,5 +67,39 @@ TEST(EluMlp, ShapesAndBatchNormOverRows) {
   EXPECT_EQ(m.bn.buffers.num_batches_tracked, 1);
 }
 
+// The fused Linear + ELU must give the composite chain's numbers bit for bit: values, BN
+// running statistics and every gradient, with dropout active between the two layers.
+TEST(EluMlp, FusedEqualsCompositeBitForBit) {
+  core::Rng init(6), data(7);
+  EluMLP fused(8, 16, 12, 1e-5f, 0.1), composite(8, 16, 12, 1e-5f, 0.1);
+  fused.init(init);
+  composite = fused;
+  const core::Tensor u0 = ad::uniform_tensor({3, 20, 8}, data, -3.0f, 3.0f);
+  const core::Tensor seed = ad::uniform_tensor({3, 20, 12}, data, -1.0f, 1.0f);
+  auto run = [&](EluMLP& m, bool is_fused) {
+    for (Linear* l : {&m.l0, &m.l3}) l->weight.zero_grad(), l->bias.zero_grad();
+    ad::Var u(u0, true);
+    core::Rng drop(8);
+    const ad::Var y = m.forward(u, true, 0.3f, drop, is_fused);
+    ad::tape().backward(y, seed);
+    return std::vector<core::Tensor>{y.value(), u.grad(), m.l0.weight.grad(), m.l0.bias.grad(), m.l3.weight.grad(),
+                                     m.l3.bias.grad(), m.bn.weight.grad(), m.bn.bias.grad(),
+                                     m.bn.buffers.running_mean, m.bn.buffers.running_var};
+  };
+  // fresh parameter Vars for the composite copy (the copy shares the fused one's nodes)
+  for (Linear* l : {&composite.l0, &composite.l3}) {
+    l->weight = ad::Var(l->weight.value(), true);
+    l->bias = ad::Var(l->bias.value(), true);
+  }
+  composite.bn.weight = ad::Var(composite.bn.weight.value(), true);
+  composite.bn.bias = ad::Var(composite.bn.bias.value(), true);
+  const std::vector<core::Tensor> a = run(fused, true), b = run(composite, false);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].shape(), b[k].shape()) << k;
+    for (int64_t i = 0; i < a[k].numel(); ++i) ASSERT_EQ(a[k][i], b[k][i]) << "tensor " << k << " index " << i;
+  }
+}
+
 }  // namespace
 }  // namespace rc::nn
