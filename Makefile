@@ -7,6 +7,8 @@
 #   NATIVE=0          portable build (no -march=native)
 #   WERROR=1          warnings are errors (CI)
 #   DEBUG=1           -O0 -g with sanitizers
+#   make fuzz         libFuzzer harnesses (clang, ASan + UBSan) in build/fuzz/ (docs/fuzzing.md)
+#   make fuzz-smoke   each harness FUZZ_SECONDS (default 30) from its corpus in fuzz/corpus/
 BUILD   ?= build
 NATIVE  ?= 1
 WERROR  ?= 0
@@ -56,7 +58,7 @@ TESTS := $(BUILD)/reschunk_tests
 
 GTEST_LIBS := -lgtest -lgtest_main
 
-.PHONY: all test demo clean bench
+.PHONY: all test demo clean bench fuzz fuzz-tools fuzz-smoke
 all: $(APP)
 
 $(BUILD)/obj/%.o: %.cpp
@@ -90,4 +92,40 @@ bench: $(APP)
 clean:
 	rm -rf $(BUILD)
 
+# ---- Fuzzing (docs/fuzzing.md) -------------------------------------------------------------
+# The library (+ the flag parser) rebuilt with clang, ASan, UBSan and libFuzzer coverage into
+# build/fuzz/, one binary per reader. fuzz-tools installs clang and the libFuzzer runtime from
+# Debian when they are missing (fuzz/install_tools.sh).
+FUZZ_CXX     ?= clang++
+FUZZ_SECONDS ?= 30
+FUZZ_BUILD   := $(BUILD)/fuzz
+FUZZ_FLAGS   := -std=c++20 -Isrc -Ifuzz -O1 -g -fno-omit-frame-pointer -ffp-contract=off \
+                -fsanitize=address,undefined -fno-sanitize-recover=undefined -MMD -MP
+FUZZ_TARGETS := $(sort $(patsubst fuzz/fuzz_%.cpp,%,$(wildcard fuzz/fuzz_*.cpp)))
+# The library without the layers no reader needs (training loop, evaluation, figures,
+# crosscheck), and the flag parser.
+FUZZ_SOURCES := $(filter-out $(addprefix src/,$(addsuffix /%,train eval viz crosscheck)),$(LIB_SOURCES)) src/app/flags.cpp
+FUZZ_OBJECTS := $(patsubst %.cpp,$(FUZZ_BUILD)/obj/%.o,$(FUZZ_SOURCES))
+FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
+
+# Objects are kept: make would otherwise delete them as intermediates of the pattern rule below.
+.PRECIOUS: $(FUZZ_BUILD)/obj/%.o
+
+$(FUZZ_BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(dir $@)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+
+$(FUZZ_BUILD)/fuzz_%: $(FUZZ_BUILD)/obj/fuzz/fuzz_%.o $(FUZZ_OBJECTS)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer $^ -o $@ -pthread
+
+fuzz-tools:
+	@FUZZ_CXX=$(FUZZ_CXX) fuzz/install_tools.sh
+
+fuzz: fuzz-tools
+	$(MAKE) $(FUZZ_BINS)
+
+fuzz-smoke: fuzz
+	fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 -include $(LIB_OBJECTS:.o=.d) $(APP_OBJECTS:.o=.d) $(TEST_OBJECTS:.o=.d)
+-include $(wildcard $(FUZZ_BUILD)/obj/*/*.d $(FUZZ_BUILD)/obj/*/*/*.d)
