@@ -4,7 +4,7 @@
 // Config::validate() applies both, so a configuration from any source (flags, config files,
 // checkpoints, bundles) is refused with a message naming the keys before anything is allocated.
 // The estimate counts the large tensors of model/reschunk.cpp analytically; it is meant to be
-// within a small factor of the real peak, not exact (docs/model.md "Resource limits").
+// within a small factor of the real peak, not exact (docs/training.md "Limits").
 #pragma once
 
 #include <cstdint>
