@@ -2,6 +2,7 @@
 // joints, frames, frame rate, value ranges per channel group and the count of NaN/Inf values.
 // Non-finite values are read (not refused) here so a damaged file can be diagnosed; any other
 // malformation is still an error naming file:line.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -55,6 +56,7 @@ int inspect_bvh(const std::string& path) {
             << "\nframe time: " << b.frame_time << " s (" << 1.0 / b.frame_time << " Hz), duration "
             << static_cast<double>(b.frames) * b.frame_time << " s\nnon-finite values: " << nonfinite << "\n\n";
   std::cout << pad("joint", 18) << pad("parent", 16) << pad("channels", 10) << pad("position range", 28) << "rotation range (deg)\n";
+  std::string moving;  // joints whose position channels vary (beyond print noise)
   for (const motion::BvhJoint& j : b.joints) {
     Range pos, rot;
     std::string order;
@@ -65,9 +67,22 @@ int inspect_bvh(const std::string& path) {
       for (int64_t f = 0; f < b.frames; ++f) (c < 3 ? pos : rot).add(b.frame(f)[j.first_channel + static_cast<int>(k)]);
     }
     const bool has_pos = pos.lo <= pos.hi || pos.nonfinite, has_rot = rot.lo <= rot.hi || rot.nonfinite;
+    bool varies = false;  // per channel: a channel that changes beyond print noise
+    for (size_t k = 0; k < j.channels.size(); ++k) {
+      if (static_cast<int>(j.channels[k]) > 2) continue;
+      Range one;
+      for (int64_t f = 0; f < b.frames; ++f) one.add(b.frame(f)[j.first_channel + static_cast<int>(k)]);
+      if (one.lo <= one.hi && one.hi - one.lo > 1e-6 * (1.0 + std::max(std::fabs(one.lo), std::fabs(one.hi)))) varies = true;
+    }
+    if (varies) {
+      if (!moving.empty()) moving += ", ";
+      moving += j.name;
+    }
     std::cout << pad(j.name, 18) << pad(j.parent < 0 ? "-" : b.joints[static_cast<size_t>(j.parent)].name, 16)
               << pad(order.empty() ? "-" : order, 10) << pad(has_pos ? pos.str() : "-", 28) << (has_rot ? rot.str() : "-") << "\n";
   }
+  std::cout << "\nposition channels replace their axis of the OFFSET (the rest pose); joints whose position channels vary: "
+            << (moving.empty() ? "none" : moving) << "\n";
   return 0;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "core/quote.hpp"
 #include "motion/text_io.hpp"
 
 namespace rc::motion {
@@ -22,13 +23,10 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
 
+// A token of the file in a message: escaped and cut (core/quote.hpp); "end of file" if empty.
 std::string quoted(std::string_view tok) {
   if (tok.empty()) return "end of file";
-  // Built by appending: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
-  std::string out(1, '\'');
-  out.append(tok.substr(0, 40));
-  out.append(tok.size() > 40 ? "...'" : "'");
-  return out;
+  return core::quote_untrusted(tok);
 }
 
 struct Token {
@@ -124,7 +122,7 @@ class Parser {
     while (true) {
       const Token t = cur_.next();
       if (t.text == "ROOT") {
-        parse_joint(-1, t);
+        parse_hierarchy(t);
       } else if (t.text == "MOTION") {
         if (out_.joints.empty()) cur_.fail_tok(t, "'ROOT' (a hierarchy with at least one joint)");
         break;
@@ -139,7 +137,20 @@ class Parser {
   }
 
  private:
-  void parse_joint(int parent, const Token& keyword) {
+  // A joint whose closing '}' has not been read yet.
+  struct Open {
+    int index = 0;
+    int keyword_line = 0;
+    bool have_offset = false, have_channels = false;
+  };
+
+  std::string joint_label(int index) const { return "joint " + core::quote_untrusted(out_.joints[static_cast<size_t>(index)].name); }
+
+  // Reads "NAME" (+ optional "{") after ROOT/JOINT and appends the joint. The joint count is
+  // checked against kMaxBvhJoints before the joint is stored.
+  Open open_joint(int parent, const Token& keyword) {
+    if (out_.joints.size() >= static_cast<size_t>(kMaxBvhJoints))
+      cur_.fail_at(keyword.line, keyword.col, "expected at most " + std::to_string(kMaxBvhJoints) + " joints, found more");
     Token name = cur_.rest_of_line();
     bool brace_done = false;
     std::string_view n = name.text;
@@ -149,42 +160,55 @@ class Parser {
       brace_done = true;
     }
     if (n.empty()) cur_.fail_at(name.line, name.col, "expected a joint name after " + quoted(keyword.text));
-    const int index = static_cast<int>(out_.joints.size());
     BvhJoint j;
     j.name = std::string(n);
     j.parent = parent;
     j.first_channel = static_cast<int>(channels_);
-    out_.joints.push_back(j);
+    out_.joints.push_back(std::move(j));
     if (!brace_done) cur_.expect("{");
-    bool have_offset = false, have_channels = false;
-    while (true) {
+    Open o;
+    o.index = static_cast<int>(out_.joints.size()) - 1;
+    o.keyword_line = keyword.line;
+    return o;
+  }
+
+  // One ROOT block, iteratively: `open` is the chain of joints from the ROOT to the one being
+  // read, so the nesting depth of the file never reaches the C++ call stack.
+  void parse_hierarchy(const Token& root_keyword) {
+    std::vector<Open> open;
+    open.push_back(open_joint(-1, root_keyword));
+    while (!open.empty()) {
+      Open& cur = open.back();
       const Token t = cur_.next();
       if (t.text == "OFFSET") {
-        if (have_offset) cur_.fail_tok(t, "one OFFSET per joint (second OFFSET in joint '" + j.name + "')");
+        if (cur.have_offset) cur_.fail_tok(t, "one OFFSET per joint (second OFFSET in " + joint_label(cur.index) + ")");
         Vec3 o;
         for (int k = 0; k < 3; ++k) o[static_cast<size_t>(k)] = cur_.number("OFFSET component");
-        out_.joints[static_cast<size_t>(index)].offset = o;
-        have_offset = true;
+        out_.joints[static_cast<size_t>(cur.index)].offset = o;
+        cur.have_offset = true;
       } else if (t.text == "CHANNELS") {
-        if (have_channels) cur_.fail_tok(t, "one CHANNELS line per joint (second in joint '" + j.name + "')");
-        parse_channels(index);
-        have_channels = true;
+        if (cur.have_channels) cur_.fail_tok(t, "one CHANNELS line per joint (second in " + joint_label(cur.index) + ")");
+        parse_channels(cur.index);
+        cur.have_channels = true;
       } else if (t.text == "JOINT") {
-        if (!have_offset) cur_.fail_tok(t, "OFFSET of joint '" + j.name + "' before its children");
-        parse_joint(index, t);
+        if (!cur.have_offset) cur_.fail_tok(t, "OFFSET of " + joint_label(cur.index) + " before its children");
+        if (open.size() >= static_cast<size_t>(kMaxBvhDepth))
+          cur_.fail_at(t.line, t.col, "expected joints nested at most " + std::to_string(kMaxBvhDepth) + " levels deep, found deeper");
+        const int parent = cur.index;  // `cur` is invalidated by the push
+        open.push_back(open_joint(parent, t));
       } else if (t.text == "End") {
-        if (!have_offset) cur_.fail_tok(t, "OFFSET of joint '" + j.name + "' before its End Site");
-        parse_end_site(index);
+        if (!cur.have_offset) cur_.fail_tok(t, "OFFSET of " + joint_label(cur.index) + " before its End Site");
+        parse_end_site(cur.index);
       } else if (t.text == "}") {
-        if (!have_offset) cur_.fail_tok(t, "OFFSET in joint '" + j.name + "'");
-        return;
+        if (!cur.have_offset) cur_.fail_tok(t, "OFFSET in " + joint_label(cur.index));
+        open.pop_back();
       } else if (t.text == "MOTION" || t.text == "ROOT") {
-        cur_.fail_tok(t, "'}' closing joint '" + j.name + "' (opened at line " + std::to_string(keyword.line) + ")");
+        cur_.fail_tok(t, "'}' closing " + joint_label(cur.index) + " (opened at line " + std::to_string(cur.keyword_line) + ")");
       } else if (t.text.empty()) {
-        cur_.fail_at(t.line, t.col, "unexpected end of file: expected '}' closing joint '" + j.name + "' (opened at line " +
-                                        std::to_string(keyword.line) + ")");
+        cur_.fail_at(t.line, t.col, "unexpected end of file: expected '}' closing " + joint_label(cur.index) + " (opened at line " +
+                                        std::to_string(cur.keyword_line) + ")");
       } else {
-        cur_.fail_tok(t, "OFFSET, CHANNELS, JOINT, End Site or '}' in joint '" + j.name + "'");
+        cur_.fail_tok(t, "OFFSET, CHANNELS, JOINT, End Site or '}' in " + joint_label(cur.index));
       }
     }
   }
@@ -204,7 +228,7 @@ class Parser {
         cur_.fail_tok(c, "channel " + std::to_string(k + 1) + " of " + std::to_string(n) +
                              " (Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
       for (BvhChannel prev : j.channels)
-        if (prev == ch) cur_.fail_tok(c, "each channel once per joint (duplicate in joint '" + j.name + "')");
+        if (prev == ch) cur_.fail_tok(c, "each channel once per joint (duplicate in joint " + core::quote_untrusted(j.name) + ")");
       j.channels.push_back(ch);
     }
     channels_ += n;
@@ -224,10 +248,20 @@ class Parser {
     if (close.text != "}") cur_.fail_tok(close, "'}' closing End Site");
   }
 
+  // "Frames: N" and "Frame Time: T", also written "Frames:N", "Frame\tTime:\tT" or "Frame Time:T":
+  // a keyword token may carry its value after the colon.
+  Token value_after(const Token& keyword_tok, size_t keyword_len) {
+    if (keyword_tok.text.size() == keyword_len) return cur_.next();
+    Token v = keyword_tok;
+    v.text = keyword_tok.text.substr(keyword_len);
+    v.col += static_cast<int>(keyword_len);
+    return v;
+  }
+
   void parse_motion() {
     Token t = cur_.next();
-    if (t.text != "Frames:") cur_.fail_tok(t, "'Frames:'");
-    t = cur_.next();
+    if (t.text.substr(0, 7) != "Frames:") cur_.fail_tok(t, "'Frames:'");
+    t = value_after(t, 7);
     int64_t frames = -1;
     const auto res = std::from_chars(t.text.data(), t.text.data() + t.text.size(), frames);
     if (t.text.empty() || res.ec != std::errc() || res.ptr != t.text.data() + t.text.size() || frames < 0)
@@ -236,8 +270,8 @@ class Parser {
     t = cur_.next();
     if (t.text != "Frame") cur_.fail_tok(t, "'Frame Time:'");
     t = cur_.next();
-    if (t.text != "Time:") cur_.fail_tok(t, "'Frame Time:'");
-    t = cur_.next();
+    if (t.text.substr(0, 5) != "Time:") cur_.fail_tok(t, "'Frame Time:'");
+    t = value_after(t, 5);
     double ft = 0.0;
     if (!parse_finite_double(t.text, &ft) || !(ft > 0.0)) cur_.fail_tok(t, "a frame time in seconds (finite, > 0)");
     out_.frame_time = ft;
@@ -263,6 +297,14 @@ class Parser {
     int line = cur_.line() + 1;
     const int64_t c = channels_;
     for (int64_t f = 0; f < out_.frames; ++f, ++line) {
+      // Blank (or blank-looking: spaces, tabs, CR) lines between frames are skipped.
+      while (pos < text.size()) {
+        size_t q = pos;
+        while (q < text.size() && text[q] != '\n' && is_space(text[q])) ++q;
+        if (q >= text.size() || text[q] != '\n') break;
+        pos = q + 1;
+        ++line;
+      }
       if (pos >= text.size())
         cur_.fail_at(line, 1, "unexpected end of file: expected " + std::to_string(out_.frames) + " frames (Frames: at line " +
                                   std::to_string(frames_tok.line) + "), found " + std::to_string(f));
@@ -379,9 +421,9 @@ Vec3 bvh_local_translation(const BvhFile& bvh, int joint, int64_t frame) {
   Vec3 t = j.offset;
   for (size_t k = 0; k < j.channels.size(); ++k) {
     switch (j.channels[k]) {
-      case BvhChannel::Xposition: t[0] += v[k]; break;
-      case BvhChannel::Yposition: t[1] += v[k]; break;
-      case BvhChannel::Zposition: t[2] += v[k]; break;
+      case BvhChannel::Xposition: t[0] = v[k]; break;  // a position channel REPLACES that axis of the
+      case BvhChannel::Yposition: t[1] = v[k]; break;  // OFFSET (skeletons.md "BVH skeletons")
+      case BvhChannel::Zposition: t[2] = v[k]; break;
       default: break;
     }
   }
@@ -416,7 +458,7 @@ std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame) { return bvh_fk(bvh,
 void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path) {
   for (const BvhJoint& j : bvh.joints)
     if (j.name.find_first_of(",\"\n\r") != std::string::npos)
-      rc::fail(out_path + ": joint name '" + j.name + "' contains a comma, quote or line break; cannot write CSV");
+      rc::fail(out_path + ": joint name " + core::quote_untrusted(j.name) + " contains a comma, quote or line break; cannot write CSV");
   std::string out = "frame,joint,x,y,z\n";
   out.reserve(static_cast<size_t>(bvh.frames) * bvh.joints.size() * 64 + 32);
   for (int64_t f = 0; f < bvh.frames; ++f) {

@@ -3,9 +3,12 @@
 // A small parser over a position-tracking cursor produces flat arrays: joints in file order
 // (parents before children), each with OFFSET and a channel list (0, 3 or 6 channels, any
 // order); End Sites are kept separately as offset-only leaves. Every error names
-// file:line:col and says what was expected and what was found. FK: R_j = R_par * R_local,
-// p_j = p_par + R_par * t_j, t_j = OFFSET + position channels, Euler degrees composed in listed
-// order (column vectors). Does not write BVH files and does not retarget.
+// file:line:col and says what was expected and what was found; file text in a message is
+// escaped and cut (core/quote.hpp). The hierarchy is read with an explicit stack (no recursion
+// per nesting level), and joint count and depth are bounded before anything is stored.
+// FK: R_j = R_par * R_local, p_j = p_par + R_par * t_j, where t_j is the OFFSET with each axis
+// that has a position channel REPLACED by that channel (the OFFSET is the rest pose), Euler
+// degrees composed in listed order (column vectors). Writing: bvh_writer.hpp. No retargeting.
 #pragma once
 
 #include <cstdint>
@@ -15,6 +18,11 @@
 #include "motion/rotation.hpp"
 
 namespace rc::motion {
+
+// Bounds checked while parsing, before a joint is stored: real rigs (fingers and face included)
+// have a few hundred joints and chains of a few dozen.
+constexpr int kMaxBvhJoints = 10000;  // ROOT + JOINT blocks in one file
+constexpr int kMaxBvhDepth = 1000;    // joints open at once (nesting levels)
 
 enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
 const char* channel_name(BvhChannel c);
@@ -52,7 +60,8 @@ BvhFile parse_bvh(const std::string& text, const std::string& name);
 BvhFile parse_bvh(const std::string& text, const std::string& name, bool allow_nonfinite);
 
 // Local rotation of joint j at frame f (its rotation channels composed in listed order; identity
-// for a joint without rotation channels) and local translation (OFFSET + position channels).
+// for a joint without rotation channels) and local translation: the OFFSET, with each axis that
+// has a position channel replaced by the channel's value.
 Mat3 bvh_local_rotation(const BvhFile& bvh, int joint, int64_t frame);
 Vec3 bvh_local_translation(const BvhFile& bvh, int joint, int64_t frame);
 

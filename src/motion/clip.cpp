@@ -1,13 +1,15 @@
 // Clip construction from the three motion formats and conversion back (see clip.hpp).
 // BVH local rotations are stored in the field's row-vector convention, exp(r_j) = R_local^T, so
-// fk_expmap() on a BVH clip reproduces bvh_fk() (for files whose only position channels are on
-// the root or constant).
+// fk_expmap() on a BVH clip reproduces bvh_fk() for the joint that carries the translation and
+// everything below it (all joints when that is the ROOT).
 #include "motion/clip.hpp"
 
 #include <cctype>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
+#include "core/quote.hpp"
 
 namespace rc::motion {
 
@@ -61,45 +63,99 @@ Clip clip_from_expmap(const ExpmapSequence& seq, double fps) {
   return c;
 }
 
-Clip clip_from_bvh(const BvhFile& bvh) {
+namespace {
+
+// First frame (> 0) where motion column `col` differs from frame 0 by more than print noise,
+// or -1. "Constant" allows exporter noise below 1e-6 relative (BVH files print ~6 digits;
+// e.g. sample.bvh has 3.43 next to -6.7e-15 and 1.4e-12 in the same channel).
+int64_t first_change(const BvhFile& bvh, int col) {
+  if (bvh.frames == 0) return -1;
+  const double v0 = bvh.frame(0)[col];
+  for (int64_t f = 1; f < bvh.frames; ++f)
+    if (std::fabs(bvh.frame(f)[col] - v0) > 1e-6 * (1.0 + std::fabs(v0))) return f;
+  return -1;
+}
+
+struct Varying {
+  int joint = -1;
+  size_t channel = 0;  // index into the joint's channel list
+  int64_t frame = -1;
+};
+
+std::string varying_text(const BvhFile& bvh, const Varying& v) {
+  const BvhJoint& j = bvh.joints[static_cast<size_t>(v.joint)];
+  const int col = j.first_channel + static_cast<int>(v.channel);
+  return "joint " + core::quote_untrusted(j.name) + " has a varying " + channel_name(j.channels[v.channel]) + " channel (frame " +
+         std::to_string(v.frame) + ": " + core::shortest_text(bvh.frame(v.frame)[col]) + ", frame 0: " +
+         core::shortest_text(bvh.frame(0)[col]) + ")";
+}
+
+}  // namespace
+
+Clip clip_from_bvh(const BvhFile& bvh, std::string* note) {
   if (bvh.joints.empty()) rc::fail(bvh.source + ": BVH has no joints");
+  for (size_t j = 1; j < bvh.joints.size(); ++j)
+    if (bvh.joints[j].parent < 0)
+      rc::fail(bvh.source + ": joint " + core::quote_untrusted(bvh.joints[j].name) + " is a second ROOT; a clip holds one root");
+  // Every position channel that varies over the frames, in file order.
+  std::vector<Varying> varying;
+  for (size_t j = 0; j < bvh.joints.size(); ++j) {
+    const BvhJoint& bj = bvh.joints[j];
+    for (size_t k = 0; k < bj.channels.size(); ++k) {
+      if (static_cast<int>(bj.channels[k]) > 2) continue;  // rotation
+      const int64_t f = first_change(bvh, bj.first_channel + static_cast<int>(k));
+      if (f >= 0) varying.push_back({static_cast<int>(j), k, f});
+    }
+  }
+  // The joint whose translation becomes the clip's root translation: the ROOT if any of its
+  // position channels varies, else the first joint with a varying one (files with six channels
+  // everywhere often animate `Hips` under a static ROOT). A clip has one translation per frame,
+  // so a varying position channel on any other joint cannot be represented.
+  const int mover = varying.empty() ? 0 : varying.front().joint;
+  for (const Varying& v : varying)
+    if (v.joint != mover)
+      rc::fail(bvh.source + ": " + varying_text(bvh, v) + ", and joint " + core::quote_untrusted(bvh.joints[static_cast<size_t>(mover)].name) +
+               " already carries the clip's root translation; a clip holds one translation per frame (fk and BVH -> BVH convert "
+               "keep every joint's translation)");
+  if (mover != 0 && note)
+    *note = bvh.source + ": ROOT " + core::quote_untrusted(bvh.joints[0].name) +
+            " has constant position channels; the clip's root translation is that of joint " +
+            core::quote_untrusted(bvh.joints[static_cast<size_t>(mover)].name) + " (the first joint with varying position channels: " +
+            varying_text(bvh, varying.front()) + "), so the joints above it move with it in the clip";
+
   Clip c;
   c.fps = 1.0 / bvh.frame_time;
   c.frames = bvh.frames;
   for (size_t j = 0; j < bvh.joints.size(); ++j) {
     const BvhJoint& bj = bvh.joints[j];
-    if (j > 0 && bj.parent < 0) rc::fail(bvh.source + ": joint '" + bj.name + "' is a second ROOT; a clip holds one root");
-    Vec3 offset = bj.offset;
-    // Non-root position channels can only be kept if constant: they are folded into the offset.
-    // "Constant" allows exporter noise below 1e-6 relative (BVH files print ~6 digits; e.g.
-    // sample.bvh has 3.43 next to -6.7e-15 and 1.4e-12 in the same channel).
-    for (size_t k = 0; k < bj.channels.size(); ++k) {
-      const int axis = static_cast<int>(bj.channels[k]);
-      if (j == 0 || axis > 2) continue;
-      const int col = bj.first_channel + static_cast<int>(k);
-      const double v0 = bvh.frames > 0 ? bvh.frame(0)[col] : 0.0;
-      for (int64_t f = 1; f < bvh.frames; ++f)
-        if (std::fabs(bvh.frame(f)[col] - v0) > 1e-6 * (1.0 + std::fabs(v0)))
-          rc::fail(bvh.source + ": joint '" + bj.name + "' has a varying " + channel_name(bj.channels[k]) +
-                   " channel (frame " + std::to_string(f) + "); a clip holds a translation only for the root");
-      offset[static_cast<size_t>(axis)] += v0;
-    }
     c.skeleton.names.push_back(bj.name);
     c.skeleton.parents.push_back(bj.parent);
-    c.skeleton.offsets.push_back(offset);
+    // Constant translations (OFFSET with position channels replacing axes, first frame's value)
+    // become the bone; the mover keeps its OFFSET (rest pose) and moves by root_position.
+    const bool rest = static_cast<int>(j) == mover || bvh.frames == 0;
+    c.skeleton.offsets.push_back(rest ? bj.offset : bvh_local_translation(bvh, static_cast<int>(j), 0));
   }
   c.skeleton.validate();
   const int nj = c.num_joints();
+  const Vec3& rest = bvh.joints[static_cast<size_t>(mover)].offset;
+  const int mover_parent = bvh.joints[static_cast<size_t>(mover)].parent;
   c.root_position.reserve(static_cast<size_t>(bvh.frames));
   c.rotations.reserve(static_cast<size_t>(bvh.frames * nj));
+  std::vector<Mat3> world;
   for (int64_t f = 0; f < bvh.frames; ++f) {
-    const Vec3 t = bvh_local_translation(bvh, 0, f);
-    const Vec3& o = bvh.joints[0].offset;
-    c.root_position.push_back({t[0] - o[0], t[1] - o[1], t[2] - o[2]});  // position channels only
+    const Vec3 t = bvh_local_translation(bvh, mover, f);
+    Vec3 d{t[0] - rest[0], t[1] - rest[1], t[2] - rest[2]};  // displacement from the rest pose
+    if (mover_parent >= 0) {  // in world axes: the parent's rotation turns the local displacement
+      bvh_fk(bvh, f, &world);
+      d = mat_vec(world[static_cast<size_t>(mover_parent)], d);
+    }
+    c.root_position.push_back(d);
     for (int j = 0; j < nj; ++j) c.rotations.push_back(rotmat_to_expmap(transpose(bvh_local_rotation(bvh, j, f))));
   }
   return c;
 }
+
+Clip clip_from_bvh(const BvhFile& bvh) { return clip_from_bvh(bvh, nullptr); }
 
 std::vector<std::string> clip_csv_columns(const Skeleton& s) {
   std::vector<std::string> cols = {"root_x", "root_y", "root_z"};
@@ -154,7 +210,7 @@ Clip clip_from_csv(const CsvTable& t, double fps) {
   return c;
 }
 
-Clip load_clip(const std::string& path, ClipFormat format) {
+Clip load_clip(const std::string& path, ClipFormat format, std::string* note) {
   if (format == ClipFormat::Auto) {
     if (ends_with(path, ".bvh")) {
       format = ClipFormat::Bvh;
@@ -167,7 +223,7 @@ Clip load_clip(const std::string& path, ClipFormat format) {
     }
   }
   switch (format) {
-    case ClipFormat::Bvh: return clip_from_bvh(read_bvh(path));
+    case ClipFormat::Bvh: return clip_from_bvh(read_bvh(path), note);
     case ClipFormat::Csv: {
       try {
         return clip_from_csv(read_csv_motion(path));

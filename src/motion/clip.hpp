@@ -34,18 +34,26 @@ enum class ClipFormat { Auto, ExpmapText, Bvh, Csv };
 
 // Expmap text: 99 values -> H3.6M skeleton, 117 -> CMU skeleton, anything else is an rc::Error.
 Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
-// BVH: skeleton = the BVH joints (End Sites dropped; non-root position channels that are
-// constant up to 1e-6 relative are folded into the offsets, varying ones refused), fps = 1 / Frame Time, root_position = the root's
-// position channels (its OFFSET stays in skeleton.offsets[0]), rotations in the field's
-// row-vector convention: exp(r_j) = R_local^T, R_local = Euler channels composed in listed
-// order. So fk_expmap(clip) gives the same positions as bvh_fk(bvh).
+// BVH: skeleton = the BVH joints (End Sites dropped), fps = 1 / Frame Time, rotations in the
+// field's row-vector convention: exp(r_j) = R_local^T, R_local = Euler channels composed in listed
+// order. Translations follow skeletons.md (a position channel replaces that axis of the OFFSET).
+// One joint carries the clip's root translation: the ROOT if one of its position channels varies,
+// else the first joint (file order) with a varying one ("the mover"; *note then says so, for
+// stderr). The mover keeps its OFFSET (rest pose) as offset and root_position[f] is its
+// displacement from it, in world axes; every other joint's translation must be constant (up to
+// 1e-6 relative print noise) and becomes its offset. A varying one elsewhere is refused naming
+// joint, channel and frame, as is a second ROOT. fk_expmap(clip) then gives bvh_fk's positions
+// for the mover and its descendants (all joints when the mover is the ROOT); joints above a
+// non-root mover move with it.
+Clip clip_from_bvh(const BvhFile& bvh, std::string* note);
 Clip clip_from_bvh(const BvhFile& bvh);
 // CSV columns: root_x,root_y,root_z, then <joint>_rx,<joint>_ry,<joint>_rz per joint, in order.
 // Joint names equal to the H3.6M or CMU skeleton's select that skeleton; other names give a
 // names-only skeleton (every parent -1, zero offsets), which FK cannot use.
 Clip clip_from_csv(const CsvTable& table, double fps = 50.0);
 // Format by extension (.txt expmap, .bvh, .csv) unless given.
-Clip load_clip(const std::string& path, ClipFormat format = ClipFormat::Auto);
+// `note` (optional) receives clip_from_bvh's note, empty if none.
+Clip load_clip(const std::string& path, ClipFormat format = ClipFormat::Auto, std::string* note = nullptr);
 
 ExpmapSequence clip_to_expmap(const Clip& clip);  // root_position then rotations per frame
 CsvTable clip_to_csv(const Clip& clip);

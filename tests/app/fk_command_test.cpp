@@ -2,6 +2,8 @@
 // library function writes, refuses bad input with status 2 and leaves no output file then.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "app/motion_cli.hpp"
 #include "motion/bvh.hpp"
 
@@ -41,6 +43,25 @@ TEST(FkCommand, RealFileRowCount) {
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string text = rc::testing::read_all(out);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 994 * 31);
+}
+
+// skeletons.md "BVH skeletons", Check, through the program: frame 0 of sample.bvh has the hips
+// at height 38.57 (position channels replace the OFFSET; adding them gave 76.6).
+TEST(FkCommand, SampleFileHipsHeight) {
+  RC_REQUIRE_BINARY();
+  const std::string in = rc::testing::shared_dir() + "/data/bvh/sample.bvh";
+  RC_REQUIRE_PATH(in);
+  TempDir t;
+  const std::string out = t.file("pos.csv");
+  const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string text = rc::testing::read_all(out);
+  const size_t row = text.find("\n0,Hips,");
+  ASSERT_NE(row, std::string::npos);
+  double x = 0, y = 0, z = 0;
+  ASSERT_EQ(std::sscanf(text.c_str() + row + 8, "%lf,%lf,%lf", &x, &y, &z), 3);
+  EXPECT_NEAR(y, 38.57, 0.005);
+  EXPECT_NEAR(x, 17.95, 0.005);
 }
 
 TEST(FkCommand, BadInputFailsWithoutOutput) {

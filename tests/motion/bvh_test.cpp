@@ -101,24 +101,26 @@ TEST(Bvh, SmallFileStructure) {
 
 TEST(Bvh, SmallFileForwardKinematicsByHand) {
   const BvhFile b = parse_bvh(kSmall, "small.bvh");
-  // Frame 0: cumulative offsets.
+  // Frame 0: the root's position channels (0, 0, 0) replace its OFFSET (1, 2, 3); the other
+  // joints have no position channels, so their OFFSETs are their bones.
   const std::vector<Vec3> p0 = bvh_fk(b, 0);
   ASSERT_EQ(p0.size(), 4u);  // End Sites excluded
-  EXPECT_EQ(p0[0], (Vec3{1, 2, 3}));
-  EXPECT_EQ(p0[1], (Vec3{1, 12, 3}));
-  EXPECT_EQ(p0[2], (Vec3{1, 17, 3}));
-  EXPECT_EQ(p0[3], (Vec3{3, 2, 3}));
-  // Frame 1: root at offset + (10,20,30), turned 90 deg about z ((x,y,z) -> (-y,x,z)); the chest
-  // adds another 90 about z (its Zrotation), so the neck bone points along -y.
+  EXPECT_EQ(p0[0], (Vec3{0, 0, 0}));
+  EXPECT_EQ(p0[1], (Vec3{0, 10, 0}));
+  EXPECT_EQ(p0[2], (Vec3{0, 15, 0}));
+  EXPECT_EQ(p0[3], (Vec3{2, 0, 0}));
+  // Frame 1: root at (10,20,30) (not OFFSET + channels = (11,22,33)), turned 90 deg about z
+  // ((x,y,z) -> (-y,x,z)); the chest adds another 90 about z (its Zrotation), so the neck bone
+  // points along -y.
   std::vector<Mat3> w;
   const std::vector<Vec3> p1 = bvh_fk(b, 1, &w);
-  EXPECT_LT(dist(p1[0], {11, 22, 33}), 1e-12);
-  EXPECT_LT(dist(p1[1], {1, 22, 33}), 1e-12);
-  EXPECT_LT(dist(p1[2], {1, 17, 33}), 1e-12);
-  EXPECT_LT(dist(p1[3], {11, 24, 33}), 1e-12);
+  EXPECT_LT(dist(p1[0], {10, 20, 30}), 1e-12);
+  EXPECT_LT(dist(p1[1], {0, 20, 30}), 1e-12);
+  EXPECT_LT(dist(p1[2], {0, 15, 30}), 1e-12);
+  EXPECT_LT(dist(p1[3], {10, 22, 30}), 1e-12);
   const Mat3 rz180{-1, 0, 0, 0, -1, 0, 0, 0, 1};
   for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(w[2][i], rz180[i], 1e-15);
-  EXPECT_LT(dist(bvh_local_translation(b, 0, 1), {11, 22, 33}), 0.0 + 1e-15);
+  EXPECT_EQ(bvh_local_translation(b, 0, 1), (Vec3{10, 20, 30}));
 }
 
 TEST(Bvh, ScientificNotationAndCrlfGiveTheSameFile) {
@@ -169,15 +171,21 @@ TEST(Bvh, EveryRotationOrderComposesInListedOrder) {
 }
 
 TEST(Bvh, SixChannelsInAnyOrderAndPartialChannelSets) {
-  // Position channels between rotation channels: translation = OFFSET + (X, Y, Z) positions,
-  // rotation = the rotation channels in listed order (here Rz(90) Rx(90)).
+  // Position channels between rotation channels: translation = the (X, Y, Z) positions, which
+  // replace the OFFSET (0.5, 0, 0); rotation = the rotation channels in listed order (Rz(90) Rx(90)).
   const BvhFile f = parse_bvh(one_joint_file("6 Zrotation Xposition Yposition Xrotation Zposition Yrotation", "90 1 2 90 3 0"), "six.bvh");
-  EXPECT_EQ(bvh_local_translation(f, 1, 0), (Vec3{1.5, 2, 3}));
+  EXPECT_EQ(bvh_local_translation(f, 1, 0), (Vec3{1, 2, 3}));
   const Mat3 want = mat_mul(rz(90 * kDeg), rx(90 * kDeg));
   const Mat3 r = bvh_local_rotation(f, 1, 0);
   for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(r[i], want[i], 1e-15);
   // Rz(90) Rx(90) maps x -> y, y -> z, z -> x: the bone (1,2,3) becomes (3,1,2).
-  EXPECT_LT(dist(bvh_fk(f, 0)[2], {1.5 + 3, 2 + 1, 3 + 2}), 1e-14);
+  EXPECT_LT(dist(bvh_fk(f, 0)[2], {1 + 3, 2 + 1, 3 + 2}), 1e-14);
+  // Position channels on a subset of the axes replace only those axes of the OFFSET.
+  const BvhFile y = parse_bvh(one_joint_file("2 Yposition Zrotation", "7 0"), "y.bvh");
+  EXPECT_EQ(bvh_local_translation(y, 1, 0), (Vec3{0.5, 7, 0}));
+  const BvhFile zx = parse_bvh(one_joint_file("3 Zposition Xrotation Xposition", "-4 0 2.5"), "zx.bvh");
+  EXPECT_EQ(bvh_local_translation(zx, 1, 0), (Vec3{2.5, 0, -4}));
+  EXPECT_EQ(bvh_fk(zx, 0)[2], (Vec3{3.5, 2, -1}));
   // A single rotation channel.
   const BvhFile g = parse_bvh(one_joint_file("1 Yrotation", "90"), "one.bvh");
   EXPECT_LT(dist(bvh_fk(g, 0)[2], {0.5 + 3, 2, -1}), 1e-14);
@@ -247,6 +255,142 @@ TEST(Bvh, ErrorsNameFileLineAndColumn) {
                          {"t.bvh:", "no channels"}));
 }
 
+// The same figure as real exporters write it: one variant per trap of BVHView #3, usdBVHAnim
+// #36, GenMM #5 and Blender/MotionBuilder exports. Each must read as exactly the same file.
+TEST(Bvh, ExporterVariantsReadAsTheSameFile) {
+  const BvhFile want = parse_bvh(kSmall, "lf.bvh");
+  const std::string base = kSmall;
+  struct Variant {
+    const char* what;
+    std::string text;
+  };
+  const std::string no_final_newline = base.substr(0, base.size() - 1);
+  const Variant variants[] = {
+      {"CRLF", replace_all(base, "\n", "\r\n")},
+      {"tabs", replace_all(replace_all(base, "  ", "\t"), " ", "\t")},
+      {"runs of spaces", replace_all(replace_all(base, " ", "   "), "\n", "  \n")},
+      {"blank lines", replace_all(replace_all(base, "{\n", "{\n\n \t\n"), "0 0 0 0 0 0 0 0 0\n", "0 0 0 0 0 0 0 0 0\n\n\r\n")},
+      {"no final newline", no_final_newline},
+      {"CRLF without final newline", replace_all(no_final_newline, "\n", "\r\n")},
+      {"scientific notation", replace_all(replace_all(base, "10 20 30 90 0 0 0 0 90", "1e1 2.0E+01 3E1 9.0e1 0e0 -0 0.0e-5 0 +9e+1"),
+                                          "OFFSET 0 10 0", "OFFSET 0e0 1.0e1 -0.0E+00")},
+      {"Frames:N and Frame Time:T", replace_all(replace_all(base, "Frames: 2", "Frames:2"), "Frame Time: 0.04", "Frame Time:0.04")},
+      {"tabs after the colons", replace_all(replace_all(base, "Frames: 2", "Frames:\t2"), "Frame Time: 0.04", "Frame\tTime:\t\t0.04")},
+      {"brace on the joint line", replace_all(replace_all(base, "JOINT Chest\n  {", "JOINT Chest {"), "End Site\n      {", "End Site {")},
+  };
+  for (const Variant& v : variants) {
+    BvhFile got;
+    try {
+      got = parse_bvh(v.text, v.what);
+    } catch (const rc::Error& e) {
+      ADD_FAILURE() << v.what << ": " << e.what();
+      continue;
+    }
+    EXPECT_EQ(got.motion, want.motion) << v.what;
+    EXPECT_EQ(got.frames, want.frames) << v.what;
+    EXPECT_EQ(got.frame_time, want.frame_time) << v.what;
+    ASSERT_EQ(got.joints.size(), want.joints.size()) << v.what;
+    for (size_t j = 0; j < want.joints.size(); ++j) {
+      EXPECT_EQ(got.joints[j].name, want.joints[j].name) << v.what;
+      EXPECT_EQ(got.joints[j].parent, want.joints[j].parent) << v.what;
+      EXPECT_EQ(got.joints[j].offset, want.joints[j].offset) << v.what;
+      EXPECT_EQ(got.joints[j].channels, want.joints[j].channels) << v.what;
+    }
+    EXPECT_EQ(got.end_sites.size(), want.end_sites.size()) << v.what;
+  }
+  // Names with spaces and odd characters are the rest of the line, trimmed.
+  const BvhFile n = parse_bvh(replace_all(replace_all(base, "JOINT Chest", "JOINT  Upper Chest (spine#2) \t"), "JOINT Leg", "JOINT l_leg.001:ä"),
+                              "names.bvh");
+  EXPECT_EQ(n.joints[1].name, "Upper Chest (spine#2)");
+  EXPECT_EQ(n.joints[3].name, "l_leg.001:ä");
+  // Malformed variants of the motion header still point at the culprit.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(replace_all(base, "Frames: 2", "Frames:x"), "t.bvh"); }, {"t.bvh:30:8:", "frame count", "found 'x'"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(replace_all(base, "Frame Time: 0.04", "Frame Time:-1"), "t.bvh"); }, {"t.bvh:31:12:", "frame time"}));
+  EXPECT_TRUE(fails_with([&] { parse_bvh(replace_all(base, "Frame Time: 0.04", "FrameTime: 0.04"), "t.bvh"); }, {"t.bvh:31:1:", "'Frame Time:'"}));
+}
+
+// Deep hierarchies are parsed with an explicit stack: depth is bounded by kMaxBvhDepth with a
+// one-line error, never by the C++ stack (a 20,000-level file crashed a recursive parser).
+std::string nested_file(int depth) {
+  std::string s = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
+  for (int d = 1; d < depth; ++d) s += "JOINT J" + std::to_string(d) + "\n{\nOFFSET 0 1 0\n";
+  s += "End Site\n{\nOFFSET 0 1 0\n}\n";
+  for (int d = 0; d < depth; ++d) s += "}\n";
+  return s + "MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0\n";
+}
+
+TEST(Bvh, DeepNestingIsBoundedNotRecursive) {
+  const BvhFile ok = parse_bvh(nested_file(kMaxBvhDepth), "deep.bvh");
+  ASSERT_EQ(ok.joints.size(), static_cast<size_t>(kMaxBvhDepth));
+  EXPECT_EQ(ok.joints.back().parent, kMaxBvhDepth - 2);
+  EXPECT_EQ(bvh_fk(ok, 0).back(), (Vec3{0, static_cast<double>(kMaxBvhDepth - 1), 0}));
+  // One level more, and the 20,000 levels (about 500 KB): a one-line error at the
+  // JOINT that opens the level too many.
+  const int line = 5 + 3 * kMaxBvhDepth + 1 - 3;  // line of "JOINT J<kMaxBvhDepth>"
+  EXPECT_TRUE(fails_with([&] { parse_bvh(nested_file(kMaxBvhDepth + 1), "deeper.bvh"); },
+                         {"deeper.bvh:" + std::to_string(line) + ":1:", "nested at most 1000 levels deep"}));
+  try {
+    parse_bvh(nested_file(20000), "x.bvh");
+    ADD_FAILURE() << "20,000 levels parsed";
+  } catch (const rc::Error& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+  // The joint count is bounded too, checked before the joint is stored.
+  std::string flat = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  for (int j = 1; j <= kMaxBvhJoints; ++j) flat += "JOINT j\n{\nOFFSET 0 0 0\n}\n";
+  flat += "}\nMOTION\nFrames: 0\nFrame Time: 1\n";
+  EXPECT_TRUE(fails_with([&] { parse_bvh(flat, "flat.bvh"); }, {"flat.bvh:" + std::to_string(6 + 4 * (kMaxBvhJoints - 1)) + ":1:",
+                                                              "at most 10000 joints"}));
+}
+
+TEST(Bvh, MessagesQuoteFileTextEscapedAndCut) {
+  const std::string base = kSmall;
+  // A control byte and a terminal escape inside a token are shown as \xNN, never raw.
+  try {
+    parse_bvh(replace_all(base, "Xrotation Yrotation Zrotation", "Xrotation Y\x1b[31m\x01 Zrotation"), "t.bvh");
+    ADD_FAILURE() << "no error";
+  } catch (const rc::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("found 'Y\\x1b[31m\\x01'"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\x1b'), std::string::npos) << m;
+  }
+  // A megabyte-long token is cut to 40 bytes and marked.
+  const std::string huge(1 << 20, 'A');
+  try {
+    parse_bvh(replace_all(base, "OFFSET 1 2 3", "OFFSET 1 " + huge + " 3"), "t.bvh");
+    ADD_FAILURE() << "no error";
+  } catch (const rc::Error& e) {
+    const std::string m = e.what();
+    EXPECT_LT(m.size(), 200u);
+    EXPECT_NE(m.find("found '" + std::string(40, 'A') + "'..."), std::string::npos) << m;
+  }
+  // Joint names in messages are quoted the same way.
+  EXPECT_TRUE(fails_with([&] { parse_bvh(replace_all(base, "JOINT Chest\n  {\n    OFFSET 0 10 0\n", "JOINT Ch\test\n  {\n"), "t.bvh"); },
+                         {"OFFSET of joint 'Ch\\x09est' before its children"}));
+}
+
+// Six channels on every joint with the real root motion on a child of a static ROOT (a common
+// MotionBuilder-style export): FK uses every joint's translation.
+const char* kStaticRoot =
+    "HIERARCHY\nROOT joint_Root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "\tJOINT Hips\n\t{\n\t\tOFFSET 0 90 0\n\t\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "\t\tJOINT Leg\n\t\t{\n\t\t\tOFFSET 10 -40 0\n\t\t\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "\t\t\tEnd Site\n\t\t\t{\n\t\t\t\tOFFSET 0 -45 0\n\t\t\t}\n\t\t}\n\t}\n}\nMOTION\nFrames: 3\nFrame Time: 0.04\n"
+    "0 0 0 0 0 0 0 90 0 0 0 0 10 -40 0 0 0 0\n"
+    "0 0 0 0 0 0 5 91 -2 90 0 0 10 -40 0 0 0 0\n"
+    "0 0 0 0 0 0 10 89 -4 0 0 0 10 -40 0 0 0 90\n";
+
+TEST(Bvh, TranslationOfAnyJointInFk) {
+  const BvhFile b = parse_bvh(kStaticRoot, "static_root.bvh");
+  const std::vector<Vec3> p1 = bvh_fk(b, 1);
+  EXPECT_EQ(p1[0], (Vec3{0, 0, 0}));
+  EXPECT_EQ(p1[1], (Vec3{5, 91, -2}));                   // Hips' channels replace its OFFSET (0, 90, 0)
+  EXPECT_LT(dist(p1[2], {5 + 40, 91 + 10, -2}), 1e-12);  // Leg (10,-40,0) turned 90 about z
+  const std::vector<Vec3> p2 = bvh_fk(b, 2);
+  EXPECT_EQ(p2[1], (Vec3{10, 89, -4}));
+  EXPECT_LT(dist(p2[2], {20, 49, -4}), 1e-12);  // Leg's Yrotation turns nothing below it (no joint)
+}
+
 TEST(Bvh, EveryPrefixAndRandomDamageGivesAFileOrAnRcError) {
   // No crash, no other exception type, no silent partial result: a truncated file either
   // throws rc::Error or parses completely, which is only possible when the cut falls inside
@@ -291,8 +435,8 @@ TEST(Bvh, PositionsCsv) {
   while (std::getline(ss, line)) lines.push_back(line);
   ASSERT_EQ(lines.size(), 1u + 2 * 4);
   EXPECT_EQ(lines[0], "frame,joint,x,y,z");
-  EXPECT_EQ(lines[1], "0,Hips,1,2,3");
-  EXPECT_EQ(lines[4], "0,Leg,3,2,3");
+  EXPECT_EQ(lines[1], "0,Hips,0,0,0");  // the root channels (0,0,0) replace its OFFSET (1,2,3)
+  EXPECT_EQ(lines[4], "0,Leg,2,0,0");
   EXPECT_EQ(lines[5].substr(0, 7), "1,Hips,");
   EXPECT_THROW(write_bvh_positions_csv(b, t.file("missing_dir/p.csv")), rc::Error);
 }
@@ -358,6 +502,43 @@ TEST(BvhReal, SampleFileSixChannelsEverywhere) {
   int k = 0;
   while (ls >> v) EXPECT_EQ(s.frame(742)[k++], v);
   EXPECT_EQ(k, 114);
+}
+
+// skeletons.md "BVH skeletons", Check: with position channels replacing the OFFSET, frame 0 has
+// the hips at height 38.57 (not 76.6), the feet a few units above the floor, and every bone as
+// long as its OFFSET in every frame (adding channels to offsets doubles them).
+TEST(BvhReal, SampleFileCheckNumbers) {
+  const std::string p = bvh_dir() + "/sample.bvh";
+  RC_REQUIRE_PATH(p);
+  const BvhFile s = read_bvh(p);
+  const std::vector<Vec3> p0 = bvh_fk(s, 0);
+  EXPECT_NEAR(s.frame(0)[0], 17.95, 0.005);  // the spec's frame-0 root channels (rounded there)
+  EXPECT_NEAR(s.frame(0)[1], 38.57, 0.005);
+  EXPECT_NEAR(s.frame(0)[2], -6.17, 0.005);
+  EXPECT_NEAR(p0[0][1], 38.57, 0.005);  // hips height
+  EXPECT_NEAR(p0[0][0], 17.95, 0.005);
+  EXPECT_NEAR(p0[0][2], -6.17, 0.005);
+  const int la = s.find("LeftAnkle"), ra = s.find("RightAnkle");
+  ASSERT_GE(la, 0);
+  ASSERT_GE(ra, 0);
+  for (int a : {la, ra}) {
+    EXPECT_GT(p0[static_cast<size_t>(a)][1], 0.0) << s.joints[static_cast<size_t>(a)].name;
+    EXPECT_LT(p0[static_cast<size_t>(a)][1], 12.0) << s.joints[static_cast<size_t>(a)].name;
+  }
+  double worst = 0;
+  for (int64_t f = 0; f < s.frames; f += 7) {
+    const std::vector<Vec3> q = bvh_fk(s, f);
+    for (size_t j = 1; j < q.size(); ++j) {
+      const Vec3& o = s.joints[j].offset;
+      const double len = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+      worst = std::max(worst, std::fabs(dist(q[j], q[static_cast<size_t>(s.joints[j].parent)]) - len) / len);
+    }
+  }
+  // The position channels repeat the OFFSETs with ~6 printed digits: 1e-5 relative allows that
+  // and nothing like the doubled bones of OFFSET + channel.
+  EXPECT_LT(worst, 1e-5) << worst;
+  std::cout << "sample.bvh frame 0: hips at height " << p0[0][1] << ", ankles at " << p0[static_cast<size_t>(la)][1] << " and "
+            << p0[static_cast<size_t>(ra)][1] << "; worst relative bone-length error " << worst << "\n";
 }
 
 TEST(BvhReal, ScaledFileIsTheUnscaledTimesOneFactor) {

@@ -154,20 +154,76 @@ TEST(Clip, BvhPositionChannelsOnNonRootJoints) {
       "HIERARCHY\nROOT R\n{\n OFFSET 1 0 0\n CHANNELS 3 Xposition Yposition Zposition\n JOINT A\n {\n  OFFSET 0 1 0\n"
       "  CHANNELS 4 Xposition Zrotation Yposition Zposition\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\nMOTION\nFrames: 2\n"
       "Frame Time: 0.5\n";
-  // Constant non-root positions are folded into the offset.
-  const Clip c = clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.5 0 0 0\n", "c.bvh"));
+  // Constant non-root positions replace the OFFSET axes and become the bone: A's (0.5, 0, 0),
+  // not OFFSET + channels = (0.5, 1, 0). The root keeps its OFFSET (rest pose) as offset, and
+  // root_position is the displacement from it: channels (5, 6, 8) - OFFSET (1, 0, 0).
+  std::string note = "unchanged";
+  const Clip c = clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.5 0 0 0\n", "c.bvh"), &note);
+  EXPECT_EQ(note, "unchanged");  // the ROOT carries the translation: nothing to say
   EXPECT_EQ(c.fps, 2.0);
   EXPECT_EQ(c.skeleton.offsets[0], (Vec3{1, 0, 0}));
-  EXPECT_EQ(c.skeleton.offsets[1], (Vec3{0.5, 1, 0}));
-  EXPECT_EQ(c.root_position[1], (Vec3{5, 6, 8}));
+  EXPECT_EQ(c.skeleton.offsets[1], (Vec3{0.5, 0, 0}));
+  EXPECT_EQ(c.root_position[1], (Vec3{4, 6, 8}));
   // Rotation 90 about z, stored as exp(r) = Rz(90)^T: r = (0, 0, -pi/2).
   EXPECT_NEAR(c.rotation(0, 1)[2], -3.14159265358979323846 / 2, 1e-15);
   // Print noise below 1e-6 relative still counts as constant (first frame's value is kept).
   EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.5000001 0 1e-12 0\n", "n.bvh")).skeleton.offsets[1],
-            (Vec3{0.5, 1, 0}));
-  // Varying ones are refused.
+            (Vec3{0.5, 0, 0}));
+  // A second moving joint cannot be represented: the error names joint, channel and frame.
   EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.7 0 0 0\n", "v.bvh")); },
-                         {"v.bvh", "joint 'A'", "varying Xposition"}));
+                         {"v.bvh", "joint 'A'", "varying Xposition", "frame 1: 0.7, frame 0: 0.5", "joint 'R' already carries"}));
+}
+
+// The field's row-vector FK (fk.hpp) with the exact Rodrigues matrix instead of the field's
+// epsilon formula, so a representation error is not hidden under the epsilon's ~1e-7 relative.
+std::vector<Vec3> exact_fk(const Clip& c, int64_t f) {
+  const int n = c.num_joints();
+  std::vector<Vec3> p(static_cast<size_t>(n));
+  std::vector<Mat3> g(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    const Mat3 r = expmap_to_rotmat(c.rotation(f, j));
+    const int par = c.skeleton.parents[static_cast<size_t>(j)];
+    const Vec3& o = c.skeleton.offsets[static_cast<size_t>(j)];
+    if (par < 0) {
+      const Vec3& t = c.root_position[static_cast<size_t>(f)];
+      p[static_cast<size_t>(j)] = {o[0] + t[0], o[1] + t[1], o[2] + t[2]};
+      g[static_cast<size_t>(j)] = r;
+    } else {
+      const Vec3 d = vec_mat(o, g[static_cast<size_t>(par)]);
+      const Vec3& pp = p[static_cast<size_t>(par)];
+      p[static_cast<size_t>(j)] = {pp[0] + d[0], pp[1] + d[1], pp[2] + d[2]};
+      g[static_cast<size_t>(j)] = mat_mul(r, g[static_cast<size_t>(par)]);
+    }
+  }
+  return p;
+}
+
+TEST(Clip, BvhWithStaticRootTakesTheFirstMovingJoint) {
+  // joint_Root: six constant channels; Hips carries the motion (translation and rotation).
+  const std::string text =
+      "HIERARCHY\nROOT joint_Root\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      " JOINT Hips\n {\n  OFFSET 0 90 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "  JOINT Leg\n  {\n   OFFSET 10 -40 0\n   CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "   End Site\n   {\n    OFFSET 0 -45 0\n   }\n  }\n }\n}\nMOTION\nFrames: 3\nFrame Time: 0.04\n"
+      "0 0 0 0 0 90 0 90 0 0 0 0 10 -40 0 0 0 0\n"
+      "0 0 0 0 0 90 5 91 -2 90 0 0 10 -40 0 30 0 0\n"
+      "0 0 0 0 0 90 10 89 -4 0 0 0 10 -40 0 0 20 0\n";
+  const BvhFile b = parse_bvh(text, "static.bvh");
+  std::string note;
+  const Clip c = clip_from_bvh(b, &note);
+  EXPECT_NE(note.find("ROOT 'joint_Root' has constant position channels"), std::string::npos) << note;
+  EXPECT_NE(note.find("joint 'Hips'"), std::string::npos) << note;
+  EXPECT_NE(note.find("varying Xposition channel (frame 1"), std::string::npos) << note;
+  EXPECT_EQ(c.skeleton.offsets[1], (Vec3{0, 90, 0}));  // Hips' rest OFFSET
+  // The ROOT is turned 90 about y, so Hips' local displacement (5, 1, -2) is (-2, 1, -5) in world
+  // axes; Hips and everything below it land where bvh_fk puts them.
+  EXPECT_LT(dist(c.root_position[1], {-2, 1, -5}), 1e-12);
+  for (int64_t f = 0; f < 3; ++f) {
+    const std::vector<Vec3> p = exact_fk(c, f);
+    const std::vector<Vec3> q = bvh_fk(b, f);
+    for (size_t j = 1; j < 3; ++j) EXPECT_LT(dist(p[j], q[j]), 1e-12) << f << " " << j;
+    EXPECT_LT(dist(p[0], c.root_position[static_cast<size_t>(f)]), 1e-12);  // the ROOT moves along
+  }
 }
 
 }  // namespace
