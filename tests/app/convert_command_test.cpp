@@ -2,7 +2,10 @@
 // CSV, expmap text -> CSV -> expmap text losslessly, inspect's summary, and refusals.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "app/motion_cli.hpp"
+#include "motion/bvh_writer.hpp"
 #include "motion/clip.hpp"
 
 namespace rc::motion {
@@ -38,6 +41,90 @@ TEST(ConvertCommand, ExpmapTextToCsvAndBackIsLossless) {
   r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("y.txt"), "--to", "json"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("expmap or csv"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("y.txt")));
+}
+
+// The output format follows the extension (or --to); a .bvh name holds BVH, never expmap text.
+TEST(ConvertCommand, OutputFormatFollowsTheExtension) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  std::string text;
+  for (int f = 0; f < 3; ++f) {
+    for (int k = 0; k < 99; ++k) {
+      if (k) text += ',';
+      text += std::to_string(k < 3 ? 10.0 * f + k : 0.01 * (f + 1) * (k % 11) - 0.04);
+    }
+    text += "\n";
+  }
+  const std::string in = t.write("clip.txt", text);
+  auto r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("clip.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const BvhFile b = read_bvh(t.file("clip.bvh"));
+  EXPECT_EQ(b.joints.size(), 32u);
+  EXPECT_EQ(b.frames, 3);
+  EXPECT_EQ(b.frame_time, 0.02);  // --fps 50 by default for expmap text
+  EXPECT_EQ(b.joints[1].offset, h36m_skeleton().offsets[1]);
+  // .BVH in capitals, and --fps.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("caps.BVH"), "--fps", "25"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_bvh(t.file("caps.BVH")).frame_time, 0.04);
+  // Back to expmap text: the same rotations (as matrices) and root values.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", t.file("clip.bvh"), "--out", t.file("back.txt")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Clip a = load_clip(in), c = load_clip(t.file("back.txt"));
+  for (int64_t f = 0; f < 3; ++f) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.root_position[static_cast<size_t>(f)][static_cast<size_t>(k)], a.root_position[static_cast<size_t>(f)][static_cast<size_t>(k)], 1e-12);
+    for (int j = 0; j < 32; ++j) {
+      const Mat3 x = expmap_to_rotmat(a.rotation(f, j)), y = expmap_to_rotmat(c.rotation(f, j));
+      for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(x[i], y[i], 1e-12) << f << " " << j;
+    }
+  }
+  // Unsupported combinations: an extension that names another format than --to, an unknown
+  // extension without --to, a CSV of unknown joint names (no bones) to BVH. No file is left.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("x.bvh"), "--to", "expmap"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--to expmap but --out"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("x.bvh")));
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("x.motion")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("cannot tell the output format"), std::string::npos) << r.output;
+  const std::string csv = t.write("u.csv", "root_x,root_y,root_z,a_rx,a_ry,a_rz,b_rx,b_ry,b_rz\n1,2,3,0,0,0,0,0,0\n");
+  r = rc::testing::run_reschunk(t, {"convert", "--in", csv, "--out", t.file("u.bvh")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("2 roots"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("u.bvh")));
+  // A CSV clip of the H3.6M skeleton becomes the same BVH as its expmap text.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("clip.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", t.file("clip.csv"), "--out", t.file("fromcsv.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(rc::testing::read_all(t.file("fromcsv.bvh")), rc::testing::read_all(t.file("clip.bvh")));
+}
+
+TEST(ConvertCommand, BvhToBvhKeepsTheFileAndStaticRootsAreNamed) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  const std::string text =
+      "HIERARCHY\nROOT joint_Root\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      " JOINT Hips\n {\n  OFFSET 0 90 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "  End Site\n  {\n   OFFSET 0 -45 0\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.04\n"
+      "0 0 0 0 0 0 0 90 0 0 0 0\n0 0 0 0 0 0 5 91 -2 90 0 0\n";
+  const std::string in = t.write("static.bvh", text);
+  auto r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("same.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const BvhFile a = parse_bvh(text, "a"), b = read_bvh(t.file("same.bvh"));
+  EXPECT_EQ(b.motion, a.motion);
+  EXPECT_EQ(b.joints[1].channels, a.joints[1].channels);
+  // To expmap text: stderr says which joint carries the root translation.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("s.txt")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ROOT 'joint_Root' has constant position channels; the clip's root translation is that of joint 'Hips'"),
+            std::string::npos)
+      << r.output;
+  const ExpmapSequence s = read_expmap_text(t.file("s.txt"), 9);
+  EXPECT_EQ(s.frame(1)[0], 5.0);  // Hips' displacement from its OFFSET (0, 90, 0)
+  EXPECT_EQ(s.frame(1)[1], 1.0);
+  EXPECT_EQ(s.frame(1)[2], -2.0);
 }
 
 TEST(ConvertCommand, BvhToExpmapMatchesTheLibrary) {
@@ -69,6 +156,8 @@ TEST(InspectCommand, SummarisesEachFormat) {
   EXPECT_NE(r.output.find("joints: 19 (+5 End Sites)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("frames: 743"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("non-finite values: 0"), std::string::npos) << r.output;
+  // sample.bvh's position channels repeat the OFFSETs except the root's: only Hips moves.
+  EXPECT_NE(r.output.find("joints whose position channels vary: Hips\n"), std::string::npos) << r.output;
   const std::string bad = t.write("b.txt", "1,2\n1,x\n");
   r = rc::testing::run_reschunk(t, {"inspect", bad});
   EXPECT_EQ(r.status, 2);
