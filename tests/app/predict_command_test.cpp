@@ -9,6 +9,7 @@
 
 #include "app/motion_cli.hpp"
 #include "core/tns.hpp"
+#include "motion/clip.hpp"
 #include "motion/csv_motion.hpp"
 #include "motion/skeleton.hpp"
 #include "train/checkpoint.hpp"
@@ -88,6 +89,70 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", cmu});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("is not the H3.6M skeleton"), std::string::npos) << r.output;
+  // BVH out: the observed second (the 25 frames the model read) and the predicted second.
+  r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", clip, "--out", dir.file("pred.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("frames 1-25 are the observed last second"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frame 26 (t = 1 s; 1-based, as viewers count) is the first predicted frame"), std::string::npos) << r.output;
+  {
+    const motion::Clip b = motion::load_clip(dir.file("pred.bvh"));
+    ASSERT_EQ(b.frames, 50);
+    EXPECT_EQ(b.fps, 25.0);
+    EXPECT_EQ(b.skeleton.names, motion::h36m_skeleton().names);
+    auto same_rotation = [](const motion::Vec3& a, const motion::Vec3& q) {
+      const motion::Mat3 x = motion::expmap_to_rotmat(a), y = motion::expmap_to_rotmat(q);
+      double m = 0;
+      for (size_t i = 0; i < 9; ++i) m = std::max(m, std::fabs(x[i] - y[i]));
+      return m;
+    };
+    // Observed frame t is clip frame 59 - 2 (24 - t); predicted frame t is CSV row t.
+    for (int t25 = 0; t25 < 25; ++t25)
+      for (int j = 0; j < 32; ++j) {
+        const int frame = 59 - 2 * (24 - t25);
+        const motion::Vec3 want{clip_value(frame, 3 + 3 * j), clip_value(frame, 4 + 3 * j), clip_value(frame, 5 + 3 * j)};
+        EXPECT_LT(same_rotation(b.rotation(t25, j), want), 1e-9) << t25 << " " << j;
+        const double* row = t.data.data() + static_cast<size_t>(t25) * 99 + 3 + 3 * static_cast<size_t>(j);
+        EXPECT_LT(same_rotation(b.rotation(25 + t25, j), {row[0], row[1], row[2]}), 1e-9) << t25 << " " << j;
+      }
+    EXPECT_NEAR(b.root_position[0][1], clip_value(11, 1), 1e-12);
+  }
+  // A BVH input of another skeleton: the error names both and what would be needed.
+  const std::string other = dir.write(
+      "other.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+                   " JOINT Spine\n {\n  OFFSET 0 1 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n"
+                   " }\n}\nMOTION\nFrames: 1\nFrame Time: 0.02\n0 0 0 0 0 0 0 0 0\n");
+  r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", other, "--out", dir.file("other_pred.bvh")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("the clip's skeleton (2 joints, first 'Hips'; joint 1 is 'Spine' where H3.6M has 'RightUpLeg')"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("is not the H3.6M skeleton (32 joints"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it needs a clip of that skeleton"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("other_pred.bvh")));
+  // The H3.6M clip written as BVH by convert is accepted as input and predicts the same.
+  r = run_reschunk(dir, {"convert", "--in", clip, "--out", dir.file("clip.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", dir.file("clip.bvh"), "--out", dir.file("pred2.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const motion::CsvTable t2 = motion::read_csv_motion(dir.file("pred2.csv"));
+  ASSERT_EQ(t2.data.size(), t.data.size());
+  double worst = 0;
+  for (size_t i = 0; i < t.data.size(); ++i) worst = std::max(worst, std::fabs(t2.data[i] - t.data[i]));
+  EXPECT_LT(worst, 1e-4);  // float32 model input: expmaps via Euler angles agree to ~1e-15, then float rounding
+  // Rendering the user's clip, alone and with the model's prediction after it.
+  r = run_reschunk(dir, {"render", "--bvh", dir.file("clip.bvh"), "--out", dir.file("clip.svg")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(read_all(dir.file("clip.svg")).find("<svg"), std::string::npos);
+  r = run_reschunk(dir, {"render", "--bvh", dir.file("clip.bvh"), "--model", ckpt + ":deterministic", "--out", dir.file("pred.html")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string page = read_all(dir.file("pred.html"));
+  EXPECT_NE(page.find("data-phase=\"future\""), std::string::npos);
+  EXPECT_NE(page.find("last observed frame"), std::string::npos);
+  r = run_reschunk(dir, {"render", "--bvh", other, "--model", ckpt, "--out", dir.file("bad.svg")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("neither the H3.6M (32 joints) nor the CMU"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.svg")));
+
   const std::string shrt = dir.write("short.txt", expmap_clip(40, 99));
   r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", shrt});
   EXPECT_EQ(r.status, 2);
