@@ -47,15 +47,15 @@ int cmd_convert(const Args& args) {
   const std::string in = flags.str("in"), out = flags.str("out");
   std::string to = flags.str("to");
   if (!to.empty() && to != "bvh" && to != "expmap" && to != "csv")
-    fail("reschunk convert: --to expects bvh, expmap or csv, got " + core::quote_untrusted(to));
+    fail("--to expects bvh, expmap or csv, got " + core::quote_untrusted(to));
   const std::string ext = lower_extension(out), by_ext = format_of_extension(ext);
   if (to.empty()) {
     if (by_ext.empty())
-      fail("reschunk convert: --out " + core::quote_untrusted(out) +
+      fail("--out " + core::quote_untrusted(out) +
            ": cannot tell the output format from the extension, expected .bvh, .txt (expmap text) or .csv, or --to");
     to = by_ext;
   } else if (!by_ext.empty() && by_ext != to) {
-    fail("reschunk convert: --to " + to + " but --out " + core::quote_untrusted(out) + " ends in " + ext + ", which means " + by_ext +
+    fail("--to " + to + " but --out " + core::quote_untrusted(out) + " ends in " + ext + ", which means " + by_ext +
          "; name the output ." + (to == "expmap" ? std::string("txt") : to) + " or drop --to");
   }
   const bool in_bvh = lower_extension(in) == ".bvh";
