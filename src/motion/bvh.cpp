@@ -1,8 +1,9 @@
 // BVH reader over a position-tracking cursor (line/col) and the column-vector FK of
 // skeletons.md "BVH skeletons". Flat arrays out: joints in file order with parent indices,
 // End Sites separately, motion as frames x channels. Every malformed input is an rc::Error
-// "file:line:col: expected ..., found ...". The frame count is checked against the bytes left
-// before anything is allocated.
+// "file:line:col: expected ..., found ...". The hierarchy is read with an explicit stack of open
+// joints (no recursion per level); joint count, End Site count and depth are checked against
+// kMaxBvh* and the frame count against the bytes left before anything is allocated.
 #include "motion/bvh.hpp"
 
 #include <charconv>
@@ -198,7 +199,7 @@ class Parser {
         open.push_back(open_joint(parent, t));
       } else if (t.text == "End") {
         if (!cur.have_offset) cur_.fail_tok(t, "OFFSET of " + joint_label(cur.index) + " before its End Site");
-        parse_end_site(cur.index);
+        parse_end_site(cur.index, t);
       } else if (t.text == "}") {
         if (!cur.have_offset) cur_.fail_tok(t, "OFFSET in " + joint_label(cur.index));
         open.pop_back();
@@ -234,7 +235,9 @@ class Parser {
     channels_ += n;
   }
 
-  void parse_end_site(int parent) {
+  void parse_end_site(int parent, const Token& keyword) {
+    if (out_.end_sites.size() >= static_cast<size_t>(kMaxBvhJoints))
+      cur_.fail_at(keyword.line, keyword.col, "expected at most " + std::to_string(kMaxBvhJoints) + " End Sites, found more");
     const Token site = cur_.rest_of_line();  // usually "Site"
     bool brace_done = !site.text.empty() && site.text.back() == '{';
     if (!brace_done) cur_.expect("{");

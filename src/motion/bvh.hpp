@@ -21,7 +21,7 @@ namespace rc::motion {
 
 // Bounds checked while parsing, before a joint is stored: real rigs (fingers and face included)
 // have a few hundred joints and chains of a few dozen.
-constexpr int kMaxBvhJoints = 10000;  // ROOT + JOINT blocks in one file
+constexpr int kMaxBvhJoints = 10000;  // ROOT + JOINT blocks in one file (End Sites: as many)
 constexpr int kMaxBvhDepth = 1000;    // joints open at once (nesting levels)
 
 enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };

@@ -3,11 +3,14 @@
 // error class with file:line:col, and the real CMU / mocapdata.com files (counts from
 // MANIFEST.txt and data/README.md, the scale of scaled_131_01 found from the offsets).
 #include "motion/bvh.hpp"
+#include "motion/bvh_writer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
+#include <algorithm>
+#include <cstdio>
 #include <random>
 #include <sstream>
 
@@ -341,6 +344,11 @@ TEST(Bvh, DeepNestingIsBoundedNotRecursive) {
   flat += "}\nMOTION\nFrames: 0\nFrame Time: 1\n";
   EXPECT_TRUE(fails_with([&] { parse_bvh(flat, "flat.bvh"); }, {"flat.bvh:" + std::to_string(6 + 4 * (kMaxBvhJoints - 1)) + ":1:",
                                                               "at most 10000 joints"}));
+  std::string sites = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  for (int e = 0; e <= kMaxBvhJoints; ++e) sites += "End Site\n{\nOFFSET 0 0 0\n}\n";
+  sites += "}\nMOTION\nFrames: 0\nFrame Time: 1\n";
+  EXPECT_TRUE(fails_with([&] { parse_bvh(sites, "sites.bvh"); }, {"sites.bvh:" + std::to_string(6 + 4 * kMaxBvhJoints) + ":1:",
+                                                                "at most 10000 End Sites"}));
 }
 
 TEST(Bvh, MessagesQuoteFileTextEscapedAndCut) {
@@ -405,6 +413,7 @@ TEST(Bvh, EveryPrefixAndRandomDamageGivesAFileOrAnRcError) {
     }
   }
   std::mt19937_64 g(99);
+  int parsed = 0, rewritten = 0;
   const std::string alphabet = "{} \n\r\t0123456789.-+eE,xnaJOINTROOTEndSiteMOTIONFrames:";
   for (int trial = 0; trial < 2000; ++trial) {
     std::string s = base;
@@ -412,9 +421,113 @@ TEST(Bvh, EveryPrefixAndRandomDamageGivesAFileOrAnRcError) {
     try {
       const BvhFile b = parse_bvh(s, "damaged.bvh");
       EXPECT_EQ(static_cast<int64_t>(b.motion.size()), b.frames * b.channels_per_frame);
+      ++parsed;
+      // What parses, writes (unless a name holds a byte BVH cannot carry) and reads back the same.
+      std::string text;
+      try {
+        text = format_bvh(b, "rewritten.bvh");
+      } catch (const rc::Error&) {
+        continue;
+      }
+      const BvhFile c = parse_bvh(text, "rewritten.bvh");
+      EXPECT_EQ(c.motion, b.motion);
+      ASSERT_EQ(c.joints.size(), b.joints.size());
+      for (size_t j = 0; j < b.joints.size(); ++j) {
+        EXPECT_EQ(c.joints[j].name, b.joints[j].name);
+        EXPECT_EQ(c.joints[j].offset, b.joints[j].offset);
+        EXPECT_EQ(c.joints[j].channels, b.joints[j].channels);
+      }
+      ++rewritten;
     } catch (const rc::Error&) {
     }
   }
+  RecordProperty("damaged_files_parsed", parsed);
+  RecordProperty("damaged_files_rewritten", rewritten);
+}
+
+// Random valid files (random trees, channel subsets in random order, names with spaces, numbers
+// with exponents and signs, CRLF or LF): parse -> write -> parse returns the same file and the
+// same FK positions, exactly.
+TEST(Bvh, RandomFilesRoundTripThroughTheWriter) {
+  std::mt19937_64 g(2024);
+  const char* channel_names[6] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+  auto number = [&]() {
+    const double v = (static_cast<double>(g() % 2000001) - 1000000.0) * std::pow(10.0, static_cast<double>(g() % 9) - 6.0);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, (g() % 2) ? "%.9g" : "%.6e", v);
+    return std::string(buf);
+  };
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + static_cast<int>(g() % 12);
+    std::vector<int> parent(static_cast<size_t>(n), -1);
+    for (int j = 1; j < n; ++j) parent[static_cast<size_t>(j)] = static_cast<int>(g() % static_cast<uint64_t>(j));
+    // Depth-first text: a joint's block is closed once the next joint is not its descendant; a
+    // joint whose parent was closed already ends the hierarchy (the rest is dropped).
+    int channels = 0;
+    std::string text = "HIERARCHY\n";
+    std::vector<int> open;
+    for (int j = 0; j < n; ++j) {
+      const int p = parent[static_cast<size_t>(j)];
+      bool parent_open = p < 0;
+      for (int o : open) parent_open = parent_open || o == p;
+      if (!parent_open) break;
+      while (!open.empty() && open.back() != p) {
+        text += "}\n";
+        open.pop_back();
+      }
+      text += std::string(j ? "JOINT" : "ROOT") + " joint " + std::to_string(j) + (g() % 3 ? "" : " (x)") + "\n";
+      text += "{\n OFFSET " + number() + " " + number() + " " + number() + "\n";
+      std::vector<int> order = {0, 1, 2, 3, 4, 5};
+      std::shuffle(order.begin(), order.end(), g);
+      const int k = static_cast<int>(g() % 7);
+      text += " CHANNELS " + std::to_string(k);
+      for (int c = 0; c < k; ++c) {
+        text += ' ';
+        text += channel_names[order[static_cast<size_t>(c)]];
+      }
+      text += "\n";
+      channels += k;
+      if (g() % 3 == 0) text += " End Site\n {\n  OFFSET " + number() + " 0 " + number() + "\n }\n";
+      open.push_back(j);
+    }
+    while (!open.empty()) {
+      text += "}\n";
+      open.pop_back();
+    }
+    if (channels == 0) continue;
+    const int frames = static_cast<int>(g() % 4);
+    text += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: 0.0125\n";
+    for (int f = 0; f < frames; ++f) {
+      for (int c = 0; c < channels; ++c) {
+        if (c) text += ' ';
+        text += number();
+      }
+      text += "\n";
+    }
+    if (g() % 2) text = replace_all(text, "\n", "\r\n");
+    BvhFile a;
+    try {
+      a = parse_bvh(text, "random.bvh");
+    } catch (const rc::Error& e) {
+      ADD_FAILURE() << e.what() << "\n" << text;
+      continue;
+    }
+    const BvhFile b = parse_bvh(format_bvh(a, "random.bvh"), "written.bvh");
+    ASSERT_EQ(b.joints.size(), a.joints.size()) << text;
+    for (size_t j = 0; j < a.joints.size(); ++j) {
+      EXPECT_EQ(b.joints[j].name, a.joints[j].name);
+      EXPECT_EQ(b.joints[j].parent, a.joints[j].parent);
+      EXPECT_EQ(b.joints[j].offset, a.joints[j].offset);
+      EXPECT_EQ(b.joints[j].channels, a.joints[j].channels);
+    }
+    EXPECT_EQ(b.end_sites.size(), a.end_sites.size());
+    EXPECT_EQ(b.motion, a.motion) << text;
+    EXPECT_EQ(b.frame_time, a.frame_time);
+    for (int64_t f = 0; f < a.frames; ++f) EXPECT_EQ(bvh_fk(b, f), bvh_fk(a, f));
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);  // most trials have channels and were compared
 }
 
 TEST(Bvh, LenientModeKeepsNonFiniteMotion) {
