@@ -19,9 +19,9 @@
 #include "core/quote.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/predictor_factory.hpp"
+#include "io/atomic_file.hpp"
 #include "motion/clip.hpp"
 #include "motion/fk.hpp"
-#include "motion/text_io.hpp"
 #include "motion/skeleton.hpp"
 #include "viz/skeleton_figure.hpp"
 #include "viz/srnn8_figure.hpp"
@@ -123,7 +123,7 @@ int cmd_render(const Args& args) {
   if (flags.has("bvh")) {
     const std::string doc = render_bvh(flags.str("bvh"), flags.str("model"), static_cast<int>(flags.integer("every-ms")),
                                        static_cast<int>(flags.integer("observed")), html);
-    motion::write_text_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
+    io::write_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
     std::cout << "wrote " << out << "\n";
     return 0;
   }
@@ -138,7 +138,7 @@ int cmd_render(const Args& args) {
   const std::string model = flags.str("model").empty() ? std::string("zero-velocity") : flags.str("model");
   auto predictor = eval::make_predictor(model, spec.dataset);
   const std::string doc = viz::render_srnn8_figure(spec, *predictor, html);
-  motion::write_text_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
+  io::write_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
   std::cout << "wrote " << out << "\n";
   return 0;
 }

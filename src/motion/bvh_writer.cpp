@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "core/number_text.hpp"
 #include "core/quote.hpp"
-#include "motion/text_io.hpp"
+#include "io/atomic_file.hpp"
 
 namespace rc::motion {
 
@@ -120,7 +120,7 @@ std::string format_bvh(const BvhFile& bvh, const std::string& what) {
   return out;
 }
 
-void write_bvh(const std::string& path, const BvhFile& bvh) { write_text_file_atomic(path, format_bvh(bvh, path)); }
+void write_bvh(const std::string& path, const BvhFile& bvh) { io::write_file_atomic(path, format_bvh(bvh, path)); }
 
 BvhFile bvh_from_clip(const Clip& clip, const std::string& what) {
   const Skeleton& s = clip.skeleton;
