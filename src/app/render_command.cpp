@@ -123,8 +123,8 @@ int cmd_render(const Args& args) {
   const std::string out = flags.str("out");
   const bool html = out.size() >= 5 && out.substr(out.size() - 5) == ".html";
   if (flags.has("bvh")) {
-    const std::string doc = render_bvh(flags.str("bvh"), flags.str("model"), static_cast<int>(flags.integer("every-ms")),
-                                       static_cast<int>(flags.integer("observed")), html);
+    const std::string doc = render_bvh(flags.str("bvh"), flags.str("model"), static_cast<int>(flags.integer("every-ms", 1, 1 << 20)),
+                                       static_cast<int>(flags.integer("observed", 0, 1 << 20)), html);
     io::write_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
     std::cout << "wrote " << out << "\n";
     return 0;
@@ -134,9 +134,9 @@ int cmd_render(const Args& args) {
   spec.dataset = motion::parse_dataset(flags.str("dataset"), "--dataset");
   spec.data_dir = eval::resolve_data_dir(flags.str("data"), spec.dataset);
   spec.action = flags.str("action");
-  spec.sequence = static_cast<int>(flags.integer("sequence"));
-  spec.every_ms = static_cast<int>(flags.integer("every-ms"));
-  spec.observed_columns = static_cast<int>(flags.integer("observed"));
+  spec.sequence = static_cast<int>(flags.integer("sequence", 0, 1 << 20));
+  spec.every_ms = static_cast<int>(flags.integer("every-ms", 1, 1 << 20));
+  spec.observed_columns = static_cast<int>(flags.integer("observed", 0, 1 << 20));
   const std::string model = flags.str("model").empty() ? std::string("zero-velocity") : flags.str("model");
   auto predictor = eval::make_predictor(model, spec.dataset);
   const std::string doc = viz::render_srnn8_figure(spec, *predictor, html);

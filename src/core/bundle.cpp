@@ -2,6 +2,7 @@
 #include "core/bundle.hpp"
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 
 namespace rc::core {
 
@@ -86,7 +87,7 @@ float Bundle::f32_scalar(const std::string& name) const {
 
 void Bundle::put(const std::string& name, Entry e) {
   if (!valid_name(name)) {
-    fail("bundle: invalid entry name '" + name.substr(0, 64) + "' (allowed: 1-" + std::to_string(kMaxNameBytes) +
+    fail("bundle: invalid entry name " + quote_untrusted(name) + " (allowed: 1-" + std::to_string(kMaxNameBytes) +
          " of A-Z a-z 0-9 _ . : / -)");
   }
   if (!entries_.count(name)) order_.push_back(name);
