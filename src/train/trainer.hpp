@@ -1,8 +1,9 @@
-// The training loop of the authors' train.py (oracle README "Training step"), resumable bit for
-// bit: per step a batch of random 2 s sub-windows, zero_grad, train-mode forward (Eq. 8 loss =
-// KL + nll_1 + nll_2), backward, gradient value clipping (0.25), Adam with coupled L2 decay.
-// After every epoch an eval-mode pass over the fixed validation windows gives the prediction
-// loss nll_1 per sample that early stopping watches (early_stopping.hpp).
+// The training loop of the authors' train.py (the oracle's README "Training step", in the shared
+// oracle folder, not in this repository), resumable bit for bit: per step a batch of random 2 s
+// sub-windows, zero_grad, train-mode forward (Eq. 8 loss = KL + nll_1 + nll_2), backward, gradient
+// value clipping (0.25), Adam with coupled L2 decay. After every epoch an eval-mode pass over the
+// fixed validation windows gives the prediction loss nll_1 per sample that early stopping watches
+// (early_stopping.hpp).
 //
 // Randomness: the model's initial weights come from Rng(seed); dropout masks and Gumbel noise from
 // a second Rng; the window order and sub-window offsets from motion::WindowSampler with a third

@@ -1,7 +1,8 @@
 // The model against the PyTorch oracle: every quantity of the shipped oracle bundles and of the
-// small bundles in tests/golden (made with the oracle's make_bundle.py; the command is in each
-// file's '#' header) must pass the oracle's own rule (20 x float32-vs-float64 deviation +
-// 1e-6 relative; exact labels; compare_bundle.py's Adam allowances for after.*).
+// small bundles in tests/golden (made with the oracle's make_bundle.py, in the shared oracle
+// folder, not in this repository; the command is in each file's '#' header) must pass the oracle's
+// own rule (20 x float32-vs-float64 deviation + 1e-6 relative; exact labels; compare_bundle.py's
+// Adam allowances for after.*).
 #include "crosscheck/crosscheck.hpp"
 
 #include <gtest/gtest.h>

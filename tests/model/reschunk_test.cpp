@@ -21,7 +21,7 @@ using testutil::smooth_motion;
 TEST(ResChunkState, PaperConfigCounts) {
   const ResChunk m(Config{}, 1);
   const std::vector<std::string> names = m.state_names();
-  EXPECT_EQ(names.size(), 441u);  // SPEC: 441 state_dict entries
+  EXPECT_EQ(names.size(), 441u);  // the oracle's SPEC (shared oracle folder): 441 state_dict entries
   EXPECT_EQ(m.named_parameters().size(), 281u);
   EXPECT_EQ(m.num_parameters(), 5771239);  // SPEC: 5,771,239 trainable (+ 8,820 in edge2node_mat)
   EXPECT_EQ(names.front(), "joint_grouping.edge2node_mat");

@@ -19,7 +19,8 @@ namespace {
 
 std::string bundle_path(const char* name) { return rc::testing::shared_dir() + "/oracle/bundles/" + name; }
 
-// compare_bundle.py's rule: max |actual - expected| <= 20 * err.NAME + 1e-6 * max |expected|.
+// The rule of the oracle's compare_bundle.py (in the shared oracle folder, not in this repository):
+// max |actual - expected| <= 20 * err.NAME + 1e-6 * max |expected|.
 void expect_matches_oracle(const core::Bundle& b, const std::string& name, const core::Tensor& pred_bkt) {
   const core::Tensor& want = b.f32(name);  // [B, T, K] (the reference's eval layout)
   const int64_t B = want.dim(0), T = want.dim(1), K = want.dim(2);
