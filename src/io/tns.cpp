@@ -195,16 +195,19 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
                 std::to_string(ndim));
     }
     Shape shape;
-    int64_t count = 1;
-    bool overflow = false;
+    int64_t nonzero = 1;
+    bool overflow = false, has_zero = false;
     for (int64_t d = 0; d < ndim; ++d) {
       const int64_t dim = cur.integer("dimension " + std::to_string(d) + " of '" + name + "'");
       if (dim < 0) cur.error("'" + name + "': dimension " + std::to_string(d) + " is negative (" + std::to_string(dim) + ")");
       shape.push_back(dim);
-      if (dim != 0 && count > std::numeric_limits<int64_t>::max() / dim) overflow = true;
-      else count *= dim;
+      // The product of the non-zero dimensions must fit in int64 even when another dimension is
+      // 0: the tensor computes its size left to right ([2^40, 2^40, 0] would overflow first).
+      if (dim != 0 && nonzero > std::numeric_limits<int64_t>::max() / dim) overflow = true;
+      else if (dim != 0) nonzero *= dim;
+      else has_zero = true;
     }
-    for (const int64_t dim : shape) if (dim == 0) { count = 0; overflow = false; }
+    const int64_t count = has_zero ? 0 : nonzero;
     // Refuse absurd sizes before allocating: the file cannot hold more values than tokens left.
     if (overflow || count > cur.max_tokens_left()) {
       cur.error("'" + name + "' declares shape " + shape_str(shape) + " but the file cannot hold that many values"

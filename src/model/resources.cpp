@@ -59,7 +59,7 @@ MemoryEstimate estimate_memory(const Config& c, int64_t batch, bool training) {
   // Per sample: a trained gc_layer keeps ~4 [K, F] tensors (input, pre-activation, mask,
   // output) and backward adds about one more (its gradient); the trunk runs 1 + 6 per chunk
   // block + 6 per decoder pass (one per chunk) + 6 coarse layers, plus the PONO gates.
-  // Checked once: paper configuration, batch 128, training: estimate 4.8 GiB, peak resident
+  // Checked: paper configuration, batch 128, training: estimate 4.5 GiB, peak resident
   // size of `reschunk bench train --batch 128` 5.0 GiB. The encoder keeps ~17 [E, H] and 2 (L - 1) [E, M]
   // tensors on the edges. Inference keeps only a few live tensors at a time.
   const double layers = 1.0 + 12.0 * chunks + (coarse ? 6.0 : 0.0);

@@ -187,6 +187,9 @@ TEST(Tns, RefusesAbsurdDimensionsBeforeAllocating) {
   expect_parse_error("tns 1\nx f32 2 100000000000 100000000000\n1 2\n", {"bad.tns:2:", "'x'", "cannot hold"});
   expect_parse_error("tns 1\nx f32 3 10000 10000 10000\n1 2\n", {"bad.tns:2:", "'x'", "cannot hold"});
   expect_parse_error("tns 1\nx f32 70 1\n", {"bad.tns:2:", "number of dimensions"});
+  // A zero dimension after others whose product overflows int64 (found by fuzz_tns: the tensor
+  // computed its size left to right and overflowed before reaching the 0).
+  expect_parse_error("tns 1\nx i64 3 4294967296 4294967296 0\n", {"bad.tns:2:", "'x'", "cannot hold"});
 }
 
 TEST(Tns, BundleAccessorsNameTheProblem) {
