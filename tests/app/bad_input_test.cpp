@@ -3,7 +3,7 @@
 // stderr within a time limit. No crash, no "internal error" (status 3), no run-away allocation,
 // no silent success. The files are made here: folders where files are expected, empty and binary
 // files under every extension, sizes in headers that the file cannot hold, configurations and
-// checkpoints whose dimensions or memory estimate exceed the limits.
+// checkpoints whose dimensions or memory estimate exceed the limits, a 20,000-level BVH.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -156,6 +156,9 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
 
   const std::string good_bvh = dir.write("good.bvh", kGoodBvh);
   const std::string regular = dir.write("regular_file", "x\n");
+  std::string deep = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  for (int i = 0; i < 20000; ++i) deep += "JOINT j\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  const std::string deep_bvh = dir.write("deep.bvh", deep);
   const std::string huge_tns = dir.write("huge_dims.tns", "tns 1\nx f32 2 4000000000 4000000000\n1 2\n");
   const std::string ndim_tns = dir.write("ndim.tns", "tns 1\nx f32 70\n");
   const std::string name_tns = dir.write("long_name.tns", "tns 1\n" + std::string(200000, 'a') + " f32 0\n1\n");
@@ -205,10 +208,10 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
       {"inspect", dir_bvh}, {"inspect", dir_csv}, {"inspect", dir_txt}, {"inspect", folder},
       {"inspect", empty["txt"]}, {"inspect", empty["csv"]}, {"inspect", empty["bvh"]},
       {"inspect", bin["txt"]}, {"inspect", bin["csv"]}, {"inspect", bin["bvh"]},
-      {"inspect", long_csv}, {"inspect", csv_nul}, {"inspect", dir.file("missing.bvh")},
+      {"inspect", deep_bvh}, {"inspect", long_csv}, {"inspect", csv_nul}, {"inspect", dir.file("missing.bvh")},
       // fk, convert
       {"fk", "--bvh", dir_bvh, "--out", out_file}, {"fk", "--bvh", bin["bvh"], "--out", out_file},
-      {"fk", "--bvh", good_bvh, "--out", folder},
+      {"fk", "--bvh", deep_bvh, "--out", out_file}, {"fk", "--bvh", good_bvh, "--out", folder},
       {"convert", "--in", dir_csv, "--out", out_file}, {"convert", "--in", bin["csv"], "--out", out_file},
       {"convert", "--in", long_csv, "--out", out_file}, {"convert", "--in", bin["txt"], "--out", out_file},
       {"convert", "--in", good_bvh, "--out", folder},
