@@ -2,7 +2,7 @@
 #   cmake -B build-cmake -DRESCHUNK_NATIVE=ON -DRESCHUNK_WERROR=OFF && cmake --build build-cmake -j
 #   ctest --test-dir build-cmake
 cmake_minimum_required(VERSION 3.20)
-project(reschunk CXX)
+project(reschunk C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +27,9 @@ find_package(Threads REQUIRED)
 
 file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(FILTER LIB_SOURCES EXCLUDE REGEX "/src/app/")
+list(FILTER LIB_SOURCES EXCLUDE REGEX "/src/infer/")
+# The inference core (docs/inference.md): no exceptions, no RTTI; links into C with -lm alone.
+file(GLOB_RECURSE INFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/infer/*.cpp)
 file(GLOB_RECURSE APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 
@@ -49,6 +52,18 @@ set_target_properties(reschunk_lib PROPERTIES OUTPUT_NAME reschunk)
 target_include_directories(reschunk_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(reschunk_lib PUBLIC Threads::Threads)
 
+add_library(reschunk_infer STATIC ${INFER_SOURCES})
+target_include_directories(reschunk_infer PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(reschunk_infer PRIVATE -fno-exceptions -fno-rtti)
+target_link_libraries(reschunk_lib PUBLIC reschunk_infer)
+
+# The documented C example, built with the C compiler against the header and -lm only.
+add_executable(infer_example ${CMAKE_SOURCE_DIR}/docs/examples/infer_example.c)
+set_target_properties(infer_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON LINKER_LANGUAGE C)
+target_include_directories(infer_example PRIVATE ${CMAKE_SOURCE_DIR}/src/infer)
+target_link_libraries(infer_example PRIVATE $<TARGET_FILE:reschunk_infer> m)
+add_dependencies(infer_example reschunk_infer)
+
 add_executable(reschunk ${APP_SOURCES})
 target_link_libraries(reschunk PRIVATE reschunk_lib)
 
@@ -60,7 +75,7 @@ if(GTest_FOUND)
   target_link_libraries(reschunk_tests PRIVATE reschunk_lib GTest::gtest GTest::gtest_main)
   add_test(NAME reschunk_tests COMMAND reschunk_tests)
   set_tests_properties(reschunk_tests PROPERTIES ENVIRONMENT
-    "RESCHUNK_BIN=$<TARGET_FILE:reschunk>;RESCHUNK_SOURCE=${CMAKE_SOURCE_DIR}")
+    "RESCHUNK_BIN=$<TARGET_FILE:reschunk>;RESCHUNK_INFER_EXAMPLE=$<TARGET_FILE:infer_example>;RESCHUNK_SOURCE=${CMAKE_SOURCE_DIR}")
 else()
   message(WARNING "GoogleTest not found (Debian: apt-get install libgtest-dev): tests not built")
 endif()

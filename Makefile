@@ -7,11 +7,47 @@
 #   NATIVE=0          portable build (no -march=native)
 #   WERROR=1          warnings are errors (CI)
 #   DEBUG=1           -O0 -g with sanitizers
+#   make cross-test ARCH=aarch64|armhf|s390x
+#                     cross-build library, program and tests with Debian's cross compilers into
+#                     build-ARCH/ and run the whole suite under qemu-user (docs/cross_build.md)
 BUILD   ?= build
 NATIVE  ?= 1
 WERROR  ?= 0
 DEBUG   ?= 0
 CXX     ?= g++
+CC      ?= gcc
+AR      ?= ar
+ARCH    ?=
+
+# Cross builds: every tool comes from the target's toolchain (never the host's ar or g++).
+ifneq ($(ARCH),)
+  CROSS_aarch64 := aarch64-linux-gnu
+  CROSS_armhf   := arm-linux-gnueabihf
+  CROSS_s390x   := s390x-linux-gnu
+  TRIPLE := $(CROSS_$(ARCH))
+  ifeq ($(TRIPLE),)
+    $(error ARCH must be aarch64, armhf or s390x, got '$(ARCH)')
+  endif
+  QEMU_aarch64 := qemu-aarch64
+  QEMU_armhf   := qemu-arm
+  QEMU_s390x   := qemu-s390x
+  QEMU  := $(QEMU_$(ARCH)) -L /usr/$(TRIPLE)
+  CXX   := $(TRIPLE)-g++
+  CC    := $(TRIPLE)-gcc
+  AR    := $(TRIPLE)-ar
+  BUILD := build-$(ARCH)
+  NATIVE := 0
+  # armhf: Debian's baseline is ARMv7 + VFPv3-D16; NEON (-mfpu=neon) is what the GEMM kernel
+  # vectorises for. ARM_FPU= (empty) builds for the plain baseline.
+  ARM_FPU ?= neon
+  ifeq ($(ARCH),armhf)
+    ifneq ($(ARM_FPU),)
+      ARCH_FLAGS := -mfpu=$(ARM_FPU)
+    endif
+  endif
+  # Tests only drive the library: -O1 compiles them much faster; the library keeps -O3.
+  TEST_OPT := -O1
+endif
 
 # Build in parallel on all cores unless the caller chose -j.
 ifeq (,$(filter -j%,$(MAKEFLAGS)))
@@ -26,6 +62,7 @@ ifeq ($(DEBUG),1)
 else
   CXXFLAGS += -O3
 endif
+CXXFLAGS += $(ARCH_FLAGS)
 ifeq ($(NATIVE),1)
   CXXFLAGS += -march=native
   # Some AVX-512 targets (e.g. -march=rocketlake) default to 256-bit vectors; the GEMM kernel's
@@ -42,42 +79,94 @@ LDLIBS += -pthread
 # Files whose inner loops are allowed to contract a*b+c into FMA (docs/numerics.md).
 FMA_SOURCES := src/core/gemm_kernel.cpp
 
-LIB_SOURCES  := $(sort $(shell find src -name '*.cpp' ! -path 'src/app/*'))
+LIB_SOURCES  := $(sort $(shell find src -name '*.cpp' ! -path 'src/app/*' ! -path 'src/infer/*'))
+# The inference core (src/infer, docs/inference.md): no exceptions, no RTTI, no C++ runtime;
+# libreschunk_infer.a links into a C program with -lm alone.
+INFER_SOURCES := $(sort $(shell find src/infer -name '*.cpp'))
+INFER_FLAGS   := -fno-exceptions -fno-rtti
 APP_SOURCES  := $(sort $(shell find src/app -name '*.cpp'))
 TEST_SOURCES := $(sort $(shell find tests -name '*.cpp'))
 
 LIB_OBJECTS  := $(LIB_SOURCES:%.cpp=$(BUILD)/obj/%.o)
+INFER_OBJECTS := $(INFER_SOURCES:%.cpp=$(BUILD)/obj/%.o)
 APP_OBJECTS  := $(APP_SOURCES:%.cpp=$(BUILD)/obj/%.o)
 TEST_OBJECTS := $(TEST_SOURCES:%.cpp=$(BUILD)/obj/%.o)
 
 LIB   := $(BUILD)/libreschunk.a
+INFER_LIB := $(BUILD)/libreschunk_infer.a
+INFER_EXAMPLE := $(BUILD)/infer_example
 APP   := $(BUILD)/reschunk
 TESTS := $(BUILD)/reschunk_tests
 
 GTEST_LIBS := -lgtest -lgtest_main
+ifneq ($(ARCH),)
+  # GoogleTest from its Debian source package, compiled by the same cross compiler.
+  GTEST_SRC     := /usr/src/googletest/googletest
+  GTEST_INCLUDE := -isystem $(GTEST_SRC)/include
+  GTEST_LIB     := $(BUILD)/gtest/libgtest.a
+  GTEST_LIBS    := $(GTEST_LIB)
+endif
 
-.PHONY: all test demo clean bench
-all: $(APP)
+.PHONY: all test demo clean bench cross-test cross-tools
+all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast $(KERNEL_FLAGS),) -c $< -o $@
 
-$(BUILD)/obj/tests/%.o: CXXFLAGS += -Itests
+$(BUILD)/obj/src/infer/%.o: CXXFLAGS += $(INFER_FLAGS)
+
+$(BUILD)/obj/tests/%.o: CXXFLAGS += -Itests $(GTEST_INCLUDE) $(TEST_OPT)
 
 $(LIB): $(LIB_OBJECTS)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
-$(APP): $(APP_OBJECTS) $(LIB)
+$(INFER_LIB): $(INFER_OBJECTS)
+	@mkdir -p $(dir $@)
+	rm -f $@ && $(AR) rcs $@ $^
+
+# The documented C example: C99, the header only, linked with the C driver and -lm alone.
+$(INFER_EXAMPLE): docs/examples/infer_example.c src/infer/reschunk_infer.h $(INFER_LIB)
+	$(CC) -std=c99 -Wall -Wextra -Wpedantic $(if $(filter 1,$(WERROR)),-Werror,) -O2 $(ARCH_FLAGS) -Isrc/infer \
+	  docs/examples/infer_example.c $(INFER_LIB) -lm -o $@
+
+$(APP): $(APP_OBJECTS) $(LIB) $(INFER_LIB)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
-$(TESTS): $(TEST_OBJECTS) $(LIB)
-	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(GTEST_LIBS) $(LDLIBS)
+$(TESTS): $(TEST_OBJECTS) $(LIB) $(INFER_LIB) $(GTEST_LIB)
+	$(CXX) $(CXXFLAGS) $(LDFLAGS) $(TEST_OBJECTS) $(LIB) $(INFER_LIB) -o $@ $(GTEST_LIBS) $(LDLIBS)
+
+$(BUILD)/gtest/libgtest.a:
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++20 -O1 -isystem $(GTEST_SRC)/include -I$(GTEST_SRC) $(ARCH_FLAGS) -c $(GTEST_SRC)/src/gtest-all.cc -o $(BUILD)/gtest/gtest-all.o
+	$(CXX) -std=c++20 -O1 -isystem $(GTEST_SRC)/include -I$(GTEST_SRC) $(ARCH_FLAGS) -c $(GTEST_SRC)/src/gtest_main.cc -o $(BUILD)/gtest/gtest_main.o
+	rm -f $@ && $(AR) rcs $@ $(BUILD)/gtest/gtest-all.o $(BUILD)/gtest/gtest_main.o
 
 # The whole default suite. Data tests skip (with a message) unless data are unpacked; see README.
-test: $(APP) $(TESTS)
-	cd $(BUILD) && RESCHUNK_BIN=$(abspath $(APP)) RESCHUNK_SOURCE=$(CURDIR) ./reschunk_tests
+test: $(APP) $(TESTS) $(INFER_EXAMPLE)
+	cd $(BUILD) && RESCHUNK_BIN=$(abspath $(APP)) RESCHUNK_INFER_EXAMPLE=$(abspath $(INFER_EXAMPLE)) \
+	  RESCHUNK_SOURCE=$(CURDIR) ./reschunk_tests
+
+# Cross: the tests run under qemu-user with the target's sysroot; they start the program
+# through a wrapper script (the host shell cannot exec a foreign binary without binfmt_misc).
+ifneq ($(ARCH),)
+cross-test: cross-tools
+	$(MAKE) ARCH=$(ARCH) $(APP) $(TESTS) $(INFER_EXAMPLE)
+	for p in reschunk infer_example; do \
+	  printf '#!/bin/sh\nexec $(QEMU) "$$(dirname "$$0")/%s" "$$@"\n' $$p > $(BUILD)/$$p-qemu && chmod +x $(BUILD)/$$p-qemu; done
+	cd $(BUILD) && RESCHUNK_BIN=$(abspath $(BUILD))/reschunk-qemu RESCHUNK_INFER_EXAMPLE=$(abspath $(BUILD))/infer_example-qemu \
+	  RESCHUNK_SOURCE=$(CURDIR) $(QEMU) ./reschunk_tests
+
+# Installs the cross compiler, qemu-user and the GoogleTest sources when missing (Debian names).
+cross-tools:
+	@command -v $(CXX) >/dev/null && command -v $(QEMU_$(ARCH)) >/dev/null && [ -f $(GTEST_SRC)/src/gtest-all.cc ] || \
+	  (apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+	     g++-$(TRIPLE) qemu-user googletest)
+else
+cross-test cross-tools:
+	@echo "usage: make cross-test ARCH=aarch64|armhf|s390x" >&2; exit 2
+endif
 
 demo: $(APP)
 	$(APP) demo
@@ -90,4 +179,4 @@ bench: $(APP)
 clean:
 	rm -rf $(BUILD)
 
--include $(LIB_OBJECTS:.o=.d) $(APP_OBJECTS:.o=.d) $(TEST_OBJECTS:.o=.d)
+-include $(LIB_OBJECTS:.o=.d) $(INFER_OBJECTS:.o=.d) $(APP_OBJECTS:.o=.d) $(TEST_OBJECTS:.o=.d)

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "app/bench_model.hpp"
@@ -108,7 +109,12 @@ int bench_infer(const Args& args) {
   Flags f("bench infer");
   declare_common(f, "30");
   f.add_bool("skip-unused", "leave out the encoder, clustering and coarse branch (same prediction)");
+  f.add("engine", "model (ResChunk::predict) or core (the inference core on the exported blob, one thread)", "model");
   if (!f.parse(args)) return 0;
+  const std::string engine = f.str("engine");
+  if (engine != "model" && engine != "core") rc::fail("bench infer: --engine must be model or core, got '" + engine + "'");
+  if (engine == "core" && f.has("threads") && f.integer("threads") != 1)
+    rc::fail("bench infer: --engine core runs on one thread; give --threads 1 or leave it out");
   apply_thread_flag(f);
   keep_freed_memory();
   const int64_t B = f.has("batch") ? f.integer("batch") : 1;
@@ -118,6 +124,7 @@ int bench_infer(const Args& args) {
   cfg.eval_skip_unused = f.flag("skip-unused");
   model::ResChunk m(cfg, uint64_t(f.integer("seed")));
   const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2);
+  if (engine == "core") return bench_infer_core(m, x, warmup, reps);
   core::Rng rng(4);
   std::vector<double> ms;
   for (int64_t i = 0; i < warmup + reps; ++i) {

@@ -3,11 +3,17 @@
 // Both take the words after the sub-benchmark name and return the exit status.
 #pragma once
 
+#include <cstdint>
+
 #include "app/commands.hpp"
+#include "core/tensor.hpp"
+#include "model/reschunk.hpp"
 
 namespace rc::app {
 
 int bench_train(const Args& args);
 int bench_infer(const Args& args);
+// bench infer --engine core (bench_core.cpp): rc_predict on the blob of `model`, input x.
+int bench_infer_core(const model::ResChunk& model, const core::Tensor& x, int64_t warmup, int64_t reps);
 
 }  // namespace rc::app

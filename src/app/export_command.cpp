@@ -1,13 +1,20 @@
 // `reschunk export` / `reschunk import`: checkpoint <-> tns state dict with the reference
 // (PyTorch) names (train/tns_exchange.hpp, docs/checkpoint_format.md "Exchange with PyTorch").
 //   reschunk export --checkpoint run/best.ckpt --out best.tns
+//   reschunk export --checkpoint run/best.ckpt --format blob --out best.rcb      (docs/blob_format.md)
+//   reschunk export --checkpoint run/best.ckpt --format c-array --out model.c    (same bytes, for flash)
 //   reschunk import --tns state_dict.tns --config model.cfg --out model.ckpt [--prefix after.]
 #include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "core/tns.hpp"
+#include "deploy/blob_writer.hpp"
+#include "motion/text_io.hpp"
 #include "train/checkpoint.hpp"
 #include "train/tns_exchange.hpp"
 
@@ -16,9 +23,30 @@ namespace rc::app {
 int cmd_export(const Args& args) {
   Flags flags("reschunk export");
   flags.add("checkpoint", "a checkpoint (training or model)");
-  flags.add("out", "tns file to write (state dict under the reference names)");
+  flags.add("out", "file to write");
+  flags.add("format", "tns (state dict under the reference names), blob (weights blob for the inference core) "
+                      "or c-array (the blob's bytes as C source)", "tns");
+  flags.add("symbol", "c-array: name of the array", "reschunk_model");
   if (!flags.parse(args)) return 0;
+  const std::string format = flags.str("format");
+  if (format != "tns" && format != "blob" && format != "c-array")
+    fail("reschunk export: --format must be tns, blob or c-array, got '" + format + "'");
   const train::CheckpointFile ckpt = train::read_checkpoint_file(flags.str("checkpoint"));
+  if (format != "tns") {
+    const std::unique_ptr<model::ResChunk> m = train::load_model(ckpt);
+    core::Bundle state;
+    state.source = flags.str("checkpoint");
+    m->save_state(state);
+    const std::vector<unsigned char> blob = deploy::make_blob(m->config(), state);
+    if (format == "blob") {
+      motion::write_text_file_atomic(flags.str("out"), std::string(blob.begin(), blob.end()));
+    } else {
+      motion::write_text_file_atomic(flags.str("out"), deploy::blob_c_array(blob, flags.str("symbol")));
+    }
+    std::cout << "wrote " << flags.str("out") << ": " << (format == "blob" ? "weights blob" : "C array of the weights blob")
+              << ", " << blob.size() << " bytes\n";
+    return 0;
+  }
   const core::Bundle b = train::export_to_bundle(ckpt);
   core::write_tns(flags.str("out"), b);
   std::cout << "wrote " << flags.str("out") << ": " << b.names().size() << " state-dict entries\n";

@@ -1,5 +1,6 @@
 // `reschunk inspect FILE`: a summary of a motion file (expmap text .txt, BVH .bvh, CSV .csv):
 // joints, frames, frame rate, value ranges per channel group and the count of NaN/Inf values.
+// A weights blob (.rcb, docs/blob_format.md) is validated and summarised the same way.
 // Non-finite values are read (not refused) here so a damaged file can be diagnosed; any other
 // malformation is still an error naming file:line.
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "deploy/blob_writer.hpp"
 #include "motion/bvh.hpp"
 #include "motion/csv_motion.hpp"
 #include "motion/expmap_text.hpp"
@@ -120,13 +122,18 @@ int inspect_csv(const std::string& path) {
 
 int cmd_inspect(const Args& args) {
   Flags flags("reschunk inspect");
-  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv");
+  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv; or a weights blob .rcb");
   if (!flags.parse(args)) return 0;
   const std::string path = flags.str("FILE");
+  if (has_suffix(path, ".rcb")) {
+    const std::string bytes = motion::read_text_file(path);
+    std::cout << deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), path);
+    return 0;
+  }
   if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
   if (has_suffix(path, ".csv")) return inspect_csv(path);
   if (has_suffix(path, ".txt")) return inspect_expmap(path);
-  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh or .csv");
+  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh, .csv or .rcb");
 }
 
 }  // namespace rc::app

@@ -1,0 +1,217 @@
+// Blob writer, C-array writer and blob summary (see blob_writer.hpp, docs/blob_format.md).
+#include "deploy/blob_writer.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "core/error.hpp"
+#include "infer/blob_format.hpp"
+#include "infer/blob_view.hpp"
+#include "infer/checksum.hpp"
+#include "infer/reschunk_infer.h"
+#include "nn/batch_norm.hpp"
+
+namespace rc::deploy {
+
+using namespace rc::infer;
+
+namespace {
+
+constexpr uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
+
+const char* const kGcRole[3] = {"weight", "att", "bias"};
+const char* const kBnRole[4] = {"weight", "bias", "running_mean", "running_var"};
+
+struct Layout {
+  uint32_t K, F, Tin, T, n;
+  uint32_t in(uint32_t layer) const { return layer == 0 ? Tin : F; }
+  uint32_t out(uint32_t layer) const { return layer == out_layer(n) ? T : F; }
+  void dims(uint32_t layer, uint32_t role, uint32_t* d0, uint32_t* d1) const {
+    *d1 = 1;
+    if (role == kWeight) *d0 = in(layer), *d1 = out(layer);
+    else if (role == kAtt) *d0 = K, *d1 = K;
+    else if (role == kBias) *d0 = out(layer);
+    else *d0 = K * out(layer);
+  }
+  uint32_t roles(uint32_t layer) const { return layer == out_layer(n) ? kOutRoles : kRoles; }
+};
+
+std::string fmt_bytes(uint64_t b) {
+  char s[64];
+  std::snprintf(s, sizeof s, "%llu bytes (%.2f MiB)", static_cast<unsigned long long>(b), double(b) / 1048576.0);
+  return s;
+}
+
+}  // namespace
+
+std::string blob_tensor_name(uint32_t n, uint32_t layer, uint32_t role) {
+  // Appends only: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
+  std::string name;
+  const bool bn = role >= kBnWeight;
+  if (layer == 0) {
+    name = bn ? "start_gcn.bn1d." : "start_gcn.gcn.";
+  } else if (layer == out_layer(n)) {
+    name = "end_gcn_1.3.gcn.";
+  } else {
+    const bool decoder = layer >= decoder_layer(n, 0);
+    const uint32_t i = decoder ? layer - decoder_layer(n, 0) : (layer - 1) % 6;
+    if (decoder) {
+      name = "end_gcn_1.";
+    } else {
+      name = "gc_block_";
+      name += std::to_string((layer - 1) / 6 + 1);
+      name += '.';
+    }
+    name += std::to_string(i / 2);
+    name += bn ? ".bn" : ".gc";
+    name += std::to_string(i % 2 + 1);
+    name += '.';
+  }
+  name += bn ? kBnRole[role - kBnWeight] : kGcRole[role];
+  return name;
+}
+
+std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundle& state) {
+  cfg.validate();
+  const std::vector<int> lengths = cfg.chunk_lengths();
+  const uint32_t n = uint32_t(lengths.size());
+  const Layout lay{uint32_t(cfg.nodes()), uint32_t(cfg.hidden), uint32_t(cfg.t_in), uint32_t(cfg.t_out), n};
+  const bool chunk_level = cfg.one_chunk_global_residual || cfg.residual_mode == model::ResidualMode::ChunkLevel;
+  if (uint32_t(cfg.num_joints) > kMaxJoints || lay.Tin > kMaxFrames || lay.T > kMaxFrames || lay.F > kMaxHidden)
+    rc::fail("blob: the configuration exceeds the inference core's limits (joints <= 1024, frames <= 4096, hidden <= 8192)");
+
+  const uint64_t dir = align16(kHeaderBytes + 4ull * n);
+  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(n));
+  // Offsets: tensors in canonical order, each 16-byte aligned.
+  std::vector<uint64_t> offsets;
+  uint64_t at = data;
+  for (uint32_t layer = 0; layer < layer_count(n); ++layer)
+    for (uint32_t role = 0; role < lay.roles(layer); ++role) {
+      uint32_t d0, d1;
+      lay.dims(layer, role, &d0, &d1);
+      offsets.push_back(at);
+      at = align16(at + 4ull * d0 * d1);
+    }
+  const uint64_t total = at + kTrailerBytes;  // at is 16-aligned, so total - 8 is a multiple of 8
+  std::vector<unsigned char> blob(size_t(total), 0);
+  unsigned char* p = blob.data();
+  std::memcpy(p, kBlobMagic, 8);
+  store_u32(p + hdr::version, kBlobVersion);
+  store_u32(p + hdr::bom, kByteOrderMark);
+  store_u64(p + hdr::total_bytes, total);
+  store_u32(p + hdr::joints, uint32_t(cfg.num_joints));
+  store_u32(p + hdr::nodes, lay.K);
+  store_u32(p + hdr::t_in, lay.Tin);
+  store_u32(p + hdr::t_out, lay.T);
+  store_u32(p + hdr::hidden, lay.F);
+  store_u32(p + hdr::n_chunks, n);
+  store_u32(p + hdr::flags, (cfg.use_pono ? kFlagPono : 0u) | (chunk_level ? kFlagChunkLevel : 0u));
+  store_u32(p + hdr::n_tensors, tensor_count(n));
+  // The epsilons as the model computes with them: the shortest decimal of the float32 value.
+  store_u64(p + hdr::bn_eps, std::bit_cast<uint64_t>(nn::decimal_of(cfg.bn_eps)));
+  store_u64(p + hdr::pono_eps, std::bit_cast<uint64_t>(nn::decimal_of(cfg.pono_eps)));
+  store_u32(p + hdr::dir_offset, uint32_t(dir));
+  store_u32(p + hdr::data_offset, uint32_t(data));
+  for (uint32_t c = 0; c < n; ++c) store_u32(p + kHeaderBytes + 4 * c, uint32_t(lengths[c]));
+
+  size_t idx = 0;
+  for (uint32_t layer = 0; layer < layer_count(n); ++layer)
+    for (uint32_t role = 0; role < lay.roles(layer); ++role, ++idx) {
+      uint32_t d0, d1;
+      lay.dims(layer, role, &d0, &d1);
+      const std::string name = blob_tensor_name(n, layer, role);
+      if (!state.has_f32(name)) rc::fail(state.source + ": state entry '" + name + "' is missing (needed for the blob)");
+      const core::Tensor& t = state.f32(name);
+      if (t.numel() != int64_t(d0) * d1 || (d1 > 1 ? t.ndim() != 2 || t.dim(0) != d0 : t.ndim() != 1))
+        rc::fail(state.source + ": state entry '" + name + "' has shape " + core::shape_str(t.shape()) +
+                 ", the blob needs " + core::shape_str(d1 > 1 ? core::Shape{d0, d1} : core::Shape{d0}));
+      unsigned char* e = p + dir + kDirEntryBytes * idx;
+      store_u32(e, layer);
+      store_u32(e + 4, role);
+      store_u32(e + 8, d0);
+      store_u32(e + 12, d1);
+      store_u64(e + 16, offsets[idx]);
+      unsigned char* dst = p + offsets[idx];
+      for (int64_t i = 0; i < t.numel(); ++i) {
+        if (!std::isfinite(t[i])) rc::fail(state.source + ": state entry '" + name + "' holds a non-finite value");
+        store_u32(dst + 4 * i, std::bit_cast<uint32_t>(t[i]));
+      }
+    }
+  store_u64(p + total - kTrailerBytes, blob_checksum(p, size_t(total - kTrailerBytes)));
+  return blob;
+}
+
+std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol) {
+  bool ok = !symbol.empty() && !(symbol[0] >= '0' && symbol[0] <= '9');
+  for (char c : symbol) ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
+  if (!ok) rc::fail("c-array: '" + symbol + "' is not a C identifier");
+  std::string s;
+  s.reserve(blob.size() * 5 + 512);
+  s += "/* ResChunk weights blob (docs/blob_format.md), " + std::to_string(blob.size()) +
+       " bytes, for reschunk_infer.h.\n   Written by `reschunk export --format c-array`; the bytes equal the .rcb file. */\n";
+  s += "#include <stddef.h>\n\n";
+  s += "#if defined(__GNUC__)\n__attribute__((aligned(16)))\n#endif\n";
+  s += "const unsigned char " + symbol + "[" + std::to_string(blob.size()) + "] = {\n";
+  char b[8];
+  for (size_t i = 0; i < blob.size(); ++i) {
+    std::snprintf(b, sizeof b, "%u,", unsigned(blob[i]));
+    s += b;
+    if (i % 20 == 19) s += '\n';
+  }
+  s += "\n};\nconst size_t " + symbol + "_bytes = " + std::to_string(blob.size()) + ";\n";
+  return s;
+}
+
+std::string describe_blob(const std::vector<unsigned char>& bytes, const std::string& source) {
+  // The core needs a 16-byte aligned blob; a vector's data may not be, so copy.
+  std::vector<uint64_t> aligned((bytes.size() + 15) / 8);
+  std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  const void* blob = aligned.data();
+  BlobView v;
+  const int code = parse_blob(blob, bytes.size(), &v);
+  if (code != RC_OK) rc::fail(source + ": " + rc_error_string(code));
+  char line[256];
+  std::string s = "file: " + source + "\nformat: ResChunk weights blob, version " + std::to_string(kBlobVersion) + "\n";
+  std::snprintf(line, sizeof line,
+                "config: joints %u, nodes %u, t_in %u, t_out %u, hidden %u, chunks %u, gate %s, residual %s\n", v.joints,
+                v.nodes, v.t_in, v.t_out, v.hidden, v.n_chunks, (v.flags & kFlagPono) ? "pono" : "sum (no PONO)",
+                (v.flags & kFlagChunkLevel) ? "chunk-level" : "frame-cumulative");
+  s += line;
+  s += "chunk lengths:";
+  for (uint32_t c = 0; c < v.n_chunks; ++c) {
+    s += ' ';
+    s += std::to_string(v.chunk_length(c));
+  }
+  std::snprintf(line, sizeof line, "\nbn_eps %.17g, pono_eps %.17g\n", v.bn_eps, v.pono_eps);
+  s += line;
+  uint64_t floats = 0;
+  const uint32_t layers = layer_count(v.n_chunks);
+  for (uint32_t layer = 0; layer < layers; ++layer)
+    for (uint32_t role = 0; role < (layer + 1 == layers ? kOutRoles : kRoles); ++role)
+      floats += uint64_t(v.tensor_dim(layer, role, 0)) * v.tensor_dim(layer, role, 1);
+  std::snprintf(line, sizeof line, "tensors: %u in %u layers, %llu float32 values\n", tensor_count(v.n_chunks), layers,
+                static_cast<unsigned long long>(floats));
+  s += line;
+  s += "blob: " + fmt_bytes(v.total_bytes) + "\n";
+  std::snprintf(line, sizeof line, "checksum: %016llx (ok)\n", static_cast<unsigned long long>(v.checksum));
+  s += line;
+  s += "arena at batch 1: " + fmt_bytes(rc_arena_bytes(blob, bytes.size(), 1)) + "\n";
+  s += "arena at batch 128: " + fmt_bytes(rc_arena_bytes(blob, bytes.size(), 128)) + "\n";
+  s += "\n  layer role  shape          offset  name\n";
+  for (uint32_t layer = 0; layer < layers; ++layer)
+    for (uint32_t role = 0; role < (layer + 1 == layers ? kOutRoles : kRoles); ++role) {
+      const uint32_t d0 = v.tensor_dim(layer, role, 0), d1 = v.tensor_dim(layer, role, 1);
+      char shape[48];
+      if (d1 > 1) std::snprintf(shape, sizeof shape, "[%u, %u]", d0, d1);
+      else std::snprintf(shape, sizeof shape, "[%u]", d0);
+      std::snprintf(line, sizeof line, "  %5u %4u  %-13s %8llu  %s\n", layer, role, shape,
+                    static_cast<unsigned long long>(v.tensor_offset(layer, role)),
+                    blob_tensor_name(v.n_chunks, layer, role).c_str());
+      s += line;
+    }
+  return s;
+}
+
+}  // namespace rc::deploy

@@ -1,0 +1,121 @@
+// Blob validation and in-place access (see blob_view.hpp, docs/blob_format.md).
+#include "infer/blob_view.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "infer/blob_format.hpp"
+#include "infer/checksum.hpp"
+#include "infer/reschunk_infer.h"
+
+namespace rc::infer {
+namespace {
+
+constexpr uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
+
+// Expected shape of (layer, role) for a configuration: {dim0, dim1}.
+void expected_dims(const BlobView& v, uint32_t layer, uint32_t role, uint32_t* d0, uint32_t* d1) {
+  const uint32_t K = v.nodes, F = v.hidden;
+  const bool first = layer == 0, last = layer == out_layer(v.n_chunks);
+  const uint32_t in = first ? v.t_in : F, out = last ? v.t_out : F;
+  *d1 = 1;
+  switch (role) {
+    case kWeight: *d0 = in, *d1 = out; break;
+    case kAtt: *d0 = K, *d1 = K; break;
+    case kBias: *d0 = out; break;
+    default: *d0 = K * out; break;  // BatchNorm over the K*out (node, feature) columns
+  }
+}
+
+bool finite_positive(double d) { return std::isfinite(d) && d > 0.0; }
+
+}  // namespace
+
+uint32_t BlobView::chunk_length(uint32_t c) const { return load_u32(base + kHeaderBytes + 4 * c); }
+
+uint64_t BlobView::tensor_offset(uint32_t layer, uint32_t role) const {
+  const unsigned char* e = base + load_u32(base + hdr::dir_offset) + kDirEntryBytes * tensor_index(layer, role);
+  return load_u64(e + 16);
+}
+
+uint32_t BlobView::tensor_dim(uint32_t layer, uint32_t role, int which) const {
+  const unsigned char* e = base + load_u32(base + hdr::dir_offset) + kDirEntryBytes * tensor_index(layer, role);
+  return load_u32(e + 8 + 4 * which);
+}
+
+int parse_blob(const void* blob, size_t blob_bytes, BlobView* view) {
+  if (!blob || !view) return RC_ERR_NULL;
+  if (reinterpret_cast<uintptr_t>(blob) % kBlobAlign != 0) return RC_ERR_ALIGNMENT;
+  const unsigned char* p = static_cast<const unsigned char*>(blob);
+  if (blob_bytes < 16) return RC_ERR_TRUNCATED;
+  for (size_t i = 0; i < 8; ++i)
+    if (p[i] != kBlobMagic[i]) return RC_ERR_MAGIC;
+  if (load_u32(p + hdr::version) != kBlobVersion) return RC_ERR_VERSION;
+  if (load_u32(p + hdr::bom) != kByteOrderMark) return RC_ERR_BYTE_ORDER;
+  if (blob_bytes < kHeaderBytes + kTrailerBytes) return RC_ERR_TRUNCATED;
+  const uint64_t total = load_u64(p + hdr::total_bytes);
+  if (total > blob_bytes) return RC_ERR_TRUNCATED;
+  if (total < kHeaderBytes + kTrailerBytes || total % 8 != 0) return RC_ERR_MALFORMED;
+  const uint64_t stored = load_u64(p + total - kTrailerBytes);
+  if (blob_checksum(p, size_t(total - kTrailerBytes)) != stored) return RC_ERR_CHECKSUM;
+
+  BlobView v;
+  v.base = p;
+  v.total_bytes = total;
+  v.checksum = stored;
+  v.joints = load_u32(p + hdr::joints);
+  v.nodes = load_u32(p + hdr::nodes);
+  v.t_in = load_u32(p + hdr::t_in);
+  v.t_out = load_u32(p + hdr::t_out);
+  v.hidden = load_u32(p + hdr::hidden);
+  v.n_chunks = load_u32(p + hdr::n_chunks);
+  v.flags = load_u32(p + hdr::flags);
+  v.bn_eps = std::bit_cast<double>(load_u64(p + hdr::bn_eps));
+  v.pono_eps = std::bit_cast<double>(load_u64(p + hdr::pono_eps));
+  if (v.joints < 2 || v.joints > kMaxJoints || v.nodes != 3 * v.joints) return RC_ERR_MALFORMED;
+  if (v.t_in < 1 || v.t_in > kMaxFrames || v.t_out < 1 || v.t_out > kMaxFrames) return RC_ERR_MALFORMED;
+  if (v.hidden < 1 || v.hidden > kMaxHidden) return RC_ERR_MALFORMED;
+  if (v.n_chunks < 1 || v.n_chunks > v.t_out) return RC_ERR_MALFORMED;
+  if ((v.flags & ~kKnownFlags) != 0) return RC_ERR_MALFORMED;
+  if (!finite_positive(v.bn_eps) || !finite_positive(v.pono_eps)) return RC_ERR_MALFORMED;
+  if (load_u32(p + hdr::n_tensors) != tensor_count(v.n_chunks)) return RC_ERR_MALFORMED;
+
+  // Chunk lengths: >= 1 each, summing to t_out; chunk-level residuals read L frames back.
+  const uint64_t dir = align16(kHeaderBytes + 4ull * v.n_chunks);
+  if (load_u32(p + hdr::dir_offset) != dir) return RC_ERR_MALFORMED;
+  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(v.n_chunks));
+  if (load_u32(p + hdr::data_offset) != data || data > total - kTrailerBytes) return RC_ERR_MALFORMED;
+  uint32_t sum = 0;
+  for (uint32_t c = 0; c < v.n_chunks; ++c) {
+    const uint32_t L = v.chunk_length(c);
+    if (L < 1 || L > v.t_out) return RC_ERR_MALFORMED;
+    if ((v.flags & kFlagChunkLevel) && L > v.t_in) return RC_ERR_MALFORMED;
+    sum += L;
+  }
+  if (sum != v.t_out) return RC_ERR_MALFORMED;
+
+  // Directory: canonical order, expected shapes, aligned, ascending, inside [data, total - 8).
+  uint64_t next = data;
+  const uint32_t layers = layer_count(v.n_chunks);
+  for (uint32_t layer = 0; layer < layers; ++layer) {
+    const uint32_t roles = layer + 1 == layers ? kOutRoles : kRoles;
+    for (uint32_t role = 0; role < roles; ++role) {
+      const unsigned char* e = p + dir + kDirEntryBytes * tensor_index(layer, role);
+      uint32_t d0 = 0, d1 = 0;
+      expected_dims(v, layer, role, &d0, &d1);
+      if (load_u32(e) != layer || load_u32(e + 4) != role || load_u32(e + 8) != d0 || load_u32(e + 12) != d1)
+        return RC_ERR_MALFORMED;
+      const uint64_t off = load_u64(e + 16);
+      if (off % kBlobAlign != 0 || off < next) return RC_ERR_MALFORMED;
+      next = off + 4ull * d0 * d1;
+      if (next > total - kTrailerBytes) return RC_ERR_MALFORMED;
+    }
+  }
+  v.data_offset = data;
+  v.data_bytes = total - kTrailerBytes - data;
+  *view = v;
+  return RC_OK;
+}
+
+}  // namespace rc::infer

@@ -1,0 +1,30 @@
+// The workspace plan: where each intermediate of one rc_predict call lives in the caller's
+// arena, for a blob's configuration and a batch size. Sizes grow linearly with the batch;
+// everything is computed in 64 bits and refused if it does not fit in size_t (32-bit targets).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "infer/blob_view.hpp"
+
+namespace rc::infer {
+
+inline constexpr size_t kArenaAlign = 16;   // what the caller must provide
+inline constexpr size_t kRegionAlign = 64;  // each region starts on a cache line
+
+struct Plan {
+  // Float offsets of the regions from the 64-byte aligned start of the arena.
+  size_t h = 0, z = 0, t1 = 0, t2 = 0;  // [B, K, F] trunk state, block state, two layer outputs
+  size_t prod = 0;                      // [B, K, max(F, T)] the h W product of a GraphConv
+  size_t chunk = 0;                     // [B, K, t_out] the decoder output of one chunk
+  size_t stats = 0;                     // PONO statistics: 2F doubles (as 4F floats)
+  size_t weights = 0;                   // big-endian hosts: native copy of the tensor data
+  size_t weight_floats = 0;             // 0 on little-endian hosts
+  size_t bytes = 0;                     // arena bytes to ask for (includes alignment slack)
+};
+
+// false if batch < 1 or a size overflows size_t.
+bool make_plan(const BlobView& v, int batch, Plan* plan);
+
+}  // namespace rc::infer

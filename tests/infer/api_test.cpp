@@ -1,0 +1,284 @@
+// The C API's argument and blob validation: every bad argument and every kind of damaged blob is
+// an error code (never a crash, never an out-of-bounds read, y untouched), and the sizes it
+// reports are the ones it needs. Blob bytes come from a golden bundle's model.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/tns.hpp"
+#include "infer/blob_format.hpp"
+#include "infer/checksum.hpp"
+#include "infer/reschunk_infer.h"
+#include "infer_test_util.hpp"
+#include "support/paths.hpp"
+
+namespace rc::infer {
+namespace {
+
+using testing::Aligned;
+
+struct Fixture {
+  core::Bundle bundle = core::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
+  testing::BundleModel bm{bundle, "after."};
+  Aligned blob{bm.blob};
+  const core::Tensor& x = bundle.f32("x");
+  int batch = int(x.dim(0));
+  size_t arena_bytes = rc_arena_bytes(blob.data(), blob.bytes, batch);
+  Aligned arena{arena_bytes};
+  std::vector<float> y = std::vector<float>(size_t(batch) * 9 * 8, 7.0f);
+  int predict(const void* b, size_t bytes) {
+    return rc_predict(b, bytes, arena.data(), arena.bytes, x.data(), batch, y.data());
+  }
+  // Rewrites the checksum after a deliberate change, so the structural checks are reached.
+  void reseal(Aligned& a) const {
+    store_u64(a.data() + a.bytes - 8, blob_checksum(a.data(), a.bytes - 8));
+  }
+  bool y_untouched() const {
+    for (float v : y)
+      if (v != 7.0f) return false;
+    return true;
+  }
+};
+
+TEST(InferApi, ValidBlobPredictsAndReportsItsConfig) {
+  Fixture f;
+  rc_info info{};
+  ASSERT_EQ(rc_blob_info(f.blob.data(), f.blob.bytes, &info), RC_OK);
+  EXPECT_EQ(info.joints, 3);
+  EXPECT_EQ(info.nodes, 9);
+  EXPECT_EQ(info.t_in, 8);
+  EXPECT_EQ(info.t_out, 8);
+  EXPECT_EQ(info.n_chunks, 3);
+  EXPECT_EQ(f.predict(f.blob.data(), f.blob.bytes), RC_OK);
+  EXPECT_FALSE(f.y_untouched());
+  // Arena grows with the batch; batch < 1 has no size.
+  EXPECT_LT(rc_arena_bytes(f.blob.data(), f.blob.bytes, 1), rc_arena_bytes(f.blob.data(), f.blob.bytes, 2));
+  EXPECT_EQ(rc_arena_bytes(f.blob.data(), f.blob.bytes, 0), 0u);
+  EXPECT_EQ(rc_arena_bytes(f.blob.data(), f.blob.bytes, -3), 0u);
+  EXPECT_EQ(rc_arena_bytes(nullptr, f.blob.bytes, 1), 0u);
+}
+
+TEST(InferApi, BadArgumentsAreErrorCodes) {
+  Fixture f;
+  rc_info info{};
+  EXPECT_EQ(rc_blob_info(nullptr, f.blob.bytes, &info), RC_ERR_NULL);
+  EXPECT_EQ(rc_blob_info(f.blob.data(), f.blob.bytes, nullptr), RC_ERR_NULL);
+  const void* b = f.blob.data();
+  EXPECT_EQ(rc_predict(nullptr, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), f.batch, f.y.data()), RC_ERR_NULL);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, nullptr, f.arena.bytes, f.x.data(), f.batch, f.y.data()), RC_ERR_NULL);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, nullptr, f.batch, f.y.data()), RC_ERR_NULL);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), f.batch, nullptr), RC_ERR_NULL);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), 0, f.y.data()), RC_ERR_BATCH);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), -1, f.y.data()), RC_ERR_BATCH);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena_bytes - 1, f.x.data(), f.batch, f.y.data()),
+            RC_ERR_ARENA_SMALL);
+  // A larger batch needs a larger arena than the one given.
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), f.batch * 4, f.y.data()),
+            RC_ERR_ARENA_SMALL);
+  // Misaligned blob, arena, x, y.
+  Aligned shifted(f.blob.bytes + 16);
+  std::memcpy(shifted.data() + 4, f.blob.data(), f.blob.bytes);
+  EXPECT_EQ(rc_blob_info(shifted.data() + 4, f.blob.bytes, &info), RC_ERR_ALIGNMENT);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data() + 8, f.arena.bytes - 8, f.x.data(), f.batch, f.y.data()),
+            RC_ERR_ALIGNMENT);
+  std::vector<float> xs(f.x.values().begin(), f.x.values().end());
+  xs.push_back(0.0f);
+  const float* x_odd = reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(xs.data()) + 1);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, x_odd, f.batch, f.y.data()), RC_ERR_ALIGNMENT);
+  // y overlapping x or the arena.
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, xs.data(), f.batch, xs.data()), RC_ERR_OVERLAP);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), f.batch,
+                       reinterpret_cast<float*>(f.arena.data())),
+            RC_ERR_OVERLAP);
+  EXPECT_TRUE(f.y_untouched());
+}
+
+TEST(InferApi, NonFiniteInputIsRefused) {
+  Fixture f;
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+    std::vector<float> xs(f.x.values().begin(), f.x.values().end());
+    xs[xs.size() / 2] = bad;
+    EXPECT_EQ(rc_predict(f.blob.data(), f.blob.bytes, f.arena.data(), f.arena.bytes, xs.data(), f.batch, f.y.data()),
+              RC_ERR_INPUT);
+  }
+  EXPECT_TRUE(f.y_untouched());
+}
+
+TEST(InferApi, TruncatedBlobsAreRefusedAtEveryLength) {
+  Fixture f;
+  // Every prefix length (a copy of exactly that many bytes, so a read past it would be caught
+  // by the sanitizer build): never RC_OK.
+  const size_t step = f.blob.bytes / 97 + 1;
+  for (size_t n = 0; n < f.blob.bytes; n += (n < 200 ? 1 : step)) {
+    Aligned cut(n);
+    if (n) std::memcpy(cut.data(), f.blob.data(), n);
+    rc_info info;
+    const int rc = rc_blob_info(cut.data(), n, &info);
+    ASSERT_NE(rc, RC_OK) << "length " << n;
+    EXPECT_TRUE(rc == RC_ERR_TRUNCATED || rc == RC_ERR_MAGIC) << "length " << n << ": " << rc_error_string(rc);
+    EXPECT_EQ(rc_arena_bytes(cut.data(), n, 1), 0u);
+  }
+  // Extra bytes after the recorded end (e.g. flash page padding) are ignored.
+  Aligned longer(f.blob.bytes + 64);
+  std::memcpy(longer.data(), f.blob.data(), f.blob.bytes);
+  EXPECT_EQ(f.predict(longer.data(), longer.bytes), RC_OK);
+}
+
+TEST(InferApi, EveryFlippedBitIsCaughtByTheChecksumOrTheHeaderChecks) {
+  Fixture f;
+  // A flipped bit in each of many bytes spread over the whole blob (header, directory, weights,
+  // padding, the checksum itself).
+  const size_t step = f.blob.bytes / 499 + 1;
+  for (size_t i = 0; i < f.blob.bytes; i += (i < 256 ? 1 : step)) {
+    for (int bit : {0, 7}) {
+      Aligned bad(f.bm.blob);
+      bad.data()[i] ^= static_cast<unsigned char>(1u << bit);
+      const int rc = f.predict(bad.data(), bad.bytes);
+      ASSERT_NE(rc, RC_OK) << "byte " << i << " bit " << bit;
+    }
+  }
+  Aligned bad(f.bm.blob);
+  bad.data()[f.blob.bytes / 2] ^= 0x10;
+  EXPECT_EQ(f.predict(bad.data(), bad.bytes), RC_ERR_CHECKSUM);
+  EXPECT_TRUE(f.y_untouched());
+}
+
+TEST(InferApi, HeaderErrorsHaveTheirOwnCodes) {
+  Fixture f;
+  {
+    Aligned a(f.bm.blob);
+    a.data()[0] = 'X';
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_MAGIC);
+  }
+  {
+    Aligned a(f.bm.blob);
+    store_u32(a.data() + hdr::version, 2);
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_VERSION);
+  }
+  {
+    Aligned a(f.bm.blob);  // the byte-order mark as a big-endian writer would store it
+    store_u32(a.data() + hdr::bom, 0x0D0C0B0Au);
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_BYTE_ORDER);
+  }
+  {
+    Aligned a(f.bm.blob);  // a recorded size larger than the bytes given
+    store_u64(a.data() + hdr::total_bytes, a.bytes + 16);
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_TRUNCATED);
+  }
+}
+
+// Consistent checksums over inconsistent content: the structural checks must catch each.
+TEST(InferApi, MalformedContentWithAValidChecksumIsRefused) {
+  Fixture f;
+  struct Case {
+    const char* what;
+    size_t offset;
+    uint32_t value;
+  };
+  const size_t dir = load_u32(f.blob.data() + hdr::dir_offset);
+  const Case cases[] = {
+      {"nodes != 3 joints", hdr::nodes, 10},
+      {"joints 1", hdr::joints, 1},
+      {"t_out 0", hdr::t_out, 0},
+      {"t_in huge", hdr::t_in, 1u << 30},
+      {"hidden 0", hdr::hidden, 0},
+      {"more chunks than frames", hdr::n_chunks, 9},
+      {"unknown flag", hdr::flags, 8},
+      {"tensor count", hdr::n_tensors, 7},
+      {"directory offset", hdr::dir_offset, uint32_t(dir + 16)},
+      {"data offset", hdr::data_offset, 0},
+      {"chunk length 0", kHeaderBytes, 0},
+      {"chunk lengths not summing to t_out", kHeaderBytes + 4, 5},
+      {"directory: wrong layer", dir, 1},
+      {"directory: wrong role", dir + 4, 2},
+      {"directory: wrong shape", dir + 8, 9},
+      {"directory: misaligned offset", dir + 16, uint32_t(load_u32(f.blob.data() + dir + 16) + 4)},
+      {"directory: offset past the end", dir + 24 * 5 + 16, uint32_t(f.blob.bytes)},
+      {"directory: overlapping tensors", dir + 24 + 16, uint32_t(load_u32(f.blob.data() + dir + 16))},
+  };
+  for (const Case& c : cases) {
+    Aligned a(f.bm.blob);
+    store_u32(a.data() + c.offset, c.value);
+    f.reseal(a);
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_MALFORMED) << c.what;
+  }
+  {
+    Aligned a(f.bm.blob);  // NaN epsilon
+    store_u64(a.data() + hdr::bn_eps, std::bit_cast<uint64_t>(std::numeric_limits<double>::quiet_NaN()));
+    f.reseal(a);
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_MALFORMED);
+  }
+  EXPECT_TRUE(f.y_untouched());
+}
+
+TEST(InferApi, ErrorStringsNameEveryCode) {
+  for (int c = 0; c < RC_ERR_COUNT; ++c) {
+    ASSERT_NE(rc_error_string(c), nullptr);
+    EXPECT_GT(std::strlen(rc_error_string(c)), 1u);
+  }
+  EXPECT_STREQ(rc_error_string(RC_OK), "ok");
+  EXPECT_STREQ(rc_error_string(-1), "unknown error code");
+  EXPECT_STREQ(rc_error_string(RC_ERR_COUNT), "unknown error code");
+}
+
+// The checksum definition of docs/blob_format.md, written out independently: lane j sums the
+// words i = j mod 8 (a) and the running sums (b), all mod 2^64, folded with FNV-1a.
+TEST(InferApi, ChecksumFollowsTheDocumentedDefinition) {
+  std::vector<unsigned char> bytes(4 * 38);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<unsigned char>(i * 131 + 7);
+  uint64_t a[8] = {}, b[8] = {};
+  for (size_t i = 0; i < bytes.size() / 4; ++i) {
+    const uint64_t w = uint64_t(bytes[4 * i]) | uint64_t(bytes[4 * i + 1]) << 8 | uint64_t(bytes[4 * i + 2]) << 16 |
+                       uint64_t(bytes[4 * i + 3]) << 24;
+    a[i % 8] += w;
+    b[i % 8] += a[i % 8];
+  }
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (int j = 0; j < 8; ++j) {
+    h = (h ^ a[j]) * 0x100000001b3ull;
+    h = (h ^ b[j]) * 0x100000001b3ull;
+  }
+  EXPECT_EQ(blob_checksum(bytes.data(), bytes.size()), h);
+  // Known value, from the Python definition in docs/blob_format.md.
+  EXPECT_EQ(blob_checksum(reinterpret_cast<const unsigned char*>("0123456789abcdef"), 16), 0x38e48fb98af26543ull);
+}
+
+}  // namespace
+}  // namespace rc::infer
+
+namespace rc::infer {
+namespace {
+
+// The blob's bytes are the same on every host (the s390x cross test runs this big-endian):
+// header fields and tensor values little-endian, in the documented places.
+TEST(InferBlobBytes, AreLittleEndianOnEveryHost) {
+  const core::Bundle b = core::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
+  testing::BundleModel bm(b, "after.");
+  const std::vector<unsigned char>& blob = bm.blob;
+  const unsigned char head[16] = {'R', 'C', 'B', 'L', 'O', 'B', '\r', '\n', 1, 0, 0, 0, 0x0D, 0x0C, 0x0B, 0x0A};
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(blob[size_t(i)], head[i]) << "byte " << i;
+  const uint64_t total = blob.size();
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(blob[16 + size_t(i)], (total >> (8 * i)) & 0xFF) << "total size byte " << i;
+  EXPECT_EQ(blob[hdr::joints], 3);
+  EXPECT_EQ(blob[hdr::joints + 1], 0);
+  EXPECT_EQ(blob[hdr::nodes], 9);
+  // bn_eps = 1e-5 as a little-endian binary64: 0x3EE4F8B588E368F1
+  const uint64_t eps_bits = 0x3EE4F8B588E368F1ull;
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(blob[hdr::bn_eps + size_t(i)], (eps_bits >> (8 * i)) & 0xFF);
+  // The first tensor (start_gcn.gcn.weight) starts at the data offset, value 0 little-endian.
+  const size_t data = size_t(blob[hdr::data_offset]) | size_t(blob[hdr::data_offset + 1]) << 8;
+  const size_t first = size_t(load_u64(blob.data() + load_u32(blob.data() + hdr::dir_offset) + 16));
+  EXPECT_EQ(first, data);
+  const float w0 = b.f32("after.start_gcn.gcn.weight")[0];
+  const uint32_t bits = std::bit_cast<uint32_t>(w0);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(blob[first + size_t(i)], (bits >> (8 * i)) & 0xFF) << "weight byte " << i;
+}
+
+}  // namespace
+}  // namespace rc::infer

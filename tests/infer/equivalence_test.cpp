@@ -1,0 +1,74 @@
+// The inference core against the oracle and against the full model: for every shipped and
+// golden bundle, rc_predict on the blob exported from the bundle's trained (after.) state must
+// reproduce the bundle's eval.pred within the oracle's rule (20 x err.eval.pred + 1e-6 x max),
+// and the full model's eval-mode pred_1 in the same build within the same rule.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "core/tns.hpp"
+#include "infer/reschunk_infer.h"
+#include "infer_test_util.hpp"
+#include "support/paths.hpp"
+
+namespace rc::infer {
+namespace {
+
+using testing::Aligned;
+using testing::BundleModel;
+
+void expect_core_matches(const std::string& path) {
+  const core::Bundle b = core::read_tns(path);
+  ASSERT_TRUE(b.has("after.start_gcn.gcn.weight")) << path << " has no trained state";
+  BundleModel bm(b, "after.");
+  Aligned blob(bm.blob);
+  const core::Tensor& x = b.f32("x");
+  const int batch = int(x.dim(0));
+  rc_info info;
+  ASSERT_EQ(rc_blob_info(blob.data(), blob.bytes, &info), RC_OK);
+  EXPECT_EQ(info.nodes, bm.cfg.nodes());
+  EXPECT_EQ(info.t_in, bm.cfg.t_in);
+  EXPECT_EQ(info.t_out, bm.cfg.t_out);
+  EXPECT_EQ(info.n_chunks, int(bm.cfg.chunk_lengths().size()));
+  EXPECT_EQ(info.hidden, bm.cfg.hidden);
+  const size_t arena_bytes = rc_arena_bytes(blob.data(), blob.bytes, batch);
+  ASSERT_GT(arena_bytes, 0u);
+  Aligned arena(arena_bytes);
+  std::vector<float> y(size_t(batch) * info.nodes * info.t_out, -1.0f);
+  ASSERT_EQ(rc_predict(blob.data(), blob.bytes, arena.data(), arena.bytes, x.data(), batch, y.data()), RC_OK);
+
+  const core::Tensor expected = testing::from_btk(b.f32("eval.pred"));
+  const double err = b.has_f32("err.eval.pred") ? double(b.f32_scalar("err.eval.pred")) : 0.0;
+  EXPECT_TRUE(testing::within_oracle_rule(y.data(), expected, err)) << path << ": core vs the bundle's eval.pred";
+
+  core::Rng rng(1);
+  const core::Tensor full = bm.model.predict(x, rng);
+  EXPECT_TRUE(testing::within_oracle_rule(y.data(), full, err)) << path << ": core vs the full model's pred_1";
+}
+
+class CoreOracleBundle : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CoreOracleBundle, MatchesEvalPredAndTheFullModel) {
+  const std::string path = rc::testing::shared_dir() + "/oracle/bundles/" + GetParam();
+  RC_REQUIRE_PATH(path);
+  expect_core_matches(path);
+}
+INSTANTIATE_TEST_SUITE_P(Shipped, CoreOracleBundle, ::testing::Values("tiny.tns", "tiny_n4.tns", "small.tns"));
+
+// Every committed golden bundle (the list is the folder, so a new golden is covered).
+TEST(CoreGoldenBundles, MatchEvalPredAndTheFullModel) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(rc::testing::golden_dir()))
+    if (e.path().extension() == ".tns") {
+      SCOPED_TRACE(e.path().string());
+      expect_core_matches(e.path().string());
+      ++n;
+    }
+  EXPECT_GE(n, 7) << "golden bundles missing from " << rc::testing::golden_dir();
+}
+
+}  // namespace
+}  // namespace rc::infer

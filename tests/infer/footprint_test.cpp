@@ -1,0 +1,218 @@
+// Footprint of the inference core, measured (docs/inference.md "Footprint"):
+//  * no heap call inside rc_predict: malloc/calloc/realloc/free (interposed here, glibc) and
+//    operator new/delete (replaced here) are counted around the call;
+//  * peak stack of rc_predict: the call runs on a thread whose stack is a painted buffer; the
+//    deepest overwritten byte gives the stack used;
+//  * blob and arena bytes of the paper H3.6M and CMU configurations.
+// Each test prints its figures (`[footprint] ...`) for the docs table.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <vector>
+
+#if defined(__linux__)
+#include <pthread.h>
+#endif
+
+#include "core/rng.hpp"
+#include "core/tns.hpp"
+#include "deploy/blob_writer.hpp"
+#include "infer/reschunk_infer.h"
+#include "infer_test_util.hpp"
+#include "model/reschunk.hpp"
+#include "support/paths.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define RC_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RC_SANITIZED 1
+#endif
+#endif
+#if defined(__GLIBC__) && !defined(RC_SANITIZED)
+#define RC_COUNT_MALLOC 1
+#endif
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_heap_calls{0};
+inline void note_heap_call() {
+  if (g_counting.load(std::memory_order_relaxed)) g_heap_calls.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+#if defined(RC_COUNT_MALLOC)
+// glibc's own entry points, so the interposed functions can forward to them.
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void __libc_free(void*);
+extern "C" void* malloc(size_t n) {
+  note_heap_call();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t n, size_t m) {
+  note_heap_call();
+  return __libc_calloc(n, m);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  note_heap_call();
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) {
+  note_heap_call();
+  __libc_free(p);
+}
+#endif
+
+#if !defined(RC_SANITIZED)
+void* operator new(size_t n) {
+  note_heap_call();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](size_t n) {
+  note_heap_call();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  note_heap_call();
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  note_heap_call();
+  std::free(p);
+}
+void operator delete(void* p, size_t) noexcept {
+  note_heap_call();
+  std::free(p);
+}
+void operator delete[](void* p, size_t) noexcept {
+  note_heap_call();
+  std::free(p);
+}
+#endif
+
+namespace rc::infer {
+namespace {
+
+using testing::Aligned;
+
+struct Case {
+  core::Bundle bundle = core::read_tns(rc::testing::golden_dir() + "/h36m_real_j21_t6_n2.tns");
+  testing::BundleModel bm{bundle, "after."};
+  Aligned blob{bm.blob};
+  const core::Tensor& x = bundle.f32("x");
+};
+
+TEST(InferFootprint, PredictMakesNoHeapCall) {
+#if defined(RC_SANITIZED)
+  GTEST_SKIP() << "the sanitizer runtime owns malloc and operator new; counted in the plain builds";
+#else
+  Case c;
+  const int batch = int(c.x.dim(0));
+  Aligned arena(rc_arena_bytes(c.blob.data(), c.blob.bytes, batch));
+  std::vector<float> y(size_t(c.x.numel()));
+  // The counters see heap calls: one deliberate allocation is counted.
+  g_heap_calls = 0;
+  g_counting = true;
+  void* volatile probe = std::malloc(16);
+  std::free(probe);
+  int* volatile probe2 = new int(3);
+  delete probe2;
+  g_counting = false;
+#if defined(RC_COUNT_MALLOC)
+  ASSERT_GE(g_heap_calls.load(), 4) << "malloc/free and new/delete must be counted";
+#else
+  ASSERT_GE(g_heap_calls.load(), 2) << "new/delete must be counted";
+#endif
+  g_heap_calls = 0;
+  g_counting = true;
+  const int rc = rc_predict(c.blob.data(), c.blob.bytes, arena.data(), arena.bytes, c.x.data(), batch, y.data());
+  rc_info info;
+  const int rc2 = rc_blob_info(c.blob.data(), c.blob.bytes, &info);
+  const size_t bytes = rc_arena_bytes(c.blob.data(), c.blob.bytes, batch);
+  g_counting = false;
+  ASSERT_EQ(rc, RC_OK);
+  ASSERT_EQ(rc2, RC_OK);
+  ASSERT_GT(bytes, 0u);
+  EXPECT_EQ(g_heap_calls.load(), 0) << "rc_predict / rc_blob_info / rc_arena_bytes called the heap";
+  std::printf("[footprint] heap calls in rc_predict (batch %d, 21 joints): %ld\n", batch, g_heap_calls.load());
+#endif
+}
+
+#if defined(__linux__)
+constexpr unsigned char kPaint = 0xA5;
+struct StackRun {
+  Case* c;
+  void* arena;
+  size_t arena_bytes;
+  float* y;
+  int rc;
+};
+void* run_predict(void* arg) {
+  StackRun* r = static_cast<StackRun*>(arg);
+  r->rc = rc_predict(r->c->blob.data(), r->c->blob.bytes, r->arena, r->arena_bytes, r->c->x.data(), 1, r->y);
+  return nullptr;
+}
+#endif
+
+TEST(InferFootprint, PeakStackOfPredictIsSmall) {
+#if !defined(__linux__) || defined(RC_SANITIZED)
+  GTEST_SKIP() << "stack painting needs a plain POSIX build";
+#else
+  Case c;
+  Aligned arena(rc_arena_bytes(c.blob.data(), c.blob.bytes, 1));
+  std::vector<float> y(size_t(c.x.numel()));
+  constexpr size_t kStack = 1 << 20;
+  std::vector<unsigned char> stack(kStack + 4096);
+  unsigned char* base = stack.data() + (4096 - reinterpret_cast<uintptr_t>(stack.data()) % 4096) % 4096;
+  std::memset(base, kPaint, kStack);
+  StackRun run{&c, arena.data(), arena.bytes, y.data(), -1};
+  pthread_attr_t attr;
+  ASSERT_EQ(pthread_attr_init(&attr), 0);
+  ASSERT_EQ(pthread_attr_setstack(&attr, base, kStack), 0);
+  pthread_t t;
+  ASSERT_EQ(pthread_create(&t, &attr, run_predict, &run), 0);
+  ASSERT_EQ(pthread_join(t, nullptr), 0);
+  pthread_attr_destroy(&attr);
+  ASSERT_EQ(run.rc, RC_OK);
+  // The stack grows down on every target we build for: the lowest overwritten byte bounds it.
+  size_t lowest = 0;
+  while (lowest < kStack && base[lowest] == kPaint) ++lowest;
+  const size_t used = kStack - lowest;  // includes the thread start-up frames
+  std::printf("[footprint] peak stack of rc_predict (thread start included): %zu bytes\n", used);
+  EXPECT_LT(used, size_t(16 * 1024)) << "rc_predict should fit a small embedded stack";
+  EXPECT_GT(used, size_t(0));
+#endif
+}
+
+// Blob and arena bytes of the paper configurations (weights from the default initialisation:
+// the sizes do not depend on the values).
+TEST(InferFootprint, PaperConfigurations) {
+  for (int joints : {21, 24}) {
+    model::Config cfg;  // the paper H3.6M configuration; CMU differs in the joint count
+    cfg.num_joints = joints;
+    model::ResChunk m(cfg, 1);
+    core::Bundle state;
+    m.save_state(state);
+    const std::vector<unsigned char> blob = deploy::make_blob(cfg, state);
+    Aligned a(blob);
+    rc_info info;
+    ASSERT_EQ(rc_blob_info(a.data(), a.bytes, &info), RC_OK);
+    EXPECT_EQ(info.nodes, 3 * joints);
+    const size_t arena1 = rc_arena_bytes(a.data(), a.bytes, 1), arena128 = rc_arena_bytes(a.data(), a.bytes, 128);
+    std::printf("[footprint] %s: blob %zu bytes, arena batch 1 %zu bytes, batch 128 %zu bytes\n",
+                joints == 21 ? "paper H3.6M" : "paper CMU", blob.size(), arena1, arena128);
+    EXPECT_GT(arena1, 0u);
+    EXPECT_GT(arena128, 100 * arena1);
+  }
+}
+
+}  // namespace
+}  // namespace rc::infer
