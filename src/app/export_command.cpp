@@ -1,5 +1,5 @@
 // `reschunk export` / `reschunk import`: checkpoint <-> tns state dict with the reference
-// (PyTorch) names (train/tns_exchange.hpp, docs/checkpoint_format.md "Exchange with PyTorch").
+// (PyTorch) names (run/tns_exchange.hpp, docs/checkpoint_format.md "Exchange with PyTorch").
 //   reschunk export --checkpoint run/best.ckpt --out best.tns
 //   reschunk export --checkpoint run/best.ckpt --format blob --out best.rcb      (docs/blob_format.md)
 //   reschunk export --checkpoint run/best.ckpt --format c-array --out model.c    (same bytes, for flash)
@@ -12,11 +12,11 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
-#include "core/tns.hpp"
 #include "deploy/blob_writer.hpp"
+#include "io/tns.hpp"
 #include "motion/text_io.hpp"
-#include "train/checkpoint.hpp"
-#include "train/tns_exchange.hpp"
+#include "run/checkpoint.hpp"
+#include "run/tns_exchange.hpp"
 
 namespace rc::app {
 
@@ -31,9 +31,9 @@ int cmd_export(const Args& args) {
   const std::string format = flags.str("format");
   if (format != "tns" && format != "blob" && format != "c-array")
     fail("reschunk export: --format must be tns, blob or c-array, got '" + format + "'");
-  const train::CheckpointFile ckpt = train::read_checkpoint_file(flags.str("checkpoint"));
+  const io::CheckpointFile ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   if (format != "tns") {
-    const std::unique_ptr<model::ResChunk> m = train::load_model(ckpt);
+    const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);
     core::Bundle state;
     state.source = flags.str("checkpoint");
     m->save_state(state);
@@ -47,8 +47,8 @@ int cmd_export(const Args& args) {
               << ", " << blob.size() << " bytes\n";
     return 0;
   }
-  const core::Bundle b = train::export_to_bundle(ckpt);
-  core::write_tns(flags.str("out"), b);
+  const core::Bundle b = run::export_to_bundle(ckpt);
+  io::write_tns(flags.str("out"), b);
   std::cout << "wrote " << flags.str("out") << ": " << b.names().size() << " state-dict entries\n";
   return 0;
 }
@@ -60,10 +60,10 @@ int cmd_import(const Args& args) {
   flags.add("prefix", "name prefix of the state inside the tns (e.g. after. in an oracle bundle)", "");
   flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
-  const core::Bundle b = core::read_tns(flags.str("tns"));
-  const train::CheckpointFile f = train::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
-  train::write_checkpoint_file(flags.str("out"), f);
-  std::cout << "wrote " << flags.str("out") << " (" << train::checkpoint_config(f).model.summary() << ")\n";
+  const core::Bundle b = io::read_tns(flags.str("tns"));
+  const io::CheckpointFile f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
+  io::write_checkpoint_file(flags.str("out"), f);
+  std::cout << "wrote " << flags.str("out") << " (" << run::checkpoint_config(f).model.summary() << ")\n";
   return 0;
 }
 

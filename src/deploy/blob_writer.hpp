@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/tns.hpp"
+#include "core/bundle.hpp"
 #include "model/config.hpp"
 
 namespace rc::deploy {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "infer/blob_format.hpp"
 #include "infer/checksum.hpp"
 #include "infer/reschunk_infer.h"
@@ -23,7 +23,7 @@ namespace {
 using testing::Aligned;
 
 struct Fixture {
-  core::Bundle bundle = core::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
+  core::Bundle bundle = io::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
   testing::BundleModel bm{bundle, "after."};
   Aligned blob{bm.blob};
   const core::Tensor& x = bundle.f32("x");
@@ -258,7 +258,7 @@ namespace {
 // The blob's bytes are the same on every host (the s390x cross test runs this big-endian):
 // header fields and tensor values little-endian, in the documented places.
 TEST(InferBlobBytes, AreLittleEndianOnEveryHost) {
-  const core::Bundle b = core::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
+  const core::Bundle b = io::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
   testing::BundleModel bm(b, "after.");
   const std::vector<unsigned char>& blob = bm.blob;
   const unsigned char head[16] = {'R', 'C', 'B', 'L', 'O', 'B', '\r', '\n', 1, 0, 0, 0, 0x0D, 0x0C, 0x0B, 0x0A};

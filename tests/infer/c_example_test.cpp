@@ -14,7 +14,7 @@
 
 #include <sys/wait.h>
 
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "infer/reschunk_infer.h"
 #include "infer_test_util.hpp"
 #include "motion/temp_dir.hpp"
@@ -41,7 +41,7 @@ TEST(InferCExample, PredictsWhatTheLibraryPredicts) {
   const std::string exe =
       rc::testing::env_or("RESCHUNK_INFER_EXAMPLE", rc::testing::source_dir() + "/build/infer_example");
   RC_REQUIRE_PATH(exe);
-  const core::Bundle b = core::read_tns(rc::testing::golden_dir() + "/j5_t9_n4.tns");
+  const core::Bundle b = io::read_tns(rc::testing::golden_dir() + "/j5_t9_n4.tns");
   testing::BundleModel bm(b, "after.");
   const core::Tensor& x = b.f32("x");
   const int batch = int(x.dim(0));

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/rng.hpp"
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "infer/reschunk_infer.h"
 #include "infer_test_util.hpp"
 #include "support/paths.hpp"
@@ -21,7 +21,7 @@ using testing::Aligned;
 using testing::BundleModel;
 
 void expect_core_matches(const std::string& path) {
-  const core::Bundle b = core::read_tns(path);
+  const core::Bundle b = io::read_tns(path);
   ASSERT_TRUE(b.has("after.start_gcn.gcn.weight")) << path << " has no trained state";
   BundleModel bm(b, "after.");
   Aligned blob(bm.blob);

@@ -19,7 +19,7 @@
 #endif
 
 #include "core/rng.hpp"
-#include "core/tns.hpp"
+#include "io/tns.hpp"
 #include "deploy/blob_writer.hpp"
 #include "infer/reschunk_infer.h"
 #include "infer_test_util.hpp"
@@ -104,7 +104,7 @@ namespace {
 using testing::Aligned;
 
 struct Case {
-  core::Bundle bundle = core::read_tns(rc::testing::golden_dir() + "/h36m_real_j21_t6_n2.tns");
+  core::Bundle bundle = io::read_tns(rc::testing::golden_dir() + "/h36m_real_j21_t6_n2.tns");
   testing::BundleModel bm{bundle, "after."};
   Aligned blob{bm.blob};
   const core::Tensor& x = bundle.f32("x");

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/tns.hpp"
+#include "core/bundle.hpp"
 #include "deploy/blob_writer.hpp"
 #include "model/reschunk.hpp"
 

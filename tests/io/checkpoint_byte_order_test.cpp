@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "train/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
-namespace rc::train {
+namespace rc::io {
 namespace {
 
 void put(std::vector<uint8_t>& b, uint64_t v, int bytes) {
@@ -42,4 +42,4 @@ TEST(CheckpointByteOrder, BytesAreLittleEndianOnEveryHost) {
 }
 
 }  // namespace
-}  // namespace rc::train
+}  // namespace rc::io
