@@ -1,0 +1,155 @@
+// Packaging for the inference core: the blob writer's refusals (missing, misshapen or non-finite
+// state entries, each named), the tensor names it maps to the state dict, the C array holding
+// exactly the blob's bytes, and the `reschunk export --format blob|c-array` / `inspect` commands
+// (bad input: one line naming the file, exit status 2).
+#include "deploy/blob_writer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "app/motion_cli.hpp"
+#include "core/error.hpp"
+#include "infer/blob_format.hpp"
+#include "io/tns.hpp"
+#include "model/reschunk.hpp"
+#include "support/paths.hpp"
+
+namespace rc::deploy {
+namespace {
+
+struct Small {
+  core::Bundle bundle = io::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
+  model::Config cfg = model::config_from_bundle(bundle);
+  model::ResChunk m{cfg, 0};
+  core::Bundle state;
+  Small() {
+    m.load_state(bundle, "after.");
+    state.source = "state.tns";
+    m.save_state(state);
+  }
+};
+
+std::string error_of(const model::Config& cfg, const core::Bundle& state) {
+  try {
+    make_blob(cfg, state);
+  } catch (const rc::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BlobWriter, NamesEveryTrunkTensorOfTheStateDictOnce) {
+  Small s;
+  const std::vector<std::string> names = s.m.state_names();
+  const std::set<std::string> all(names.begin(), names.end());
+  std::set<std::string> used;
+  const uint32_t n = 3;
+  for (uint32_t layer = 0; layer < infer::layer_count(n); ++layer)
+    for (uint32_t role = 0; role < (layer == infer::out_layer(n) ? infer::kOutRoles : infer::kRoles); ++role) {
+      const std::string name = blob_tensor_name(n, layer, role);
+      EXPECT_TRUE(all.count(name)) << name;
+      EXPECT_TRUE(used.insert(name).second) << name << " used twice";
+    }
+  EXPECT_EQ(used.size(), size_t(infer::tensor_count(n)));
+  EXPECT_EQ(blob_tensor_name(n, 1 + 6 * 2 + 3, infer::kBnVar), "gc_block_3.1.bn2.running_var");
+  EXPECT_EQ(blob_tensor_name(n, infer::decoder_layer(n, 4), infer::kAtt), "end_gcn_1.2.gc1.att");
+  // Nothing of the encoder or the coarse branch.
+  for (const std::string& u : used) {
+    EXPECT_EQ(u.find("joint_grouping"), std::string::npos);
+    EXPECT_EQ(u.find("end_gcn_2"), std::string::npos);
+    EXPECT_EQ(u.find("gc_block_4"), std::string::npos);
+  }
+}
+
+TEST(BlobWriter, RefusesMissingMisshapenAndNonFiniteEntries) {
+  Small s;
+  {
+    core::Bundle st;
+    st.source = "partial.tns";
+    for (const std::string& n : s.state.names())
+      if (n != "gc_block_2.0.bn1.running_mean" && s.state.has_f32(n)) st.set(n, s.state.f32(n));
+    EXPECT_NE(error_of(s.cfg, st).find("partial.tns: state entry 'gc_block_2.0.bn1.running_mean' is missing"),
+              std::string::npos)
+        << error_of(s.cfg, st);
+  }
+  {
+    core::Bundle st = s.state;
+    st.set("end_gcn_1.3.gcn.weight", core::Tensor({8, 6}));
+    EXPECT_NE(error_of(s.cfg, st).find("'end_gcn_1.3.gcn.weight' has shape [8, 6], the blob needs [6, 8]"),
+              std::string::npos)
+        << error_of(s.cfg, st);
+  }
+  {
+    core::Bundle st = s.state;
+    core::Tensor t = st.f32("start_gcn.gcn.att");
+    t[4] = std::numeric_limits<float>::quiet_NaN();
+    st.set("start_gcn.gcn.att", t);
+    EXPECT_NE(error_of(s.cfg, st).find("'start_gcn.gcn.att' holds a non-finite value"), std::string::npos);
+  }
+}
+
+// The C array's initialiser lists exactly the blob's bytes.
+TEST(BlobWriter, CArrayHoldsTheBlobBytes) {
+  Small s;
+  const std::vector<unsigned char> blob = make_blob(s.cfg, s.state);
+  const std::string c = blob_c_array(blob, "my_model");
+  EXPECT_NE(c.find("const unsigned char my_model[" + std::to_string(blob.size()) + "] = {"), std::string::npos);
+  EXPECT_NE(c.find("const size_t my_model_bytes = " + std::to_string(blob.size()) + ";"), std::string::npos);
+  EXPECT_NE(c.find("__attribute__((aligned(16)))"), std::string::npos);
+  const size_t open = c.find("= {\n") + 4, close = c.find("\n};");
+  std::vector<unsigned char> parsed;
+  const char* p = c.c_str() + open;
+  const char* end = c.c_str() + close;
+  while (p < end) {
+    char* next = nullptr;
+    const long v = std::strtol(p, &next, 10);
+    ASSERT_NE(next, p);
+    ASSERT_TRUE(v >= 0 && v <= 255);
+    parsed.push_back(static_cast<unsigned char>(v));
+    p = next;
+    while (p < end && (*p == ',' || *p == '\n')) ++p;
+  }
+  EXPECT_EQ(parsed, blob);
+  EXPECT_THROW(blob_c_array(blob, "1bad"), rc::Error);
+  EXPECT_THROW(blob_c_array(blob, "bad-name"), rc::Error);
+}
+
+TEST(BlobCli, ExportBlobCArrayAndInspect) {
+  RC_REQUIRE_BINARY();
+  rc::testing::TempDir dir;
+  const std::string golden = rc::testing::golden_dir() + "/j3_t8_n3.tns";
+  auto run = [&](const std::vector<std::string>& a) { return rc::testing::run_reschunk(dir, a); };
+  ASSERT_EQ(run({"import", "--tns", golden, "--prefix", "after.", "--out", dir.file("m.ckpt")}).status, 0);
+  const auto ex = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "blob", "--out", dir.file("m.rcb")});
+  ASSERT_EQ(ex.status, 0) << ex.output;
+  EXPECT_NE(ex.output.find("weights blob"), std::string::npos);
+  const auto ca = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "c-array", "--out", dir.file("m.c")});
+  ASSERT_EQ(ca.status, 0) << ca.output;
+  const std::string blob = rc::testing::read_all(dir.file("m.rcb"));
+  EXPECT_NE(rc::testing::read_all(dir.file("m.c")).find("reschunk_model[" + std::to_string(blob.size()) + "]"),
+            std::string::npos);
+  const auto in = run({"inspect", dir.file("m.rcb")});
+  ASSERT_EQ(in.status, 0) << in.output;
+  for (const char* want : {"config: joints 3, nodes 9, t_in 8, t_out 8, hidden 6, chunks 3", "chunk lengths: 4 2 2",
+                           "checksum: ", "(ok)", "arena at batch 1: ", "end_gcn_1.3.gcn.bias"})
+    EXPECT_NE(in.output.find(want), std::string::npos) << want << "\n" << in.output;
+  // A corrupted blob: one line naming the file and the problem, status 2.
+  std::string bad = blob;
+  bad[bad.size() / 2] = char(bad[bad.size() / 2] ^ 1);
+  dir.write("bad.rcb", bad);
+  const auto b = run({"inspect", dir.file("bad.rcb")});
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.output.find("bad.rcb: corrupted blob: checksum mismatch"), std::string::npos) << b.output;
+  const auto f = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "onnx", "--out", dir.file("x")});
+  EXPECT_EQ(f.status, 2);
+  EXPECT_NE(f.output.find("--format must be tns, blob or c-array"), std::string::npos) << f.output;
+}
+
+}  // namespace
+}  // namespace rc::deploy
