@@ -13,8 +13,8 @@
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "deploy/blob_writer.hpp"
+#include "io/atomic_file.hpp"
 #include "io/tns.hpp"
-#include "motion/text_io.hpp"
 #include "run/checkpoint.hpp"
 #include "run/tns_exchange.hpp"
 
@@ -31,7 +31,7 @@ int cmd_export(const Args& args) {
   const std::string format = flags.str("format");
   if (format != "tns" && format != "blob" && format != "c-array")
     fail("reschunk export: --format must be tns, blob or c-array, got '" + format + "'");
-  const io::CheckpointFile ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
+  const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   if (format != "tns") {
     const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);
     core::Bundle state;
@@ -39,9 +39,9 @@ int cmd_export(const Args& args) {
     m->save_state(state);
     const std::vector<unsigned char> blob = deploy::make_blob(m->config(), state);
     if (format == "blob") {
-      motion::write_text_file_atomic(flags.str("out"), std::string(blob.begin(), blob.end()));
+      io::write_file_atomic(flags.str("out"), std::string(blob.begin(), blob.end()));
     } else {
-      motion::write_text_file_atomic(flags.str("out"), deploy::blob_c_array(blob, flags.str("symbol")));
+      io::write_file_atomic(flags.str("out"), deploy::blob_c_array(blob, flags.str("symbol")));
     }
     std::cout << "wrote " << flags.str("out") << ": " << (format == "blob" ? "weights blob" : "C array of the weights blob")
               << ", " << blob.size() << " bytes\n";
@@ -61,7 +61,7 @@ int cmd_import(const Args& args) {
   flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
   const core::Bundle b = io::read_tns(flags.str("tns"));
-  const io::CheckpointFile f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
+  const core::Bundle f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
   io::write_checkpoint_file(flags.str("out"), f);
   std::cout << "wrote " << flags.str("out") << " (" << run::checkpoint_config(f).model.summary() << ")\n";
   return 0;

@@ -9,8 +9,9 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
-#include "run/checkpoint.hpp"
+#include "io/atomic_file.hpp"
 #include "io/config_file.hpp"
+#include "run/checkpoint.hpp"
 #include "run/run_config.hpp"
 #include "train/train_data.hpp"
 #include "train/trainer.hpp"
@@ -80,7 +81,7 @@ int cmd_train(const Args& args) {
   const bool resume = flags.flag("resume");
 
   run::RunConfig cfg;
-  io::CheckpointFile ckpt;
+  core::Bundle ckpt;
   const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
   if (resume) {
     if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + last);

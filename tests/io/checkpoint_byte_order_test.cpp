@@ -16,8 +16,8 @@ void put(std::vector<uint8_t>& b, uint64_t v, int bytes) {
 }
 
 TEST(CheckpointByteOrder, BytesAreLittleEndianOnEveryHost) {
-  CheckpointFile f;
-  f.set_f32("x", core::Tensor({2}, std::vector<float>{1.0f, -2.5f}));  // 0x3F800000, 0xC0200000
+  core::Bundle f;
+  f.set("x", core::Tensor({2}, std::vector<float>{1.0f, -2.5f}));  // 0x3F800000, 0xC0200000
   f.set_i64_scalar("n", -2);
   std::vector<uint8_t> want;
   for (char c : {'R', 'C', 'H', 'K', 'P', 'T', '\r', '\n'}) want.push_back(uint8_t(c));
@@ -35,7 +35,7 @@ TEST(CheckpointByteOrder, BytesAreLittleEndianOnEveryHost) {
   put(want, crc32(want.data(), want.size()), 4);
 
   EXPECT_EQ(encode_checkpoint(f), want);
-  const CheckpointFile g = decode_checkpoint(want, "handmade");
+  const core::Bundle g = decode_checkpoint(want, "handmade");
   EXPECT_EQ(g.f32("x")[0], 1.0f);
   EXPECT_EQ(g.f32("x")[1], -2.5f);
   EXPECT_EQ(g.i64_scalar("n"), -2);
