@@ -29,7 +29,11 @@ file(GLOB_RECURSE LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(FILTER LIB_SOURCES EXCLUDE REGEX "/src/app/")
 list(FILTER LIB_SOURCES EXCLUDE REGEX "/src/infer/")
 # The inference core (docs/inference.md): no exceptions, no RTTI; links into C with -lm alone.
+# It calls the kernel layer's forwards: those kernel files are compiled again with its flags.
 file(GLOB_RECURSE INFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/infer/*.cpp)
+foreach(k activations batch_norm gc_layer gemm gemm_micro graph_conv pono reduce residual_chunks)
+  list(APPEND INFER_SOURCES ${CMAKE_SOURCE_DIR}/src/kernels/${k}.cpp)
+endforeach()
 file(GLOB_RECURSE APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 

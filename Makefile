@@ -82,13 +82,17 @@ FMA_SOURCES := src/kernels/gemm_micro.cpp
 LIB_SOURCES  := $(sort $(shell find src -name '*.cpp' ! -path 'src/app/*' ! -path 'src/infer/*'))
 # The inference core (src/infer, docs/inference.md): no exceptions, no RTTI, no C++ runtime;
 # libreschunk_infer.a links into a C program with -lm alone.
+# It calls the kernel layer's forwards; the kernel files it needs are compiled a second time
+# with the core's restrictions into obj-infer/ and archived with it.
 INFER_SOURCES := $(sort $(shell find src/infer -name '*.cpp'))
+INFER_KERNELS := $(addprefix src/kernels/,activations.cpp batch_norm.cpp gc_layer.cpp gemm.cpp gemm_micro.cpp \
+                   graph_conv.cpp pono.cpp reduce.cpp residual_chunks.cpp)
 INFER_FLAGS   := -fno-exceptions -fno-rtti
 APP_SOURCES  := $(sort $(shell find src/app -name '*.cpp'))
 TEST_SOURCES := $(sort $(shell find tests -name '*.cpp'))
 
 LIB_OBJECTS  := $(LIB_SOURCES:%.cpp=$(BUILD)/obj/%.o)
-INFER_OBJECTS := $(INFER_SOURCES:%.cpp=$(BUILD)/obj/%.o)
+INFER_OBJECTS := $(INFER_SOURCES:%.cpp=$(BUILD)/obj/%.o) $(INFER_KERNELS:%.cpp=$(BUILD)/obj-infer/%.o)
 APP_OBJECTS  := $(APP_SOURCES:%.cpp=$(BUILD)/obj/%.o)
 TEST_OBJECTS := $(TEST_SOURCES:%.cpp=$(BUILD)/obj/%.o)
 
@@ -115,6 +119,10 @@ $(BUILD)/obj/%.o: %.cpp
 	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast $(KERNEL_FLAGS),) -c $< -o $@
 
 $(BUILD)/obj/src/infer/%.o: CXXFLAGS += $(INFER_FLAGS)
+
+$(BUILD)/obj-infer/%.o: %.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) $(INFER_FLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast $(KERNEL_FLAGS),) -c $< -o $@
 
 $(BUILD)/obj/tests/%.o: CXXFLAGS += -Itests $(GTEST_INCLUDE) $(TEST_OPT)
 

@@ -1,36 +1,61 @@
 // The core's forward pass (see forward.hpp): the workspace plan's buffers threaded through the
-// kernel layer's eval forwards, in the model's order (model/reschunk.cpp, ResChunk::forward).
+// kernel layer's forwards (src/kernels), in the model's order (model/reschunk.cpp), serially.
+// The model's math lives only there; this file adds where each intermediate sits.
 #include "infer/forward.hpp"
 
 #include <cstdint>
 
 #include "infer/blob_format.hpp"
-#include "infer/interim_kernels.hpp"
+#include "kernels/activations.hpp"
+#include "kernels/exec.hpp"
+#include "kernels/gc_layer.hpp"
+#include "kernels/graph_conv.hpp"
+#include "kernels/pono.hpp"
+#include "kernels/residual_chunks.hpp"
 
 namespace rc::infer {
 namespace {
 
+// GEMM packing scratch from the arena (one thread: the same region on every call).
+struct ArenaScratch {
+  float* p;
+  size_t floats;
+};
+float* arena_scratch(void* self, size_t floats) {
+  ArenaScratch* s = static_cast<ArenaScratch*>(self);
+  return floats <= s->floats ? s->p : nullptr;  // the plan reserves gemm_scratch_floats()
+}
+
 struct Net {
+  const kernels::Exec& ex;
   const BlobView& v;
   const unsigned char* weights;
   int64_t B, K, F;
+  float* prod;  // S = h W of a GraphConv
+  float* xhat;  // the fused layer's pre-activation
+
   const float* t(uint32_t layer, uint32_t role) const {
     return reinterpret_cast<const float*>(weights + (v.tensor_offset(layer, role) - v.data_offset));
   }
-  // One GC layer: out = tanh(BN(att (in W) + bias)); in [B,K,a] -> out [B,K,F].
-  void layer(uint32_t l, const float* in, int64_t a, float* prod, float* out) const {
-    interim::graph_conv_forward(in, B, K, a, F, t(l, kWeight), t(l, kAtt), t(l, kBias), prod, out);
-    interim::batch_norm_eval_forward(out, B, K * F, t(l, kBnWeight), t(l, kBnBias), t(l, kBnMean), t(l, kBnVar),
-                                     v.bn_eps);
-    interim::tanh_forward(out, B * K * F);
+  // One GC layer, eval mode: out = tanh(BN(att (in W) + bias)); in [B,K,a] -> out [B,K,F].
+  void layer(uint32_t l, const float* in, int64_t a, float* out) const {
+    kernels::GcLayerWeights w;
+    w.weight = t(l, kWeight), w.att = t(l, kAtt), w.bias = t(l, kBias);
+    w.bn_weight = t(l, kBnWeight), w.bn_bias = t(l, kBnBias);
+    // Eval mode reads the running statistics and never writes them (the blob may be in flash).
+    w.running_mean = const_cast<float*>(t(l, kBnMean));
+    w.running_var = const_cast<float*>(t(l, kBnVar));
+    w.bn_eps = v.bn_eps;
+    kernels::gc_layer_forward(ex, in, B, K, a, F, w, /*training=*/false, /*mask=*/nullptr, prod, xhat,
+                              /*invstd=*/nullptr, out, out);
   }
-  // Three GC blocks starting at layer l0: out = stack(in); in is kept.
-  void stack(uint32_t l0, const float* in, float* out, float* t1, float* t2, float* prod) const {
+  // Three GC blocks from layer l0: out = stack(in), z = z + L2(L1(z)); `in` is kept.
+  void stack(uint32_t l0, const float* in, float* out, float* t1, float* t2) const {
     const float* z = in;
     for (uint32_t b = 0; b < 3; ++b) {
-      layer(l0 + 2 * b, z, F, prod, t1);
-      layer(l0 + 2 * b + 1, t1, F, prod, t2);
-      interim::add_forward(t2, z, out, B * K * F);  // identity skip every two layers
+      layer(l0 + 2 * b, z, F, t1);
+      layer(l0 + 2 * b + 1, t1, F, t2);
+      kernels::add_forward(ex, t2, z, out, B * K * F);  // identity skip every two layers
       z = out;
     }
   }
@@ -40,37 +65,49 @@ struct Net {
 
 void predict_pred1(const BlobView& v, const unsigned char* weights, const Plan& plan, float* arena, const float* x,
                    int batch, float* y) {
-  const Net net{v, weights, batch, int64_t(v.nodes), int64_t(v.hidden)};
+  ArenaScratch scratch{arena + plan.gemm, plan.gemm_floats};
+  kernels::Exec ex;  // serial: run = nullptr
+  ex.thread_scratch = arena_scratch;
+  ex.self = &scratch;
   const int64_t B = batch, K = v.nodes, F = v.hidden, T = v.t_out, Tin = v.t_in, n = v.n_chunks;
+  const Net net{ex, v, weights, B, K, F, arena + plan.prod, arena + plan.xhat};
   float* h = arena + plan.h;
   float* z = arena + plan.z;
   float* t1 = arena + plan.t1;
   float* t2 = arena + plan.t2;
-  float* prod = arena + plan.prod;
-  float* o = arena + plan.chunk;
   double* stats = reinterpret_cast<double*>(arena + plan.stats);
-  const bool chunk_level = (v.flags & kFlagChunkLevel) != 0;
+  const float** outs = reinterpret_cast<const float**>(arena + plan.outs);
+  int* lengths = reinterpret_cast<int*>(arena + plan.lengths);
+  int* owner = reinterpret_cast<int*>(arena + plan.owner);
 
-  net.layer(0, x, Tin, prod, h);  // start_gcn
-  int64_t t0 = 0;
+  net.layer(0, x, Tin, h);  // start_gcn
+  const uint32_t lo = out_layer(uint32_t(n));
   for (int64_t c = 0; c < n; ++c) {
-    net.stack(uint32_t(1 + 6 * c), h, z, t1, t2, prod);  // gc_block_{c+1}
-    if (v.flags & kFlagPono) {
-      interim::pono_gate_forward(z, h, B, K, F, v.pono_eps, t1, stats);  // Eq. 2: P(block(h), h)
+    net.stack(uint32_t(1 + 6 * c), h, z, t1, t2);  // gc_block_{c+1}
+    if (v.flags & kFlagPono) {                    // Eq. 2: P(block(h), h)
+      kernels::pono_forward(ex, z, h, B, K, F, v.pono_eps, t1, nullptr, nullptr, nullptr, stats);
     } else {
-      interim::add_forward(z, h, t1, B * K * F);  // NoPONO ablation
+      kernels::add_forward(ex, z, h, t1, B * K * F);  // NoPONO ablation
     }
     float* tmp = h;  // h <- gate output
     h = t1;
     t1 = tmp;
     // shared decoder end_gcn_1: 3 GC blocks + GraphConv F -> T (no BatchNorm)
-    net.stack(decoder_layer(uint32_t(n), 0), h, z, t1, t2, prod);
-    const uint32_t lo = out_layer(uint32_t(n));
-    interim::graph_conv_forward(z, B, K, F, T, net.t(lo, kWeight), net.t(lo, kAtt), net.t(lo, kBias), prod, o);
-    const int64_t L = v.chunk_length(uint32_t(c));
-    interim::assemble_chunk_forward(x, B * K, Tin, o, T, t0, L, chunk_level, y);
-    t0 += L;
+    net.stack(decoder_layer(uint32_t(n), 0), h, z, t1, t2);
+    float* o = arena + plan.chunks + size_t(c) * plan.chunk_floats;
+    kernels::graph_conv_forward(ex, z, B, K, F, T, net.t(lo, kWeight), net.t(lo, kAtt), net.t(lo, kBias),
+                                net.prod, o);
+    outs[c] = o;
   }
+  // Eq. 3: frames from the chunks' decoder outputs
+  int64_t t = 0;
+  for (int64_t c = 0; c < n; ++c) {
+    lengths[c] = int(v.chunk_length(uint32_t(c)));
+    for (int i = 0; i < lengths[c]; ++i) owner[t++] = int(c);
+  }
+  const kernels::ResidualMode mode =
+      (v.flags & kFlagChunkLevel) ? kernels::ResidualMode::ChunkLevel : kernels::ResidualMode::FrameCumulative;
+  kernels::residual_chunks_forward(x, B * K, Tin, T, outs, owner, lengths, mode, y);
 }
 
 }  // namespace rc::infer

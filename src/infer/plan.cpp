@@ -5,33 +5,44 @@
 #include <cstdint>
 #include <limits>
 
+#include "kernels/gemm.hpp"
+
 namespace rc::infer {
 
 bool make_plan(const BlobView& v, int batch, Plan* plan) {
   if (batch < 1) return false;
-  const uint64_t B = uint64_t(batch), K = v.nodes, F = v.hidden, T = v.t_out;
+  const uint64_t B = uint64_t(batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.n_chunks;
   const uint64_t wide = F > T ? F : T;
   constexpr uint64_t per_line = kRegionAlign / sizeof(float);
+  auto lines = [](uint64_t floats) { return (floats + per_line - 1) / per_line * per_line; };
   uint64_t at = 0;
   bool overflow = false;
-  // Reserves n floats; every factor is < 2^13, so products of three stay far below 2^64.
-  auto take = [&](uint64_t n) {
+  // Reserves n floats on a cache line; every factor is < 2^13, so products of three stay far
+  // below 2^64 and the running total is checked.
+  auto take = [&](uint64_t floats) {
     const uint64_t start = at;
-    at += (n + per_line - 1) / per_line * per_line;
+    at += lines(floats);
     if (at > (uint64_t(1) << 61)) overflow = true;
-    return start;
+    return size_t(start);
   };
   Plan p;
-  p.h = size_t(take(B * K * F));
-  p.z = size_t(take(B * K * F));
-  p.t1 = size_t(take(B * K * F));
-  p.t2 = size_t(take(B * K * F));
-  p.prod = size_t(take(B * K * wide));
-  p.chunk = size_t(take(B * K * T));
-  p.stats = size_t(take(4 * F));
+  p.h = take(B * K * F);
+  p.z = take(B * K * F);
+  p.t1 = take(B * K * F);
+  p.t2 = take(B * K * F);
+  p.xhat = take(B * K * F);
+  p.prod = take(B * K * wide);
+  p.chunk_floats = size_t(lines(B * K * T));
+  p.chunks = take(n * lines(B * K * T));
+  p.stats = take(4 * B * F);  // kernels::pono_forward_scratch(B, F) = 2 B F doubles, in 64 bits
+  p.outs = take(n * sizeof(void*) / sizeof(float) + 1);
+  p.lengths = take(n);
+  p.owner = take(T);
+  p.gemm_floats = kernels::gemm_scratch_floats();
+  p.gemm = take(p.gemm_floats);
   if constexpr (std::endian::native != std::endian::little) {
     p.weight_floats = size_t(v.data_bytes / 4);
-    p.weights = size_t(take(v.data_bytes / 4));
+    p.weights = take(v.data_bytes / 4);
   }
   const uint64_t bytes = at * sizeof(float) + (kRegionAlign - kArenaAlign);
   // The caller's x [B, K, t_in] must be addressable too.

@@ -16,9 +16,12 @@ inline constexpr size_t kRegionAlign = 64;  // each region starts on a cache lin
 struct Plan {
   // Float offsets of the regions from the 64-byte aligned start of the arena.
   size_t h = 0, z = 0, t1 = 0, t2 = 0;  // [B, K, F] trunk state, block state, two layer outputs
+  size_t xhat = 0;                      // [B, K, F] a GC layer's pre-activation
   size_t prod = 0;                      // [B, K, max(F, T)] the h W product of a GraphConv
-  size_t chunk = 0;                     // [B, K, t_out] the decoder output of one chunk
-  size_t stats = 0;                     // PONO statistics: 2F doubles (as 4F floats)
+  size_t chunks = 0, chunk_floats = 0;  // n x [B, K, t_out] decoder outputs, one region each
+  size_t stats = 0;                     // PONO statistics: 2 B F doubles
+  size_t outs = 0, lengths = 0, owner = 0;  // n chunk pointers, n lengths, t_out frame owners
+  size_t gemm = 0, gemm_floats = 0;     // GEMM packing scratch
   size_t weights = 0;                   // big-endian hosts: native copy of the tensor data
   size_t weight_floats = 0;             // 0 on little-endian hosts
   size_t bytes = 0;                     // arena bytes to ask for (includes alignment slack)

@@ -5,7 +5,18 @@
 // is the only file built with -ffp-contract=fast, so `acc += a*b` becomes one fused
 // multiply-add per term where the target has FMA (docs/numerics.md). Each accumulator sums its
 // kc products in ascending p, whatever the block's position in C.
+//
+// 32-bit ARM with NEON: GCC does not vectorise float arithmetic there without
+// -funsafe-math-optimizations (NEON flushes denormals to zero), which this project never uses; an
+// intrinsics loop does the same products in the same order (vmla: multiply, round, add, round,
+// as the VFP code of the portable loop) and the portable loop stays the fallback (RC_GEMM_PORTABLE
+// or no NEON). The only difference: denormal products/sums become zero on the NEON path.
 #include "kernels/gemm_micro.hpp"
+
+#if defined(__ARM_NEON) && !defined(__aarch64__) && !defined(RC_GEMM_PORTABLE)
+#include <arm_neon.h>
+#define RC_GEMM_NEON32 1
+#endif
 
 namespace rc::kernels::detail {
 
@@ -14,6 +25,20 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   constexpr int MR = kGemmMR;
   constexpr int NR = kGemmNR;
   float acc[MR][NR] = {};
+#if defined(RC_GEMM_NEON32)
+  static_assert(MR == 4 && NR == 8, "the NEON loop is written for the 4x8 block");
+  float32x4_t c0l = vdupq_n_f32(0.0f), c0h = c0l, c1l = c0l, c1h = c0l, c2l = c0l, c2h = c0l, c3l = c0l, c3h = c0l;
+  for (int64_t p = 0; p < kc; ++p) {
+    const float* ap = a_panel + p * MR;
+    const float32x4_t bl = vld1q_f32(b_panel + p * NR), bh = vld1q_f32(b_panel + p * NR + 4);
+    c0l = vmlaq_n_f32(c0l, bl, ap[0]), c0h = vmlaq_n_f32(c0h, bh, ap[0]);
+    c1l = vmlaq_n_f32(c1l, bl, ap[1]), c1h = vmlaq_n_f32(c1h, bh, ap[1]);
+    c2l = vmlaq_n_f32(c2l, bl, ap[2]), c2h = vmlaq_n_f32(c2h, bh, ap[2]);
+    c3l = vmlaq_n_f32(c3l, bl, ap[3]), c3h = vmlaq_n_f32(c3h, bh, ap[3]);
+  }
+  vst1q_f32(acc[0], c0l), vst1q_f32(acc[0] + 4, c0h), vst1q_f32(acc[1], c1l), vst1q_f32(acc[1] + 4, c1h);
+  vst1q_f32(acc[2], c2l), vst1q_f32(acc[2] + 4, c2h), vst1q_f32(acc[3], c3l), vst1q_f32(acc[3] + 4, c3h);
+#else
   for (int64_t p = 0; p < kc; ++p) {
     const float* ap = a_panel + p * MR;
     const float* bp = b_panel + p * NR;
@@ -22,6 +47,7 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
       for (int j = 0; j < NR; ++j) acc[i][j] += ai * bp[j];
     }
   }
+#endif
   for (int i = 0; i < MR; ++i) {
     float* ci = c + i * ldc;
     if (!first) {

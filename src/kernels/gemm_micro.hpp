@@ -20,7 +20,11 @@ inline constexpr int kGemmNR = 32;
 inline constexpr int kGemmMR = 6;    // 12 ymm accumulators + 2 B vectors + 1 broadcast
 inline constexpr int kGemmNR = 16;
 #else
-inline constexpr int kGemmMR = 6;    // 12 xmm accumulators (SSE2 baseline)
+// 128-bit vectors (x86-64 SSE2 baseline, aarch64 NEON, armhf -mfpu=neon): 4x8 = 8 accumulators.
+// GCC 12 keeps these in registers (8 multiply + 8 add, or 8 fmla, per k step); 6x8 made it
+// spill and shuffle (1.2 GFLOP/s instead of ~10 on x86-64 baseline). data_tools/
+// check_gemm_vectorised.sh shows the generated loop for each target.
+inline constexpr int kGemmMR = 4;
 inline constexpr int kGemmNR = 8;
 #endif
 
