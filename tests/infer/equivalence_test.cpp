@@ -1,7 +1,8 @@
 // The inference core against the oracle and against the full model: for every shipped and
 // golden bundle, rc_predict on the blob exported from the bundle's trained (after.) state must
 // reproduce the bundle's eval.pred within the oracle's rule (20 x err.eval.pred + 1e-6 x max),
-// and the full model's eval-mode pred_1 in the same build within the same rule.
+// and the full model's eval-mode pred_1 (the reference forward and the planned predict) in the
+// same build within the same rule.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -45,8 +46,10 @@ void expect_core_matches(const std::string& path) {
   EXPECT_TRUE(testing::within_oracle_rule(y.data(), expected, err)) << path << ": core vs the bundle's eval.pred";
 
   core::Rng rng(1);
-  const core::Tensor full = bm.model.predict(x, rng);
-  EXPECT_TRUE(testing::within_oracle_rule(y.data(), full, err)) << path << ": core vs the full model's pred_1";
+  const core::Tensor full = bm.model.predict_reference(x, rng);
+  EXPECT_TRUE(testing::within_oracle_rule(y.data(), full, err)) << path << ": core vs the full model's eval pred_1";
+  const core::Tensor planned = bm.model.predict(x);
+  EXPECT_TRUE(testing::within_oracle_rule(y.data(), planned, err)) << path << ": core vs ResChunk::predict";
 }
 
 class CoreOracleBundle : public ::testing::TestWithParam<const char*> {};
