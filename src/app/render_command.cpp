@@ -25,15 +25,17 @@ int cmd_render(const Args& args) {
   flags.add("every-ms", "spacing of the shown frames (multiple of 40)", "160");
   flags.add("observed", "observed frames shown before the prediction", "3");
   flags.add("out", "output file (.svg, or .html for a page with the SVG inline)");
+  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores); results do not depend on it");
   if (!flags.parse(args)) return 0;
+  apply_thread_flag(flags);
 
   viz::Srnn8FigureSpec spec;
   spec.dataset = motion::parse_dataset(flags.str("dataset"), "--dataset");
   spec.data_dir = eval::resolve_data_dir(flags.str("data"), spec.dataset);
   spec.action = flags.str("action");
-  spec.sequence = static_cast<int>(flags.integer("sequence"));
-  spec.every_ms = static_cast<int>(flags.integer("every-ms"));
-  spec.observed_columns = static_cast<int>(flags.integer("observed"));
+  spec.sequence = static_cast<int>(flags.integer("sequence", 0, 1 << 20));
+  spec.every_ms = static_cast<int>(flags.integer("every-ms", 1, 1 << 20));
+  spec.observed_columns = static_cast<int>(flags.integer("observed", 0, 1 << 20));
   const std::string out = flags.str("out");
   const bool html = out.size() >= 5 && out.substr(out.size() - 5) == ".html";
   auto predictor = eval::make_predictor(flags.str("model"), spec.dataset);

@@ -41,8 +41,7 @@ TEST(GraphConv, GradientsMatchFiniteDifferences) {
 
 // Runs one layer + a weighted sum + backward; returns output and all gradients.
 std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor& h0, int threads) {
-  const int saved_threads = core::num_threads();
-  core::set_num_threads(threads);
+  const core::ScopedThreads scoped(threads);
   core::Rng init(21);
   GraphConv gc(4, 6, 5);
   gc.init_uniform(init);
@@ -52,7 +51,6 @@ std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor
   core::Rng drop(5);
   ad::Var y = gc_layer(h, gc, bn, true, p_drop, drop, fused ? LayerPath::Fused : LayerPath::Composite);
   ad::tape().backward(y, ad::uniform_tensor(y.shape(), init));  // d/d. of sum(y * w)
-  core::set_num_threads(saved_threads);
   return {y.value(), h.grad(), gc.weight.grad(), gc.att.grad(), gc.bias.grad(), bn.weight.grad(), bn.bias.grad(),
           bn.buffers.running_mean, bn.buffers.running_var};
 }
