@@ -99,7 +99,8 @@ int bench_train(const Args& args) {
 int bench_infer(const Args& args) {
   Flags f("bench infer");
   declare_common(f, "30");
-  f.add("engine", "model: ResChunk::predict, the planned trunk-only path; reference: the full eval forward", "model");
+  f.add("engine", "model: ResChunk::predict, the planned trunk-only path; reference: the full eval forward; "
+                  "core: the inference core (src/infer) on the exported blob, one thread", "model");
   f.add_bool("skip-unused", "reference engine: leave out the encoder, clustering and coarse branch (same prediction)");
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
@@ -108,13 +109,16 @@ int bench_infer(const Args& args) {
   const int64_t reps = f.integer("reps", 1, 100000), warmup = f.integer("warmup", 0, 100000);
   if (B < 1 || reps < 1 || warmup < 0) rc::fail("bench infer: --batch, --reps must be >= 1 and --warmup >= 0");
   const std::string engine = f.str("engine");
-  if (engine != "model" && engine != "reference")
-    rc::fail("bench infer: --engine must be model or reference, got '" + engine + "'");
+  if (engine != "model" && engine != "reference" && engine != "core")
+    rc::fail("bench infer: --engine must be model, reference or core, got '" + engine + "'");
+  if (engine == "core" && f.has("threads") && f.integer("threads") != 1)
+    rc::fail("bench infer: --engine core runs on one thread; give --threads 1 or leave it out");
   model::Config cfg;
   cfg.eval_skip_unused = f.flag("skip-unused");
   cfg.validate(B, /*training=*/false);
   model::ResChunk m(cfg, uint64_t(f.integer("seed")));
   const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2);
+  if (engine == "core") return bench_infer_core(m, x, warmup, reps);
   core::Rng rng(4);
   std::vector<double> ms;
   for (int64_t i = 0; i < warmup + reps; ++i) {

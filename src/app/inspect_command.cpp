@@ -1,5 +1,6 @@
 // `reschunk inspect FILE`: a summary of a motion file (expmap text .txt, BVH .bvh, CSV .csv):
 // joints, frames, frame rate, value ranges per channel group and the count of NaN/Inf values.
+// A weights blob (.rcb, docs/blob_format.md) is validated and summarised the same way.
 // Non-finite values are read (not refused) here so a damaged file can be diagnosed; any other
 // malformation is still an error naming file:line. Checkpoints (.ckpt, or any file with the
 // checkpoint magic) and tns bundles (.tns) get a summary of their entries, the model and a line
@@ -16,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
+#include "deploy/blob_writer.hpp"
 #include "io/tns.hpp"
 #include "motion/bvh.hpp"
 #include "motion/csv_motion.hpp"
@@ -196,16 +198,22 @@ int inspect_tns(const std::string& path) {
 
 int cmd_inspect(const Args& args) {
   Flags flags("reschunk inspect");
-  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv; checkpoint (.ckpt) or tns bundle (.tns)");
+  flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv; checkpoint (.ckpt), tns bundle (.tns) "
+                               "or weights blob (.rcb)");
   if (!flags.parse(args)) return 0;
   const std::string path = flags.str("FILE");
   core::check_input_file(path, "a file to inspect");
+  if (has_suffix(path, ".rcb")) {
+    const std::string bytes = motion::read_text_file(path);
+    std::cout << deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), path);
+    return 0;
+  }
   if (has_suffix(path, ".ckpt") || eval::looks_like_checkpoint(path)) return inspect_checkpoint(path);
   if (has_suffix(path, ".tns")) return inspect_tns(path);
   if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
   if (has_suffix(path, ".csv")) return inspect_csv(path);
   if (has_suffix(path, ".txt")) return inspect_expmap(path);
-  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt or .tns");
+  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt, .tns or .rcb");
 }
 
 }  // namespace rc::app
