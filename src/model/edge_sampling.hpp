@@ -1,4 +1,4 @@
-// From edge-type logits to the relation matrix (paper Eq. 6 and Sec. 3.3; SPEC steps 3-4).
+// From edge-type logits to the relation matrix (paper Eq. 6 and Sec. 3.3; SPEC (shared oracle folder, not in this repository) steps 3-4).
 //   Eq. 6: edges = softmax((logits + g) / tau) over the types, g ~ Gumbel(0, 1);
 //          eval: hard straight-through sample onehot(argmax) - soft + soft (exactly one-hot).
 //   rel[b, i, j] = sigmoid(edges[b, e(i, j), 0]) for i != j, 0 on the diagonal.

@@ -1,4 +1,4 @@
-// The complete directed joint graph of the relation encoder (paper Sec. 3.3, Eq. 5; SPEC
+// The complete directed joint graph of the relation encoder (paper Sec. 3.3, Eq. 5; SPEC (shared oracle folder, not in this repository)
 // "Notation"): E = nj (nj - 1) edges i -> j (i != j) enumerated row-major,
 //   e(i, j) = i (nj - 1) + (j < i ? j : j - 1),  send(e) = i, recv(e) = j,
 // and the two message-passing ops on it: node2edge (v -> e: concat of sender and receiver

@@ -4,7 +4,7 @@
 // average-linkage grouping -> coarse scale; GCN trunk (Eq. 1) with PONO gates (Eq. 2) and
 // residual chunks (Eq. 3) through one shared decoder; coarse branch; KL (Eq. 7) and loss (Eq. 8).
 // The operation order, BatchNorm update order, parameter names and state-dict order follow the
-// oracle SPEC (docs/model.md, docs/parameters.md). Training loops, data and Adam live elsewhere.
+// oracle SPEC (shared oracle folder, not in this repository) (docs/model.md, docs/parameters.md). Training loops, data and Adam live elsewhere.
 #pragma once
 
 #include <cstdint>
