@@ -1,13 +1,9 @@
-// Column sums in double and gradient accumulation (see reduce.hpp).
+// Column sums in double (see reduce.hpp).
 #include "kernels/reduce.hpp"
 
 #include <algorithm>
 
 namespace rc::kernels {
-namespace {
-constexpr int64_t kGrain = 1 << 14;
-}  // namespace
-
 void add_column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, float* out) {
   const int64_t blocks = (cols + kColumnBlock - 1) / kColumnBlock;
   for_range(ex, blocks, 1, [&](int64_t b0, int64_t b1) {
@@ -20,12 +16,6 @@ void add_column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols,
       }
       for (int64_t c = c0; c < c1; ++c) out[c] += static_cast<float>(acc[c - c0]);
     }
-  });
-}
-
-void accumulate(const Exec& ex, float* dst, const float* src, int64_t n) {
-  for_range(ex, n, kGrain, [&](int64_t i0, int64_t i1) {
-    for (int64_t i = i0; i < i1; ++i) dst[i] += src[i];
   });
 }
 

@@ -14,7 +14,4 @@ inline constexpr int64_t kColumnBlock = 64;  // columns per task
 // out[c] += float(sum_r x[r, c])   (the bias gradient of a layer applied to every row)
 void add_column_sums(const Exec& ex, const float* x, int64_t rows, int64_t cols, float* out);
 
-// dst[i] += src[i]  (a gradient reaching a value through a second path)
-void accumulate(const Exec& ex, float* dst, const float* src, int64_t n);
-
 }  // namespace rc::kernels

@@ -101,7 +101,7 @@ core::Tensor PlannedPredict::run(const core::Tensor& x) {
   const size_t need = size_t(workspace_floats(B));
   if (workspace_.size() < need) workspace_.assign(need, 0.0f);
   float* base = workspace_.data();
-  const Regions r = carve(L_, B, base);
+  Regions r = carve(L_, B, base);
   const kernels::Exec ex = nn::pool_exec();
 
   gc_layer(ex, L_.start->gcn, L_.start->bn1d, x.data(), B, K, r.h, r);  // start_gcn
@@ -110,7 +110,7 @@ core::Tensor PlannedPredict::run(const core::Tensor& x) {
     gc_stack(ex, *L_.chunk_blocks[size_t(c)], r.h, B, K, r);           // gc_block_c(h) -> a
     if (L_.use_pono) {                                                   // Eq. 2 gate -> b, then h = b
       kernels::pono_forward(ex, r.a, r.h, B, K, F, L_.pono_eps, r.b, nullptr, nullptr, nullptr, r.stats);
-      std::copy(r.b, r.b + B * K * F, r.h);
+      std::swap(r.h, r.b);  // the old h becomes a free block buffer
     } else {
       kernels::add_forward(ex, r.a, r.h, r.h, B * K * F);
     }
