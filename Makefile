@@ -9,7 +9,8 @@
 #   DEBUG=1           -O0 -g with sanitizers
 #   make cross-test ARCH=aarch64|armhf|s390x
 #                     cross-build library, program and tests with Debian's cross compilers into
-#                     build-ARCH/ and run the whole suite under qemu-user (docs/cross_build.md)
+#                     build-ARCH/ and run the whole suite under qemu-user (docs/cross_build.md);
+#                     cross-build / cross-run do the two halves, cross-tools installs the tools
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan) in build/fuzz/ (docs/fuzzing.md)
 #   make fuzz-smoke   each harness FUZZ_SECONDS (default 30) from its corpus in fuzz/corpus/
 BUILD   ?= build
@@ -113,7 +114,7 @@ ifneq ($(ARCH),)
   GTEST_LIBS    := $(GTEST_LIB)
 endif
 
-.PHONY: all test demo clean bench cross-test cross-tools fuzz fuzz-tools fuzz-smoke
+.PHONY: all test demo clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke
 all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
@@ -160,13 +161,23 @@ test: $(APP) $(TESTS) $(INFER_EXAMPLE)
 
 # Cross: the tests run under qemu-user with the target's sysroot; they start the program
 # through a wrapper script (the host shell cannot exec a foreign binary without binfmt_misc).
+# qemu-user emulates 10-30x slower than native: the few wall-clock bounds of the suite (speed
+# guards, not results) are scaled by QEMU_TIME_SCALE (tests/support/paths.hpp).
+QEMU_TIME_SCALE ?= 20
 ifneq ($(ARCH),)
-cross-test: cross-tools
+# cross-build: compile only; cross-run: run the suite on what is built (so .ci/run can build the
+# next target while one runs); cross-test: both.
+cross-test: cross-build
+	$(MAKE) ARCH=$(ARCH) cross-run
+
+cross-build: cross-tools
 	$(MAKE) ARCH=$(ARCH) $(APP) $(TESTS) $(INFER_EXAMPLE)
+
+cross-run:
 	for p in reschunk infer_example; do \
 	  printf '#!/bin/sh\nexec $(QEMU) "$$(dirname "$$0")/%s" "$$@"\n' $$p > $(BUILD)/$$p-qemu && chmod +x $(BUILD)/$$p-qemu; done
 	cd $(BUILD) && RESCHUNK_BIN=$(abspath $(BUILD))/reschunk-qemu RESCHUNK_INFER_EXAMPLE=$(abspath $(BUILD))/infer_example-qemu \
-	  RESCHUNK_SOURCE=$(CURDIR) $(QEMU) ./reschunk_tests
+	  RESCHUNK_SOURCE=$(CURDIR) RESCHUNK_TIME_SCALE=$(QEMU_TIME_SCALE) $(QEMU) ./reschunk_tests
 
 # Installs the cross compiler, qemu-user and the GoogleTest sources when missing (Debian names).
 cross-tools:
@@ -174,7 +185,7 @@ cross-tools:
 	  (apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
 	     g++-$(TRIPLE) qemu-user googletest)
 else
-cross-test cross-tools:
+cross-test cross-build cross-run cross-tools:
 	@echo "usage: make cross-test ARCH=aarch64|armhf|s390x" >&2; exit 2
 endif
 

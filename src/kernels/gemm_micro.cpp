@@ -28,13 +28,17 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
 #if defined(RC_GEMM_NEON32)
   static_assert(MR == 4 && NR == 8, "the NEON loop is written for the 4x8 block");
   float32x4_t c0l = vdupq_n_f32(0.0f), c0h = c0l, c1l = c0l, c1h = c0l, c2l = c0l, c2h = c0l, c3l = c0l, c3h = c0l;
-  for (int64_t p = 0; p < kc; ++p) {
-    const float* ap = a_panel + p * MR;
-    const float32x4_t bl = vld1q_f32(b_panel + p * NR), bh = vld1q_f32(b_panel + p * NR + 4);
-    c0l = vmlaq_n_f32(c0l, bl, ap[0]), c0h = vmlaq_n_f32(c0h, bh, ap[0]);
-    c1l = vmlaq_n_f32(c1l, bl, ap[1]), c1h = vmlaq_n_f32(c1h, bh, ap[1]);
-    c2l = vmlaq_n_f32(c2l, bl, ap[2]), c2h = vmlaq_n_f32(c2h, bh, ap[2]);
-    c3l = vmlaq_n_f32(c3l, bl, ap[3]), c3h = vmlaq_n_f32(c3h, bh, ap[3]);
+  // One vector load of the 4 A values per step, used by lane (vmla by scalar): no trips through
+  // core registers; a pointer end test, not a 64-bit counter (two instructions on 32-bit ARM).
+  const float* const a_end = a_panel + kc * MR;
+  for (const float *ap = a_panel, *bp = b_panel; ap < a_end; ap += MR, bp += NR) {
+    const float32x4_t a = vld1q_f32(ap);
+    const float32x2_t a01 = vget_low_f32(a), a23 = vget_high_f32(a);
+    const float32x4_t bl = vld1q_f32(bp), bh = vld1q_f32(bp + 4);
+    c0l = vmlaq_lane_f32(c0l, bl, a01, 0), c0h = vmlaq_lane_f32(c0h, bh, a01, 0);
+    c1l = vmlaq_lane_f32(c1l, bl, a01, 1), c1h = vmlaq_lane_f32(c1h, bh, a01, 1);
+    c2l = vmlaq_lane_f32(c2l, bl, a23, 0), c2h = vmlaq_lane_f32(c2h, bh, a23, 0);
+    c3l = vmlaq_lane_f32(c3l, bl, a23, 1), c3h = vmlaq_lane_f32(c3h, bh, a23, 1);
   }
   vst1q_f32(acc[0], c0l), vst1q_f32(acc[0] + 4, c0h), vst1q_f32(acc[1], c1l), vst1q_f32(acc[1] + 4, c1h);
   vst1q_f32(acc[2], c2l), vst1q_f32(acc[2] + 4, c2h), vst1q_f32(acc[3], c3l), vst1q_f32(acc[3] + 4, c3h);

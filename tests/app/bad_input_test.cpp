@@ -265,7 +265,7 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
     EXPECT_EQ(o.status, 2) << shown << "\n" << o.err;
     EXPECT_TRUE(one_printable_line(o.err)) << shown << "\nstderr: " << o.err.substr(0, 3000);
     EXPECT_EQ(o.err.find("internal error"), std::string::npos) << shown << "\n" << o.err;
-    EXPECT_LT(o.seconds, 20.0) << shown;
+    EXPECT_LT(o.seconds, 20.0 * time_scale()) << shown;
   }
   std::cout << "bad-input corpus: " << cases.size() << " runs, " << total << " s\n";
 }

@@ -3,7 +3,7 @@
 //    operator new/delete (replaced here) are counted around the call;
 //  * peak stack of rc_predict: the call runs on a thread whose stack is a painted buffer; the
 //    deepest overwritten byte gives the stack used;
-//  * blob and arena bytes of the paper H3.6M and CMU configurations.
+//  * blob and arena bytes, and the peak stack, of the paper H3.6M and CMU configurations.
 // Each test prints its figures (`[footprint] ...`) for the docs table.
 #include <gtest/gtest.h>
 
@@ -146,54 +146,61 @@ TEST(InferFootprint, PredictMakesNoHeapCall) {
 #endif
 }
 
-#if defined(__linux__)
+#if defined(__linux__) && !defined(RC_SANITIZED)
+#define RC_PAINT_STACK 1
 constexpr unsigned char kPaint = 0xA5;
 struct StackRun {
-  Case* c;
+  const unsigned char* blob;
+  size_t blob_bytes;
   void* arena;
   size_t arena_bytes;
+  const float* x;
   float* y;
   int rc;
 };
 void* run_predict(void* arg) {
   StackRun* r = static_cast<StackRun*>(arg);
-  r->rc = rc_predict(r->c->blob.data(), r->c->blob.bytes, r->arena, r->arena_bytes, r->c->x.data(), 1, r->y);
+  r->rc = rc_predict(r->blob, r->blob_bytes, r->arena, r->arena_bytes, r->x, 1, r->y);
   return nullptr;
 }
-#endif
-
-TEST(InferFootprint, PeakStackOfPredictIsSmall) {
-#if !defined(__linux__) || defined(RC_SANITIZED)
-  GTEST_SKIP() << "stack painting needs a plain POSIX build";
-#else
-  Case c;
-  Aligned arena(rc_arena_bytes(c.blob.data(), c.blob.bytes, 1));
-  std::vector<float> y(size_t(c.x.numel()));
+// Runs one batch-1 rc_predict on a thread whose 1 MiB stack is painted with kPaint; returns the
+// bytes overwritten (the stack grows down on every target we build for, so the lowest
+// overwritten byte bounds it; thread start-up frames included), or 0 if the call failed.
+size_t peak_stack_of_predict(Aligned& blob, const float* x, float* y) {
+  Aligned arena(rc_arena_bytes(blob.data(), blob.bytes, 1));
   constexpr size_t kStack = 1 << 20;
   std::vector<unsigned char> stack(kStack + 4096);
   unsigned char* base = stack.data() + (4096 - reinterpret_cast<uintptr_t>(stack.data()) % 4096) % 4096;
   std::memset(base, kPaint, kStack);
-  StackRun run{&c, arena.data(), arena.bytes, y.data(), -1};
+  StackRun run{blob.data(), blob.bytes, arena.data(), arena.bytes, x, y, -1};
   pthread_attr_t attr;
-  ASSERT_EQ(pthread_attr_init(&attr), 0);
-  ASSERT_EQ(pthread_attr_setstack(&attr, base, kStack), 0);
+  if (pthread_attr_init(&attr) != 0) return 0;
   pthread_t t;
-  ASSERT_EQ(pthread_create(&t, &attr, run_predict, &run), 0);
-  ASSERT_EQ(pthread_join(t, nullptr), 0);
+  const bool ok = pthread_attr_setstack(&attr, base, kStack) == 0 && pthread_create(&t, &attr, run_predict, &run) == 0 &&
+                  pthread_join(t, nullptr) == 0;
   pthread_attr_destroy(&attr);
-  ASSERT_EQ(run.rc, RC_OK);
-  // The stack grows down on every target we build for: the lowest overwritten byte bounds it.
+  if (!ok || run.rc != RC_OK) return 0;
   size_t lowest = 0;
   while (lowest < kStack && base[lowest] == kPaint) ++lowest;
-  const size_t used = kStack - lowest;  // includes the thread start-up frames
-  std::printf("[footprint] peak stack of rc_predict (thread start included): %zu bytes\n", used);
+  return kStack - lowest;
+}
+#endif
+
+TEST(InferFootprint, PeakStackOfPredictIsSmall) {
+#if !defined(RC_PAINT_STACK)
+  GTEST_SKIP() << "stack painting needs a plain POSIX build";
+#else
+  Case c;
+  std::vector<float> y(size_t(c.x.numel()));
+  const size_t used = peak_stack_of_predict(c.blob, c.x.data(), y.data());
+  std::printf("[footprint] peak stack of rc_predict (21 joints, golden bundle, thread start included): %zu bytes\n", used);
   EXPECT_LT(used, size_t(16 * 1024)) << "rc_predict should fit a small embedded stack";
-  EXPECT_GT(used, size_t(0));
+  EXPECT_GT(used, size_t(0)) << "rc_predict failed";
 #endif
 }
 
-// Blob and arena bytes of the paper configurations (weights from the default initialisation:
-// the sizes do not depend on the values).
+// Blob, arena and stack bytes of the paper configurations (weights from the default
+// initialisation: the sizes do not depend on the values).
 TEST(InferFootprint, PaperConfigurations) {
   for (int joints : {21, 24}) {
     model::Config cfg;  // the paper H3.6M configuration; CMU differs in the joint count
@@ -207,10 +214,19 @@ TEST(InferFootprint, PaperConfigurations) {
     ASSERT_EQ(rc_blob_info(a.data(), a.bytes, &info), RC_OK);
     EXPECT_EQ(info.nodes, 3 * joints);
     const size_t arena1 = rc_arena_bytes(a.data(), a.bytes, 1), arena128 = rc_arena_bytes(a.data(), a.bytes, 128);
-    std::printf("[footprint] %s: blob %zu bytes, arena batch 1 %zu bytes, batch 128 %zu bytes\n",
-                joints == 21 ? "paper H3.6M" : "paper CMU", blob.size(), arena1, arena128);
+    const char* name = joints == 21 ? "paper H3.6M" : "paper CMU";
+    std::printf("[footprint] %s: blob %zu bytes, arena batch 1 %zu bytes, batch 128 %zu bytes\n", name, blob.size(),
+                arena1, arena128);
     EXPECT_GT(arena1, 0u);
     EXPECT_GT(arena128, arena1);  // the GEMM packing scratch is the same for every batch
+#if defined(RC_PAINT_STACK)
+    std::vector<float> x(size_t(info.nodes) * size_t(info.t_in)), y(size_t(info.nodes) * size_t(info.t_out));
+    for (size_t i = 0; i < x.size(); ++i) x[i] = 0.01f * float(i % 97) - 0.4f;
+    const size_t used = peak_stack_of_predict(a, x.data(), y.data());
+    std::printf("[footprint] %s: peak stack of rc_predict, batch 1 (thread start included): %zu bytes\n", name, used);
+    EXPECT_LT(used, size_t(16 * 1024)) << "rc_predict should fit a small embedded stack";
+    EXPECT_GT(used, size_t(0)) << "rc_predict failed";
+#endif
   }
 }
 

@@ -281,7 +281,7 @@ TEST(Tns, ParsesTheSmallBundleQuickly) {
   EXPECT_EQ(b.names().size(), 1951u);                 // counted by the oracle's tns.py
   EXPECT_EQ(b.f32("x").shape(), (Shape{8, 63, 25}));
   // 16 MB, 1.46 M values: well under 2 s even on a loaded 2-core machine (typically ~0.1-0.2 s).
-  EXPECT_LT(seconds, 2.0) << "read_tns(small.tns) took " << seconds << " s";
+  EXPECT_LT(seconds, 2.0 * rc::testing::time_scale()) << "read_tns(small.tns) took " << seconds << " s";
   std::cout << "[ info ] read_tns(small.tns): " << seconds << " s\n";
 }
 

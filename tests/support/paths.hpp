@@ -5,6 +5,8 @@
 //   RESCHUNK_DATA    unpacked datasets, holding h36m/ and cmu/ (default: <root>/build/data)
 //   RESCHUNK_BIN     the reschunk program (default: <root>/build/reschunk)
 //   REQUIRE_DATA=1   a missing data folder or bundle is a failure instead of a skip (CI sets it)
+//   RESCHUNK_TIME_SCALE  factor on the tests' wall-clock bounds (default 1); `make cross-test`
+//                    sets it for qemu-user, which emulates the target 10-30x slower than native
 #pragma once
 
 #include <gtest/gtest.h>
@@ -26,6 +28,12 @@ inline std::string data_dir() { return env_or("RESCHUNK_DATA", source_dir() + "/
 inline std::string bin_path() { return env_or("RESCHUNK_BIN", source_dir() + "/build/reschunk"); }
 inline std::string golden_dir() { return source_dir() + "/tests/golden"; }
 inline bool data_required() { return env_or("REQUIRE_DATA", "0") == "1"; }
+// Wall-clock bounds are about speed on the machine that runs the test, not about results; an
+// emulator scales them (values below 1 or unparsable are taken as 1).
+inline double time_scale() {
+  const double s = std::atof(env_or("RESCHUNK_TIME_SCALE", "1").c_str());
+  return s > 1.0 ? s : 1.0;
+}
 
 }  // namespace rc::testing
 
