@@ -20,6 +20,7 @@
 #include "app/heap_policy.hpp"
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
+#include "core/recycler.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
 #include "model/reschunk.hpp"
@@ -82,6 +83,7 @@ int bench_train(const Args& args) {
   const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2), y = synthetic_motion(B, cfg.nodes(), cfg.t_out, 3);
   core::Rng rng(4);
   std::vector<double> ms;
+  const core::RecyclingScope recycling;  // as in `reschunk train`: steps reuse the blocks of the last
   for (int64_t i = 0; i < warmup + reps; ++i) {
     const double t = time_ms([&] {
       adam.zero_grad();

@@ -27,10 +27,18 @@ void add_into(Tensor& dst, const Tensor& src) {
 
 // ---- Node ------------------------------------------------------------------------------------
 
+// A leaf's gradient outlives the step (a parameter keeps it until zero_grad refills it), so its
+// first one is allocated outside the recycled lists and never takes a block the next step's
+// temporaries need (core/recycler.hpp LongLivedAllocations).
 void Node::accumulate_grad(const Tensor& g) {
   core::check_same_shape(g.shape(), value.shape(), op);
   if (!has_grad()) {
-    grad = g;
+    if (leaf) {
+      core::LongLivedAllocations long_lived;
+      grad = g;
+    } else {
+      grad = g;
+    }
     return;
   }
   add_into(grad, g);
@@ -39,22 +47,35 @@ void Node::accumulate_grad(const Tensor& g) {
 void Node::accumulate_grad(Tensor&& g) {
   core::check_same_shape(g.shape(), value.shape(), op);
   if (!has_grad()) {
-    grad = std::move(g);
+    if (leaf) {
+      core::LongLivedAllocations long_lived;
+      grad = g;  // a copy in a long-lived block; g's block goes back to the lists
+    } else {
+      grad = std::move(g);
+    }
     return;
   }
   add_into(grad, g);
 }
 
 Tensor& Node::grad_buffer() {
-  if (!has_grad()) grad = Tensor(value.shape(), 0.0f);
+  if (!has_grad()) {
+    if (leaf) {
+      core::LongLivedAllocations long_lived;
+      grad = Tensor(value.shape(), 0.0f);
+    } else {
+      grad = Tensor(value.shape(), 0.0f);
+    }
+  }
   return grad;
 }
 
 // ---- Var -------------------------------------------------------------------------------------
 
-Var::Var(Tensor value, bool requires_grad) : node_(std::make_shared<Node>()) {
+Var::Var(Tensor value, bool requires_grad) : node_(core::make_recycled_shared<Node>()) {
   node_->value = std::move(value);
   node_->requires_grad = requires_grad;
+  node_->leaf = true;
 }
 
 Var Var::from_node(std::shared_ptr<Node> node) {
@@ -118,15 +139,27 @@ void Tape::backward(const Var& root, const Tensor& seed) {
     fail("backward: seed shape " + core::shape_str(seed.shape()) + " vs root shape " +
          core::shape_str(root.shape()));
   }
-  // Take the entries out first: a closure that throws must not leave a half-run tape behind,
-  // and ops recorded while closures run (none do today) would not be mixed in.
-  std::vector<BackwardFn> entries = std::move(entries_);
-  entries_.clear();
-  root.node()->accumulate_grad(seed);
-  for (size_t i = entries.size(); i-- > 0;) {
-    entries[i]();
-    entries[i] = nullptr;  // release captured intermediates as soon as possible
+  // The entries run in place (the array keeps its capacity for the next step); record() refuses
+  // while they run, and a closure that throws leaves an empty tape behind, not a half-run one.
+  running_ = true;
+  try {
+    root.node()->accumulate_grad(seed);
+    for (size_t i = entries_.size(); i-- > 0;) {
+      entries_[i]();
+      entries_[i].reset();  // release captured intermediates as soon as possible
+    }
+  } catch (...) {
+    running_ = false;
+    entries_.clear();
+    throw;
   }
+  running_ = false;
+  entries_.clear();
+}
+
+void Tape::record(BackwardFn fn) {
+  if (running_) fail("autodiff: an op was recorded while backward() ran (closures must not record)");
+  entries_.push_back(std::move(fn));
 }
 
 Tape& tape() { return g_tape; }
@@ -143,7 +176,7 @@ bool needs_grad(std::initializer_list<const Var*> inputs) {
 }
 
 Var make_result(Tensor value, bool requires_grad, const char* op) {
-  auto node = std::make_shared<Node>();
+  auto node = core::make_recycled_shared<Node>();
   node->value = std::move(value);
   node->requires_grad = requires_grad;
   node->op = op;

@@ -11,13 +11,17 @@
 // backward() calls until zero_grad(). Intermediate values live as long as the tape (or a Var)
 // holds them; backward() clears the tape.
 // NoGradGuard turns recording off (inference): ops then only compute values.
+// Nodes and closures live in recycled blocks (core/recycler.hpp), as tensors do: inside a
+// RecyclingScope a step that repeats the previous one's ops makes no heap call.
 #pragma once
 
-#include <functional>
 #include <memory>
+#include <new>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "core/recycler.hpp"
 #include "core/tensor.hpp"
 
 namespace rc::ad {
@@ -29,6 +33,7 @@ struct Node {
   Tensor value;
   Tensor grad;                 // shape {0} until the first accumulation
   bool requires_grad = false;
+  bool leaf = false;           // made by the Var constructor (a parameter when requires_grad)
   const char* op = "leaf";     // name of the op that produced it (for error messages)
 
   bool has_grad() const { return grad.numel() != 0 || (value.numel() == 0 && grad.shape() == value.shape()); }
@@ -65,19 +70,68 @@ class Var {
   std::shared_ptr<Node> node_;
 };
 
+// A move-only void() closure whose captures live in one recycled block (std::function would
+// take its block from the plain heap for any capture larger than two pointers).
+class BackwardFn {
+ public:
+  BackwardFn() = default;
+  template <class F, class D = std::decay_t<F>, class = std::enable_if_t<!std::is_same_v<D, BackwardFn>>>
+  explicit BackwardFn(F&& f) {
+    static_assert(alignof(D) <= __STDCPP_DEFAULT_NEW_ALIGNMENT__, "BackwardFn: over-aligned capture");
+    void* block = core::recycled_allocate(sizeof(D));
+    try {
+      obj_ = new (block) D(std::forward<F>(f));
+    } catch (...) {
+      core::recycled_deallocate(block, sizeof(D));
+      throw;
+    }
+    call_ = [](void* o) { (*static_cast<D*>(o))(); };
+    destroy_ = [](void* o) noexcept {
+      static_cast<D*>(o)->~D();
+      core::recycled_deallocate(o, sizeof(D));
+    };
+  }
+  BackwardFn(BackwardFn&& o) noexcept : obj_(o.obj_), call_(o.call_), destroy_(o.destroy_) { o.obj_ = nullptr; }
+  BackwardFn& operator=(BackwardFn&& o) noexcept {
+    if (this != &o) {
+      reset();
+      obj_ = o.obj_, call_ = o.call_, destroy_ = o.destroy_;
+      o.obj_ = nullptr;
+    }
+    return *this;
+  }
+  BackwardFn(const BackwardFn&) = delete;
+  BackwardFn& operator=(const BackwardFn&) = delete;
+  ~BackwardFn() { reset(); }
+
+  void operator()() { call_(obj_); }
+  explicit operator bool() const { return obj_ != nullptr; }
+  // Destroys the closure (and what it captured) now.
+  void reset() noexcept {
+    if (obj_) destroy_(obj_);
+    obj_ = nullptr;
+  }
+
+ private:
+  void* obj_ = nullptr;
+  void (*call_)(void*) = nullptr;
+  void (*destroy_)(void*) noexcept = nullptr;
+};
+
 class Tape {
  public:
-  using BackwardFn = std::function<void()>;
-  void record(BackwardFn fn) { entries_.push_back(std::move(fn)); }
+  // Throws rc::Error while backward() runs (a closure must not record).
+  void record(BackwardFn fn);
   // Seeds d(root)/d(root) = 1 (root must hold one value, or `seed` gives its gradient), runs
   // every recorded closure in reverse order, then clears the tape (also when it throws).
   void backward(const Var& root);
   void backward(const Var& root, const Tensor& seed);
-  void clear() { entries_.clear(); }
+  void clear() { entries_.clear(); }  // keeps the capacity for the next step
   size_t size() const { return entries_.size(); }
 
  private:
   std::vector<BackwardFn> entries_;
+  bool running_ = false;  // inside backward()
 };
 
 Tape& tape();               // the current thread's tape
@@ -99,6 +153,8 @@ class NoGradGuard {
 // needs_grad said so, calls record(out, fn) with a closure that calls the kernel's backward.
 
 using NodePtr = std::shared_ptr<Node>;
+// A list of Vars made during a step (recycled blocks, like the tensors).
+using VarList = core::RecycledVector<Var>;
 
 // Should this op record (grad on and some input needs grad)? Undefined Vars are ignored.
 bool needs_grad(std::initializer_list<const Var*> inputs);
@@ -110,10 +166,10 @@ Var make_result(Tensor value, bool requires_grad, const char* op);
 template <class Fn>
 void record(const Var& out, Fn&& fn) {
   NodePtr on = out.node();
-  tape().record([on = std::move(on), fn = std::forward<Fn>(fn)]() mutable {
+  tape().record(BackwardFn([on = std::move(on), fn = std::forward<Fn>(fn)]() mutable {
     if (!on->has_grad()) return;
     fn(static_cast<const Node&>(*on));
-  });
+  }));
 }
 
 // Inside a backward closure: the gradient buffer of an input that needs one (zeros on first

@@ -17,7 +17,7 @@ Dendrogram average_linkage(const double* points, int n, int dim) {
     if (!std::isfinite(points[i])) rc::fail("average_linkage: point coordinates must be finite");
   const int ids = 2 * n - 1;
   // dist[a * ids + b] for cluster ids a, b (symmetric); euclidean between leaves first.
-  std::vector<double> dist(size_t(ids) * ids, 0.0);
+  core::RecycledVector<double> dist(size_t(ids) * ids, 0.0);
   for (int i = 0; i < n; ++i)
     for (int k = i + 1; k < n; ++k) {
       double s = 0.0;
@@ -27,11 +27,12 @@ Dendrogram average_linkage(const double* points, int n, int dim) {
       }
       dist[size_t(i) * ids + k] = dist[size_t(k) * ids + i] = std::sqrt(s);
     }
-  std::vector<int64_t> size(ids, 1);
-  std::vector<int> active(n);
+  core::RecycledVector<int64_t> size(size_t(ids), 1);
+  core::RecycledVector<int> active(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) active[i] = i;
   Dendrogram tree;
   tree.n = n;
+  tree.merges.reserve(size_t(n > 0 ? n - 1 : 0));
   while (active.size() > 1) {
     // closest pair; ties -> smallest (smaller id, larger id)
     int best_a = -1, best_b = -1;
@@ -65,11 +66,11 @@ Dendrogram average_linkage(const double* points, int n, int dim) {
   return tree;
 }
 
-std::vector<int64_t> members(const Dendrogram& tree, int64_t id) {
+Ids members(const Dendrogram& tree, int64_t id) {
   const int64_t n = tree.n;
   if (id < 0 || id >= n + int64_t(tree.merges.size()))
     rc::fail("cluster::members: id " + std::to_string(id) + " is not in the tree");
-  std::vector<int64_t> out, stack{id};
+  Ids out, stack{id};
   while (!stack.empty()) {
     const int64_t c = stack.back();
     stack.pop_back();
@@ -87,7 +88,7 @@ std::vector<int64_t> members(const Dendrogram& tree, int64_t id) {
 namespace {
 // Python's heapq on a vector of int64 (min-heap), reproduced step for step because scikit-learn
 // numbers the clusters by their position in that heap's array.
-void sift_down(std::vector<int64_t>& h, size_t start, size_t pos) {
+void sift_down(Ids& h, size_t start, size_t pos) {
   const int64_t item = h[pos];
   while (pos > start) {
     const size_t parent = (pos - 1) >> 1;
@@ -100,7 +101,7 @@ void sift_down(std::vector<int64_t>& h, size_t start, size_t pos) {
   }
   h[pos] = item;
 }
-void sift_up(std::vector<int64_t>& h, size_t pos) {
+void sift_up(Ids& h, size_t pos) {
   const size_t end = h.size(), start = pos;
   const int64_t item = h[pos];
   size_t child = 2 * pos + 1;
@@ -114,11 +115,11 @@ void sift_up(std::vector<int64_t>& h, size_t pos) {
   h[pos] = item;
   sift_down(h, start, pos);
 }
-void heap_push(std::vector<int64_t>& h, int64_t v) {
+void heap_push(Ids& h, int64_t v) {
   h.push_back(v);
   sift_down(h, 0, h.size() - 1);
 }
-void heap_pushpop(std::vector<int64_t>& h, int64_t v) {
+void heap_pushpop(Ids& h, int64_t v) {
   if (!h.empty() && h[0] < v) {
     h[0] = v;
     sift_up(h, 0);
@@ -126,19 +127,19 @@ void heap_pushpop(std::vector<int64_t>& h, int64_t v) {
 }
 }  // namespace
 
-std::vector<int64_t> cut_labels(const Dendrogram& tree, int n_clusters) {
+Ids cut_labels(const Dendrogram& tree, int n_clusters) {
   const int n = tree.n;
   if (int(tree.merges.size()) != n - 1) rc::fail("cluster::cut_labels: the tree is not complete");
   if (n_clusters < 1 || n_clusters > n)
     rc::fail("cluster::cut_labels: n_clusters must be in [1, " + std::to_string(n) + "], got " +
              std::to_string(n_clusters));
-  std::vector<int64_t> heap{-(int64_t(2) * n - 2)};  // the root
+  Ids heap{-(int64_t(2) * n - 2)};  // the root
   for (int i = 1; i < n_clusters; ++i) {
     const Merge& m = tree.merges[size_t(-heap[0] - n)];  // split the highest-id cluster
     heap_push(heap, -m.a);
     heap_pushpop(heap, -m.b);
   }
-  std::vector<int64_t> labels(size_t(n), 0);
+  Ids labels(size_t(n), 0);
   for (size_t i = 0; i < heap.size(); ++i)
     for (int64_t p : members(tree, -heap[i])) labels[size_t(p)] = int64_t(i);
   return labels;

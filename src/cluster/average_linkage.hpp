@@ -5,13 +5,17 @@
 //
 // Tree ids follow scipy: leaves 0..n-1, merge m (0-based, in increasing distance) creates n+m;
 // each merge lists the smaller id first. Exact distance ties go to the smallest (id, id) pair.
-// Nothing here knows about joints or tensors.
+// Nothing here knows about joints or tensors. Its arrays are recycled blocks (core/recycler.hpp):
+// ResChunk clusters every sample of every training step.
 #pragma once
 
 #include <cstdint>
-#include <vector>
+
+#include "core/recycler.hpp"
 
 namespace rc::cluster {
+
+using Ids = core::RecycledVector<int64_t>;
 
 struct Merge {
   int64_t a = 0, b = 0;   // merged cluster ids, a < b
@@ -21,7 +25,7 @@ struct Merge {
 
 struct Dendrogram {
   int n = 0;                  // number of points (leaves)
-  std::vector<Merge> merges;  // n - 1 merges (the full tree), in merge order
+  core::RecycledVector<Merge> merges;  // n - 1 merges (the full tree), in merge order
 };
 
 // points: n rows of `dim` doubles, row-major. n >= 1.
@@ -31,12 +35,12 @@ Dendrogram average_linkage(const double* points, int n, int dim);
 // scikit-learn's numbering (_hc_cut): split the highest-id cluster repeatedly, keeping the
 // clusters in a binary heap keyed by -id; label i = position i in that heap's array. For two
 // clusters: the cluster made by the later merge gets 0; for n = 2, point 1 gets 0.
-std::vector<int64_t> cut_labels(const Dendrogram& tree, int n_clusters);
+Ids cut_labels(const Dendrogram& tree, int n_clusters);
 
 // scikit-learn's distance_threshold mode: number of clusters = 1 + #merges with distance >= t.
 int clusters_for_threshold(const Dendrogram& tree, double threshold);
 
 // The point indices inside cluster `id` (increasing order).
-std::vector<int64_t> members(const Dendrogram& tree, int64_t id);
+Ids members(const Dendrogram& tree, int64_t id);
 
 }  // namespace rc::cluster

@@ -36,7 +36,8 @@ int normalize_axis(int axis, int ndim, const char* op) {
 Tensor::Tensor(Shape shape, float fill)
     : shape_(std::move(shape)), data_(static_cast<size_t>(shape_numel(shape_)), fill) {}
 
-Tensor::Tensor(Shape shape, std::vector<float> values) : shape_(std::move(shape)), data_(std::move(values)) {
+Tensor::Tensor(Shape shape, const std::vector<float>& values)
+    : shape_(std::move(shape)), data_(values.begin(), values.end()) {
   if (shape_numel(shape_) != static_cast<int64_t>(data_.size())) {
     fail("Tensor: shape " + shape_str(shape_) + " needs " + std::to_string(shape_numel(shape_)) +
          " values, got " + std::to_string(data_.size()));
@@ -83,7 +84,8 @@ void Tensor::fill(float value) { data_.assign(data_.size(), value); }
 IntTensor::IntTensor(Shape shape, int64_t fill)
     : shape_(std::move(shape)), data_(static_cast<size_t>(shape_numel(shape_)), fill) {}
 
-IntTensor::IntTensor(Shape shape, std::vector<int64_t> values) : shape_(std::move(shape)), data_(std::move(values)) {
+IntTensor::IntTensor(Shape shape, const std::vector<int64_t>& values)
+    : shape_(std::move(shape)), data_(values.begin(), values.end()) {
   if (shape_numel(shape_) != static_cast<int64_t>(data_.size())) {
     fail("IntTensor: shape " + shape_str(shape_) + " needs " + std::to_string(shape_numel(shape_)) +
          " values, got " + std::to_string(data_.size()));

@@ -1,7 +1,8 @@
 // Tensor: an N-dimensional float32 array, row-major (the last index varies fastest), contiguous.
 //
-// Ownership is plain value semantics: a Tensor owns its std::vector<float>; copying a Tensor
-// copies the data, moving it does not. There are no views and no strides: every operation that
+// Ownership is plain value semantics: a Tensor owns its vector of floats; copying a Tensor
+// copies the data, moving it does not. Values and shapes live in recycled blocks
+// (core/recycler.hpp), so a training step that repeats the previous one's sizes reuses them. There are no views and no strides: every operation that
 // changes the layout (transpose, slice, ...) produces a new contiguous Tensor. This keeps every
 // kernel a simple loop over contiguous memory, which is what the GEMM and a port want.
 // IntTensor is the same for int64 values (labels, indices, tns "i64").
@@ -13,9 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "core/recycler.hpp"
+
 namespace rc::core {
 
-using Shape = std::vector<int64_t>;
+using Shape = RecycledVector<int64_t>;
+using FloatVector = RecycledVector<float>;
 
 int64_t shape_numel(const Shape& shape);         // product of dims (1 for a scalar, shape {})
 std::string shape_str(const Shape& shape);       // "[2, 3, 4]"
@@ -26,7 +30,7 @@ class Tensor {
  public:
   Tensor() = default;                            // scalar-less empty tensor: shape {0}
   explicit Tensor(Shape shape, float fill = 0.0f);
-  Tensor(Shape shape, std::vector<float> values);  // throws if sizes differ
+  Tensor(Shape shape, const std::vector<float>& values);  // copies; throws if sizes differ
 
   static Tensor scalar(float value) { return Tensor(Shape{}, value); }
   static Tensor zeros_like(const Tensor& t) { return Tensor(t.shape(), 0.0f); }
@@ -38,8 +42,8 @@ class Tensor {
 
   float* data() { return data_.data(); }
   const float* data() const { return data_.data(); }
-  std::vector<float>& values() { return data_; }
-  const std::vector<float>& values() const { return data_; }
+  FloatVector& values() { return data_; }
+  const FloatVector& values() const { return data_; }
   float& operator[](int64_t flat_index) { return data_[static_cast<size_t>(flat_index)]; }
   float operator[](int64_t flat_index) const { return data_[static_cast<size_t>(flat_index)]; }
   float item() const;                            // the single value of a 1-element tensor
@@ -53,28 +57,28 @@ class Tensor {
 
  private:
   Shape shape_{0};
-  std::vector<float> data_;
+  FloatVector data_;
 };
 
 class IntTensor {
  public:
   IntTensor() = default;
   explicit IntTensor(Shape shape, int64_t fill = 0);
-  IntTensor(Shape shape, std::vector<int64_t> values);
+  IntTensor(Shape shape, const std::vector<int64_t>& values);  // copies
 
   const Shape& shape() const { return shape_; }
   int ndim() const { return static_cast<int>(shape_.size()); }
   int64_t numel() const { return static_cast<int64_t>(data_.size()); }
   int64_t* data() { return data_.data(); }
   const int64_t* data() const { return data_.data(); }
-  std::vector<int64_t>& values() { return data_; }
-  const std::vector<int64_t>& values() const { return data_; }
+  RecycledVector<int64_t>& values() { return data_; }
+  const RecycledVector<int64_t>& values() const { return data_; }
   int64_t& operator[](int64_t i) { return data_[static_cast<size_t>(i)]; }
   int64_t operator[](int64_t i) const { return data_[static_cast<size_t>(i)]; }
 
  private:
   Shape shape_{0};
-  std::vector<int64_t> data_;
+  RecycledVector<int64_t> data_;
 };
 
 // Throws rc::Error "<op>: shape mismatch: [..] vs [..]" unless a and b are equal.

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/recycler.hpp"
 
 namespace rc::core {
 namespace {
@@ -190,7 +191,7 @@ void parallel_for(int64_t n, int64_t grain, const std::function<void(int64_t, in
     fn(0, n);
     return;
   }
-  auto job = std::make_shared<Job>();
+  auto job = make_recycled_shared<Job>();  // no heap call in a steady-state step (recycler.hpp)
   job->fn = &fn;
   job->n = n;
   job->chunks = chunks;

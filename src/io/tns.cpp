@@ -219,13 +219,13 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
              std::to_string(count) + ")";
     };
     if (dtype == "f32") {
-      std::vector<float> values(static_cast<size_t>(count));
-      for (i = 0; i < count; ++i) values[static_cast<size_t>(i)] = cur.real(what);
-      bundle.set(name, Tensor(shape, std::move(values)));
+      Tensor values(shape);
+      for (i = 0; i < count; ++i) values[i] = cur.real(what);
+      bundle.set(name, std::move(values));
     } else {
-      std::vector<int64_t> values(static_cast<size_t>(count));
-      for (i = 0; i < count; ++i) values[static_cast<size_t>(i)] = cur.integer(what);
-      bundle.set(name, IntTensor(shape, std::move(values)));
+      IntTensor values(shape);
+      for (i = 0; i < count; ++i) values[i] = cur.integer(what);
+      bundle.set(name, std::move(values));
     }
     cur.mark_line();
   }

@@ -21,14 +21,14 @@ Grouping group_joints(const core::Tensor& rel, GroupingMode mode, int n_groups, 
   out.labels = core::IntTensor({B, nj});
   out.merge_ids = core::IntTensor({B, nj - 1, 2});
   out.merge_dist = core::Tensor({B, nj - 1});
-  std::vector<double> rows(size_t(nj) * nj);
+  core::RecycledVector<double> rows(size_t(nj) * nj);
   for (int64_t b = 0; b < B; ++b) {
     for (int64_t i = 0; i < int64_t(nj) * nj; ++i) rows[size_t(i)] = double(rel[b * nj * nj + i]);  // exact
     const cluster::Dendrogram tree = cluster::average_linkage(rows.data(), nj, nj);
     int k = n_groups;
     if (mode == GroupingMode::DistanceThreshold)
       k = std::clamp(cluster::clusters_for_threshold(tree, threshold), 1, nj);
-    const std::vector<int64_t> lab = cluster::cut_labels(tree, k);
+    const cluster::Ids lab = cluster::cut_labels(tree, k);
     for (int j = 0; j < nj; ++j) out.labels[b * nj + j] = lab[size_t(j)];
     for (int m = 0; m < nj - 1; ++m) {
       out.merge_ids[(b * (nj - 1) + m) * 2] = tree.merges[size_t(m)].a;
@@ -47,17 +47,18 @@ core::Tensor group_means(const core::Tensor& x, const core::IntTensor& labels, i
     rc::fail("group_means: labels must be [" + std::to_string(B) + ", " + std::to_string(num_joints) +
              "], got " + core::shape_str(labels.shape()));
   core::Tensor out(x.shape());
-  std::vector<int64_t> members;
+  core::RecycledVector<int64_t> members;
+  members.reserve(size_t(num_joints));
   for (int64_t b = 0; b < B; ++b) {
     const int64_t* lab = labels.data() + b * num_joints;
     for (int j = 0; j < num_joints; ++j)
       if (lab[j] < 0) rc::fail("group_means: negative group label " + std::to_string(lab[j]));
-    std::vector<bool> done(size_t(num_joints), false);
+    core::RecycledVector<uint8_t> done(size_t(num_joints), 0);
     for (int j0 = 0; j0 < num_joints; ++j0) {
       if (done[size_t(j0)]) continue;
       members.clear();
       for (int j = j0; j < num_joints; ++j)
-        if (lab[j] == lab[j0]) members.push_back(j), done[size_t(j)] = true;
+        if (lab[j] == lab[j0]) members.push_back(j), done[size_t(j)] = 1;
       const float m = float(members.size());
       for (int c = 0; c < 3; ++c)
         for (int64_t t = 0; t < T; ++t) {

@@ -55,7 +55,7 @@ ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra) {
   const bool rec = ad::needs_grad({&h, &extra});
   ad::Var result = ad::make_result(std::move(out), rec, "model::node2edge");
   if (!rec) return result;
-  auto gp = std::make_shared<JointGraph>(g);
+  auto gp = core::make_recycled_shared<JointGraph>(g);
   ad::record(result, [hn = h.node(), xn = extra.defined() ? extra.node() : nullptr, gp, B, H, X,
                       E](const ad::Node& o) {
     // Each node gathers 2 (nj - 1) edge rows: summed from zero, then added to its gradient.
@@ -79,7 +79,7 @@ ad::Var edge2node(const JointGraph& g, const ad::Var& e) {
   const bool rec = ad::needs_grad({&e});
   ad::Var result = ad::make_result(std::move(out), rec, "model::edge2node");
   if (!rec) return result;
-  auto gp = std::make_shared<JointGraph>(g);
+  auto gp = core::make_recycled_shared<JointGraph>(g);
   ad::record(result, [en = e.node(), gp, B, H](const ad::Node& o) {
     core::Tensor de(en->value.shape());
     kernels::edge2node_backward(nn::pool_exec(), gp->edge_list(), o.grad.data(), B, H, de.data());

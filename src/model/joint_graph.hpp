@@ -18,7 +18,7 @@ namespace rc::model {
 
 struct JointGraph {
   int nj = 0;
-  std::vector<int64_t> send, recv;  // [E]
+  core::RecycledVector<int64_t> send, recv;  // [E] (recycled: the tape keeps a copy per op)
   explicit JointGraph(int num_joints);
   int edges() const { return int(send.size()); }
   int64_t edge(int i, int j) const;       // e(i, j), i != j

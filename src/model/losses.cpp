@@ -17,9 +17,9 @@ ad::Var kl_categorical(const ad::Var& logits, float no_edge_prior, float eps) {
   if (l.ndim() != 3) rc::fail("kl_categorical: logits must be [B, E, types], got " + core::shape_str(l.shape()));
   const int64_t B = l.dim(0), E = l.dim(1), types = l.dim(2);
   if (types < 2) rc::fail("kl_categorical: need at least 2 edge types");
-  auto log_prior = std::make_shared<std::vector<float>>(static_cast<size_t>(types));
+  auto log_prior = core::make_recycled_shared<core::RecycledVector<float>>(static_cast<size_t>(types));
   kernels::kl_log_prior(nn::decimal_of(no_edge_prior), types, log_prior->data());
-  auto prob = std::make_shared<core::Tensor>(l.shape());
+  auto prob = core::make_recycled_shared<core::Tensor>(l.shape());
   const double kl = kernels::kl_categorical_forward(l.data(), B, E, types, log_prior->data(), eps, prob->data());
   const bool rec = ad::needs_grad({&logits});
   ad::Var out = ad::make_result(core::Tensor::scalar(float(kl)), rec, "model::kl_categorical");
@@ -42,7 +42,7 @@ ad::Var gaussian_nll(const core::Tensor& target, const ad::Var& pred, float vari
   const bool rec = ad::needs_grad({&pred});
   ad::Var out = ad::make_result(core::Tensor::scalar(nll), rec, "model::gaussian_nll");
   if (!rec) return out;
-  ad::record(out, [pn = pred.node(), tgt = std::make_shared<core::Tensor>(target), K, n, two_var](const ad::Node& o) {
+  ad::record(out, [pn = pred.node(), tgt = core::make_recycled_shared<core::Tensor>(target), K, n, two_var](const ad::Node& o) {
     core::Tensor dp(pn->value.shape());
     kernels::gaussian_nll_backward(o.grad[0], tgt->data(), pn->value.data(), n, K, two_var, dp.data());
     ad::give_grad(pn, std::move(dp));

@@ -32,12 +32,14 @@ struct ResChunk::Impl {
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
   nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
   std::unique_ptr<PlannedPredict> planned;   // the inference path, made on first predict()
+  std::vector<int> lengths;                  // cfg.chunk_lengths(), computed once
 
-  int chunks() const { return int(cfg.chunk_lengths().size()); }
+  int chunks() const { return int(lengths.size()); }
   bool has_coarse() const { return !cfg.single_scale; }
 
   explicit Impl(const Config& c) : cfg(c) {
     cfg.validate();
+    lengths = cfg.chunk_lengths();
     const int K = cfg.nodes(), F = cfg.hidden, T = cfg.t_out;
     const double mom = nn::decimal_of(cfg.bn_momentum);
     if (has_coarse() && cfg.fixed_labels.empty()) encoder = std::make_unique<RelationEncoder>(cfg);
@@ -263,7 +265,7 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
   const ad::Var xv(x);
   ad::Var h = m.start_gcn.forward(xv, training, cfg.gcn_dropout, rng, m.path);
   out.pre = h;
-  const std::vector<int> lengths = cfg.chunk_lengths();
+  const std::vector<int>& lengths = m.lengths;
   for (int c = 0; c < m.chunks(); ++c) {
     h = m.gate(m.gc_blocks[size_t(c)].forward(h, training, cfg.gcn_dropout, rng, m.path), h);
     out.feat.push_back(h);

@@ -64,8 +64,8 @@ class ResChunk {
     core::Tensor merge_dist;            // [B, nj-1]
     core::Tensor x_scale, y_scale;      // fwd.x_scale / fwd.y_scale [B, K, T]
     ad::Var pre;                        // fwd.pre [B, K, F]
-    std::vector<ad::Var> feat;          // fwd.feat_c, c = 1..n   [B, K, F]
-    std::vector<ad::Var> chunk_out;     // fwd.chunk_out_c        [B, K, T]
+    ad::VarList feat;                   // fwd.feat_c, c = 1..n   [B, K, F]
+    ad::VarList chunk_out;         // fwd.chunk_out_c        [B, K, T]
     ad::Var coarse_feat;                // fwd.coarse_feat        [B, K, F]
   };
 

@@ -11,7 +11,7 @@
 
 namespace rc::model {
 
-ad::Var assemble_chunks(const core::Tensor& x, const std::vector<ad::Var>& outs,
+ad::Var assemble_chunks(const core::Tensor& x, const ad::VarList& outs,
                         const std::vector<int>& lengths, ResidualMode mode) {
   if (outs.empty() || outs.size() != lengths.size())
     rc::fail("assemble_chunks: need one decoder output per chunk length");
@@ -23,7 +23,7 @@ ad::Var assemble_chunks(const core::Tensor& x, const std::vector<ad::Var>& outs,
   if (std::accumulate(lengths.begin(), lengths.end(), 0) != T)
     rc::fail("assemble_chunks: chunk lengths do not sum to T_out = " + std::to_string(T));
   // frame -> chunk
-  auto owner = std::make_shared<std::vector<int>>(size_t(T));
+  auto owner = core::make_recycled_shared<core::RecycledVector<int>>(size_t(T));
   {
     int t = 0;
     for (size_t c = 0; c < lengths.size(); ++c)
@@ -33,23 +33,23 @@ ad::Var assemble_chunks(const core::Tensor& x, const std::vector<ad::Var>& outs,
     if (mode == ResidualMode::ChunkLevel && L > Tin) rc::fail("assemble_chunks: a chunk is longer than the input");
   core::Tensor pred({B, K, T});
   const int64_t rows = B * K;
-  std::vector<const float*> out_ptrs;
+  core::RecycledVector<const float*> out_ptrs;
   for (const ad::Var& o : outs) out_ptrs.push_back(o.value().data());
-  auto lens = std::make_shared<std::vector<int>>(lengths);
+  auto lens = core::make_recycled_shared<core::RecycledVector<int>>(lengths.begin(), lengths.end());
   kernels::residual_chunks_forward(x.data(), rows, Tin, T, out_ptrs.data(), owner->data(), lens->data(), mode,
                                    pred.data());
   bool rec = false;
   for (const ad::Var& o : outs) rec = rec || ad::needs_grad({&o});
   ad::Var result = ad::make_result(std::move(pred), rec, "model::assemble_chunks");
   if (!rec) return result;
-  std::vector<ad::NodePtr> nodes;
+  core::RecycledVector<ad::NodePtr> nodes;
   for (const ad::Var& o : outs) nodes.push_back(o.node());
   ad::record(result, [nodes, owner, lens, rows, T, mode, shape](const ad::Node& o) {
-    std::vector<core::Tensor> d;
-    std::vector<float*> d_ptrs;
+    core::RecycledVector<core::Tensor> d;
+    core::RecycledVector<float*> d_ptrs;
     for (size_t c = 0; c < nodes.size(); ++c) d.emplace_back(shape);
     for (core::Tensor& t : d) d_ptrs.push_back(t.data());
-    std::vector<float> carried(kernels::residual_chunks_backward_scratch(T));
+    core::RecycledVector<float> carried(kernels::residual_chunks_backward_scratch(T));
     kernels::residual_chunks_backward(o.grad.data(), rows, T, owner->data(), lens->data(), mode, d_ptrs.data(),
                                       carried.data());
     for (size_t c = 0; c < nodes.size(); ++c) ad::give_grad(nodes[c], std::move(d[c]));

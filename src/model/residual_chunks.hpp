@@ -18,7 +18,7 @@
 
 namespace rc::model {
 
-ad::Var assemble_chunks(const core::Tensor& x, const std::vector<ad::Var>& outs,
+ad::Var assemble_chunks(const core::Tensor& x, const ad::VarList& outs,
                         const std::vector<int>& lengths, ResidualMode mode);
 
 }  // namespace rc::model

@@ -83,6 +83,8 @@ WindowBatch WindowSampler::next(int64_t batch) {
   WindowBatch out;
   out.x = core::Tensor({batch, K, config_.t_in});
   out.y = core::Tensor({batch, K, config_.t_out});
+  out.records.reserve(size_t(batch));
+  out.offsets.reserve(size_t(batch));
   for (int64_t b = 0; b < batch; ++b) {
     if (cursor_ >= num_records()) {
       ++epoch_;

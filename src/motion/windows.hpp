@@ -42,8 +42,9 @@ struct WindowRecord {
 struct WindowBatch {
   core::Tensor x;  // [B, K, t_in]
   core::Tensor y;  // [B, K, t_out]
-  std::vector<WindowRecord> records;  // per sample
-  std::vector<int64_t> offsets;       // per sample: first frame = records[b].start + offsets[b]
+  // Recycled blocks, like the tensors (core/recycler.hpp): a batch is drawn every training step.
+  core::RecycledVector<WindowRecord> records;  // per sample
+  core::RecycledVector<int64_t> offsets;       // per sample: first frame = records[b].start + offsets[b]
 };
 
 // Records of a set: windows at starts 0, stride, 2 stride, ... that fit in the sequence, in

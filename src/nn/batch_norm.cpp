@@ -50,7 +50,7 @@ ad::Var batch_norm(const ad::Var& x, const ad::Var& weight, const ad::Var& bias,
   if (training) ++buf.num_batches_tracked;
   ad::Var out = ad::make_result(std::move(y), rec, "nn::batch_norm");
   if (!rec) return out;
-  auto saved = std::make_shared<std::pair<core::Tensor, core::Tensor>>(std::move(xhat), std::move(invstd));
+  auto saved = core::make_recycled_shared<std::pair<core::Tensor, core::Tensor>>(std::move(xhat), std::move(invstd));
   ad::record(out, [xn = x.node(), wn = weight.node(), bn = bias.node(), saved, rows, channels,
                    training](const ad::Node& o) {
     core::Tensor* dx = ad::grad_target(xn);

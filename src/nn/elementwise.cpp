@@ -82,7 +82,7 @@ ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask) {
   const bool rec = ad::needs_grad({&x});
   ad::Var out = ad::make_result(std::move(y), rec, "nn::dropout");
   if (!rec) return out;
-  ad::record(out, [xn = x.node(), saved = std::make_shared<core::Tensor>(mask)](const ad::Node& o) {
+  ad::record(out, [xn = x.node(), saved = core::make_recycled_shared<core::Tensor>(mask)](const ad::Node& o) {
     if (!ad::wants_grad(xn)) return;
     core::Tensor g(o.value.shape());
     kernels::dropout_backward(pool_exec(), o.grad.data(), saved->data(), g.data(), false, g.numel());
@@ -98,7 +98,7 @@ ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng) {
   const int64_t n = x.numel();
   core::Tensor y(x.shape());
   const bool rec = ad::needs_grad({&x});
-  auto kept = rec ? std::make_shared<std::vector<uint8_t>>(size_t(n)) : nullptr;
+  auto kept = rec ? core::make_recycled_shared<core::RecycledVector<uint8_t>>(size_t(n)) : nullptr;
   {
     ScratchLease mask{static_cast<size_t>(n)};
     kernels::dropout_draw_mask(p, rng, mask.data(), n);

@@ -23,7 +23,7 @@ struct GcSaved {
   // Dropout: which elements were kept (1 byte each instead of a float scale mask; the scale
   // 1/(1-p) is one constant, so the float mask is rebuilt exactly for the backward). Empty =
   // identity.
-  std::vector<uint8_t> kept;
+  core::RecycledVector<uint8_t> kept;
   float keep_scale = 0.0f;
 };
 
@@ -55,7 +55,7 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
   w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
   const bool dropped = dropout_active(p_drop, training);
-  auto saved = rec ? std::make_shared<GcSaved>() : nullptr;
+  auto saved = rec ? core::make_recycled_shared<GcSaved>() : nullptr;
   // The float scale mask is a temporary (the tape keeps one byte per element, GcSaved::kept).
   ScratchLease mask_lease(dropped ? size_t(n) : 0);
   float* mask = mask_lease.data();

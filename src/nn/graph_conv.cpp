@@ -29,7 +29,7 @@ ad::Var graph_conv(const ad::Var& h, const ad::Var& weight, const ad::Var& att, 
                               bias.value().data(), rec ? S.data() : tmp.data(), z.data());
   ad::Var result = ad::make_result(std::move(z), rec, op);
   if (!rec) return result;
-  auto saved = std::make_shared<core::Tensor>(std::move(S));
+  auto saved = core::make_recycled_shared<core::Tensor>(std::move(S));
   ad::record(result, [hn = h.node(), wn = weight.node(), an = att.node(), bn = bias.node(), saved, B, K, in,
                       out](const ad::Node& o) {
     core::Tensor* dh = ad::grad_target(hn);

@@ -26,7 +26,7 @@ ad::Var pono_gate(const ad::Var& a, const ad::Var& b, float eps) {
   const int64_t B = a.dim(0), K = a.dim(1), F = a.dim(2);
   if (K < 2) rc::fail("nn::pono_gate: needs at least 2 nodes for the unbiased variance, got " + std::to_string(K));
   const bool rec = ad::needs_grad({&a, &b});
-  auto saved = rec ? std::make_shared<PonoSaved>() : nullptr;
+  auto saved = rec ? core::make_recycled_shared<PonoSaved>() : nullptr;
   if (rec) {
     saved->n = core::Tensor(a.shape());
     saved->s = core::Tensor(a.shape());

@@ -258,7 +258,7 @@ void Trainer::load(const core::Bundle& f) {
       for (const auto& n : param_names_) known = known || n == p;
       if (!known) rc::fail(src + ": checkpoint entry " + core::quote_untrusted(name, 120) + " names no parameter of the model");
     }
-  adam_->set_state(std::move(m), std::move(v), ps.values(), adam_steps);
+  adam_->set_state(std::move(m), std::move(v), std::vector<int64_t>(ps.values().begin(), ps.values().end()), adam_steps);
 
   const auto& rs = f.u64("rng/noise");
   if (rs.size() != 4 || (rs[0] | rs[1] | rs[2] | rs[3]) == 0)

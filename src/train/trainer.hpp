@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 
+#include "core/recycler.hpp"
 #include "core/rng.hpp"
 #include "model/reschunk.hpp"
 #include "motion/windows.hpp"
@@ -73,6 +74,8 @@ class Trainer {
   void skip_samples(int64_t n);
   uint64_t sampler_fingerprint() const;
 
+  // Steps after the first reuse the blocks of the one before (no heap call; core/recycler.hpp).
+  core::RecyclingScope recycling_;
   run::RunConfig cfg_;
   const TrainData* data_;
   std::unique_ptr<model::ResChunk> model_;

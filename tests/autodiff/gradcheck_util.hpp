@@ -40,6 +40,7 @@ inline void expect_values(const Tensor& t, const std::vector<float>& expected, f
   for (size_t i = 0; i < expected.size(); ++i)
     EXPECT_NEAR(t[static_cast<int64_t>(i)], expected[i], tol) << "at flat index " << i;
 }
+inline std::vector<float> values_of(const Tensor& t) { return std::vector<float>(t.values().begin(), t.values().end()); }
 
 // Values and input gradients of two formulations of the same function must agree.
 inline void expect_same_function(const GradcheckFn& fused, const GradcheckFn& composite, const std::vector<Tensor>& inputs,
@@ -56,10 +57,10 @@ inline void expect_same_function(const GradcheckFn& fused, const GradcheckFn& co
     for (const Var& l : leaves) grads[static_cast<size_t>(k)].push_back(l.grad());
   }
   SCOPED_TRACE("value");
-  expect_values(values[0], values[1].values(), tol);
+  expect_values(values[0], values_of(values[1]), tol);
   for (size_t i = 0; i < inputs.size(); ++i) {
     SCOPED_TRACE("gradient of input " + std::to_string(i));
-    expect_values(grads[0][i], grads[1][i].values(), tol);
+    expect_values(grads[0][i], values_of(grads[1][i]), tol);
   }
 }
 

@@ -1,6 +1,6 @@
 // Footprint of the inference core, measured (docs/inference.md "Footprint"):
-//  * no heap call inside rc_predict: malloc/calloc/realloc/free (interposed here, glibc) and
-//    operator new/delete (replaced here) are counted around the call;
+//  * no heap call inside rc_predict: malloc/calloc/realloc/free (interposed, glibc) and
+//    operator new/delete (replaced) are counted around the call (support/heap_calls.hpp);
 //  * peak stack of rc_predict: the call runs on a thread whose stack is a painted buffer; the
 //    deepest overwritten byte gives the stack used;
 //  * blob and arena bytes of the paper H3.6M and CMU configurations.
@@ -24,79 +24,8 @@
 #include "infer/reschunk_infer.h"
 #include "infer_test_util.hpp"
 #include "model/reschunk.hpp"
+#include "support/heap_calls.hpp"
 #include "support/paths.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define RC_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RC_SANITIZED 1
-#endif
-#endif
-#if defined(__GLIBC__) && !defined(RC_SANITIZED)
-#define RC_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_heap_calls{0};
-inline void note_heap_call() {
-  if (g_counting.load(std::memory_order_relaxed)) g_heap_calls.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-#if defined(RC_COUNT_MALLOC)
-// glibc's own entry points, so the interposed functions can forward to them.
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-extern "C" void* malloc(size_t n) {
-  note_heap_call();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t n, size_t m) {
-  note_heap_call();
-  return __libc_calloc(n, m);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  note_heap_call();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) {
-  note_heap_call();
-  __libc_free(p);
-}
-#endif
-
-#if !defined(RC_SANITIZED)
-void* operator new(size_t n) {
-  note_heap_call();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) {
-  note_heap_call();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  note_heap_call();
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  note_heap_call();
-  std::free(p);
-}
-void operator delete(void* p, size_t) noexcept {
-  note_heap_call();
-  std::free(p);
-}
-void operator delete[](void* p, size_t) noexcept {
-  note_heap_call();
-  std::free(p);
-}
-#endif
 
 namespace rc::infer {
 namespace {
@@ -119,30 +48,28 @@ TEST(InferFootprint, PredictMakesNoHeapCall) {
   Aligned arena(rc_arena_bytes(c.blob.data(), c.blob.bytes, batch));
   std::vector<float> y(size_t(c.x.numel()));
   // The counters see heap calls: one deliberate allocation is counted.
-  g_heap_calls = 0;
-  g_counting = true;
+  rc::testing::start_heap_count();
   void* volatile probe = std::malloc(16);
   std::free(probe);
   int* volatile probe2 = new int(3);
   delete probe2;
-  g_counting = false;
+  const long probe_calls = rc::testing::stop_heap_count();
 #if defined(RC_COUNT_MALLOC)
-  ASSERT_GE(g_heap_calls.load(), 4) << "malloc/free and new/delete must be counted";
+  ASSERT_GE(probe_calls, 4) << "malloc/free and new/delete must be counted";
 #else
-  ASSERT_GE(g_heap_calls.load(), 2) << "new/delete must be counted";
+  ASSERT_GE(probe_calls, 2) << "new/delete must be counted";
 #endif
-  g_heap_calls = 0;
-  g_counting = true;
+  rc::testing::start_heap_count();
   const int rc = rc_predict(c.blob.data(), c.blob.bytes, arena.data(), arena.bytes, c.x.data(), batch, y.data());
   rc_info info;
   const int rc2 = rc_blob_info(c.blob.data(), c.blob.bytes, &info);
   const size_t bytes = rc_arena_bytes(c.blob.data(), c.blob.bytes, batch);
-  g_counting = false;
+  const long heap_calls = rc::testing::stop_heap_count();
   ASSERT_EQ(rc, RC_OK);
   ASSERT_EQ(rc2, RC_OK);
   ASSERT_GT(bytes, 0u);
-  EXPECT_EQ(g_heap_calls.load(), 0) << "rc_predict / rc_blob_info / rc_arena_bytes called the heap";
-  std::printf("[footprint] heap calls in rc_predict (batch %d, 21 joints): %ld\n", batch, g_heap_calls.load());
+  EXPECT_EQ(heap_calls, 0) << "rc_predict / rc_blob_info / rc_arena_bytes called the heap";
+  std::printf("[footprint] heap calls in rc_predict (batch %d, 21 joints): %ld\n", batch, heap_calls);
 #endif
 }
 

@@ -35,7 +35,7 @@ TEST(Grouping, RowsOfTheRelationMatrixAreClustered) {
   EXPECT_EQ(group_joints(rel, GroupingMode::DistanceThreshold, 2, 100.0).labels.values(),
             (std::vector<int64_t>{0, 0, 0, 0}));
   const Grouping all = group_joints(rel, GroupingMode::DistanceThreshold, 2, 0.0);
-  std::vector<int64_t> s = all.labels.values();
+  std::vector<int64_t> s(all.labels.values().begin(), all.labels.values().end());
   std::sort(s.begin(), s.end());
   EXPECT_EQ(s, (std::vector<int64_t>{0, 1, 2, 3}));
 }

@@ -40,7 +40,7 @@ TEST(ResidualChunks, Gradients) {
                                      ad::uniform_tensor({2, 3, 7}, rng)};
   for (ResidualMode m : {ResidualMode::FrameCumulative, ResidualMode::ChunkLevel}) {
     const auto r = ad::gradcheck(
-        [&](const std::vector<ad::Var>& v) { return assemble_chunks(x, v, {3, 2, 2}, m); }, in);
+        [&](const std::vector<ad::Var>& v) { return assemble_chunks(x, ad::VarList(v.begin(), v.end()), {3, 2, 2}, m); }, in);
     EXPECT_TRUE(r.ok) << r.message;
   }
 }
