@@ -200,8 +200,10 @@ FUZZ_FLAGS   := -std=c++20 -Isrc -Ifuzz -O1 -g -fno-omit-frame-pointer -ffp-cont
                 -fsanitize=address,undefined -fno-sanitize-recover=undefined -MMD -MP
 FUZZ_TARGETS := $(sort $(patsubst fuzz/fuzz_%.cpp,%,$(wildcard fuzz/fuzz_*.cpp)))
 # The library without the layers no reader needs (training loop, evaluation, figures,
-# crosscheck, blob writer), and the flag parser.
-FUZZ_SOURCES := $(filter-out $(addprefix src/,$(addsuffix /%,train eval viz crosscheck deploy)),$(LIB_SOURCES)) src/app/flags.cpp
+# crosscheck), the inference core (fuzz_blob; compiled with exceptions here, which it never
+# uses) and the flag parser.
+FUZZ_SOURCES := $(filter-out $(addprefix src/,$(addsuffix /%,train eval viz crosscheck)),$(LIB_SOURCES)) \
+                $(INFER_SOURCES) src/app/flags.cpp
 FUZZ_OBJECTS := $(patsubst %.cpp,$(FUZZ_BUILD)/obj/%.o,$(FUZZ_SOURCES))
 FUZZ_BINS    := $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
 

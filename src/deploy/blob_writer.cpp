@@ -1,12 +1,14 @@
 // Blob writer, C-array writer and blob summary (see blob_writer.hpp, docs/blob_format.md).
 #include "deploy/blob_writer.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "infer/blob_format.hpp"
 #include "infer/blob_view.hpp"
 #include "infer/checksum.hpp"
@@ -122,11 +124,15 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
       uint32_t d0, d1;
       lay.dims(layer, role, &d0, &d1);
       const std::string name = blob_tensor_name(n, layer, role);
-      if (!state.has_f32(name)) rc::fail(state.source + ": state entry '" + name + "' is missing (needed for the blob)");
+      if (!state.has_f32(name)) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " is missing (needed for the blob)");
       const core::Tensor& t = state.f32(name);
-      if (t.numel() != int64_t(d0) * d1 || (d1 > 1 ? t.ndim() != 2 || t.dim(0) != d0 : t.ndim() != 1))
-        rc::fail(state.source + ": state entry '" + name + "' has shape " + core::shape_str(t.shape()) +
-                 ", the blob needs " + core::shape_str(d1 > 1 ? core::Shape{d0, d1} : core::Shape{d0}));
+      // GraphConv weight and att are matrices even when a side is 1 (hidden = 1, t_out = 1):
+      // the model's [in, 1] weight is what a state dict holds.
+      const bool matrix = role == kWeight || role == kAtt;
+      const core::Shape want = matrix ? core::Shape{d0, d1} : core::Shape{d0};
+      if (t.shape() != want)
+        rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " has shape " + core::shape_str(t.shape()) +
+                 ", the blob needs " + core::shape_str(want));
       unsigned char* e = p + dir + kDirEntryBytes * idx;
       store_u32(e, layer);
       store_u32(e + 4, role);
@@ -135,7 +141,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
       store_u64(e + 16, offsets[idx]);
       unsigned char* dst = p + offsets[idx];
       for (int64_t i = 0; i < t.numel(); ++i) {
-        if (!std::isfinite(t[i])) rc::fail(state.source + ": state entry '" + name + "' holds a non-finite value");
+        if (!std::isfinite(t[i])) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " holds a non-finite value");
         store_u32(dst + 4 * i, std::bit_cast<uint32_t>(t[i]));
       }
     }
@@ -146,7 +152,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
 std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol) {
   bool ok = !symbol.empty() && !(symbol[0] >= '0' && symbol[0] <= '9');
   for (char c : symbol) ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
-  if (!ok) rc::fail("c-array: '" + symbol + "' is not a C identifier");
+  if (!ok) rc::fail("c-array: " + core::quote_untrusted(symbol, 80) + " is not a C identifier");
   std::string s;
   s.reserve(blob.size() * 5 + 512);
   s += "/* ResChunk weights blob (docs/blob_format.md), " + std::to_string(blob.size()) +
@@ -165,9 +171,10 @@ std::string blob_c_array(const std::vector<unsigned char>& blob, const std::stri
 }
 
 std::string describe_blob(const std::vector<unsigned char>& bytes, const std::string& source) {
-  // The core needs a 16-byte aligned blob; a vector's data may not be, so copy.
+  // The core needs a 16-byte aligned blob; a vector's data may not be, so copy (std::copy:
+  // an empty file's vector has no data pointer, which memcpy must not be given).
   std::vector<uint64_t> aligned((bytes.size() + 15) / 8);
-  std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  std::copy(bytes.begin(), bytes.end(), reinterpret_cast<unsigned char*>(aligned.data()));
   const void* blob = aligned.data();
   BlobView v;
   const int code = parse_blob(blob, bytes.size(), &v);

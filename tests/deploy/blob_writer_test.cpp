@@ -94,6 +94,49 @@ TEST(BlobWriter, RefusesMissingMisshapenAndNonFiniteEntries) {
   }
 }
 
+// A GraphConv with a side of 1 (hidden = 1, or t_out = 1) still holds a matrix weight [in, 1]
+// in the state dict, as the model and PyTorch write it; the writer takes it (it once wanted a
+// vector there, so such models could not be exported) and refuses the vector.
+TEST(BlobWriter, TakesMatrixWeightsWithASideOfOne) {
+  for (const auto& [hidden, frames] : {std::pair{1, 3}, std::pair{4, 1}}) {
+    model::Config cfg;
+    cfg.num_joints = 2;
+    cfg.t_in = cfg.t_out = frames;
+    cfg.hidden = hidden;
+    cfg.encoder_hidden = cfg.encoder_mlp_hidden = 4;
+    cfg.n_chunks = 1;
+    model::ResChunk m(cfg, 0);
+    core::Bundle state;
+    state.source = "state.tns";
+    m.save_state(state);
+    const std::vector<unsigned char> blob = make_blob(cfg, state);
+    EXPECT_NE(describe_blob(blob, "side1.rcb").find("hidden " + std::to_string(hidden)), std::string::npos);
+    const core::Tensor& w = state.f32("end_gcn_1.3.gcn.weight");
+    core::Bundle flat = state;
+    flat.set("end_gcn_1.3.gcn.weight", core::Tensor({w.numel()}));
+    if (frames == 1) {
+      EXPECT_NE(error_of(cfg, flat).find("'end_gcn_1.3.gcn.weight' has shape [4], the blob needs [4, 1]"),
+                std::string::npos)
+          << error_of(cfg, flat);
+    }
+  }
+}
+
+// An empty or cut file is refused with the core's code, naming the file (found by fuzz_blob: an
+// empty file once reached memcpy with a null source).
+TEST(BlobWriter, DescribeRefusesEmptyAndCutBlobs) {
+  Small s;
+  const std::vector<unsigned char> blob = make_blob(s.cfg, s.state);
+  for (size_t n : {size_t(0), size_t(1), size_t(16), blob.size() - 1}) {
+    try {
+      (void)describe_blob(std::vector<unsigned char>(blob.begin(), blob.begin() + long(n)), "cut.rcb");
+      ADD_FAILURE() << n << " bytes accepted";
+    } catch (const rc::Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("cut.rcb: truncated blob", 0), 0u) << e.what();
+    }
+  }
+}
+
 // The C array's initialiser lists exactly the blob's bytes.
 TEST(BlobWriter, CArrayHoldsTheBlobBytes) {
   Small s;
