@@ -16,6 +16,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "nn/exec.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
@@ -119,7 +120,7 @@ int cmd_bench(const Args& args) {
                 "  infer  inference\n", usage);
     return 0;
   }
-  fail("bench: unknown sub-benchmark '" + what + "'; " + usage);
+  fail("bench: unknown sub-benchmark " + core::quote_untrusted(what) + "; " + usage);
 }
 
 }  // namespace rc::app

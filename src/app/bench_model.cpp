@@ -20,6 +20,7 @@
 #include "app/heap_policy.hpp"
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
 #include "model/reschunk.hpp"
@@ -110,7 +111,7 @@ int bench_infer(const Args& args) {
   if (B < 1 || reps < 1 || warmup < 0) rc::fail("bench infer: --batch, --reps must be >= 1 and --warmup >= 0");
   const std::string engine = f.str("engine");
   if (engine != "model" && engine != "reference" && engine != "core")
-    rc::fail("bench infer: --engine must be model, reference or core, got '" + engine + "'");
+    rc::fail("bench infer: --engine must be model, reference or core, got " + core::quote_untrusted(engine));
   if (engine == "core" && f.has("threads") && f.integer("threads") != 1)
     rc::fail("bench infer: --engine core runs on one thread; give --threads 1 or leave it out");
   model::Config cfg;

@@ -14,7 +14,7 @@ ModelSkeleton model_skeleton(int num_joints, const std::string& model_name) {
   if (num_joints == 21) return {"H3.6M", &motion::h36m_skeleton(), &motion::h36m_used_joints()};
   if (num_joints == 24) return {"CMU", &motion::cmu_skeleton(), &motion::cmu_used_joints()};
   if (num_joints == 11) return {"synthetic", &train::synthetic_skeleton(), &train::synthetic_used_joints()};
-  fail(model_name + ": a model of " + std::to_string(num_joints) +
+  fail(core::shown_path(model_name) + ": a model of " + std::to_string(num_joints) +
        " joints fits none of the known skeletons (21 H3.6M, 24 CMU, 11 synthetic)");
 }
 
@@ -30,8 +30,8 @@ void require_skeleton(const motion::Clip& clip, const ModelSkeleton& target, con
   if (k < clip.skeleton.names.size() && k < t.names.size())
     what += "; joint " + std::to_string(k) + " is " + core::quote_untrusted(clip.skeleton.names[k]) + " where " + target.name +
             " has " + core::quote_untrusted(t.names[k]);
-  fail(clip_path + ": " + what + ") is not the " + target.name + " skeleton (" + std::to_string(t.num_joints()) + " joints, " +
-       core::quote_untrusted(t.names[0]) + " to " + core::quote_untrusted(t.names.back()) + ") the model " + model_name +
+  fail(core::shown_path(clip_path) + ": " + what + ") is not the " + target.name + " skeleton (" + std::to_string(t.num_joints()) + " joints, " +
+       core::quote_untrusted(t.names[0]) + " to " + core::quote_untrusted(t.names.back()) + ") the model " + core::shown_path(model_name) +
        " was trained on; it needs a clip of that skeleton: its " + std::to_string(t.num_joints()) +
        " joint names in order (expmap text of " + std::to_string(3 + 3 * t.num_joints()) +
        " values, or a BVH such as `reschunk convert` writes from one), or a model trained on this skeleton");
@@ -42,11 +42,11 @@ ClipForecast forecast_clip(eval::Predictor& predictor, const motion::Clip& clip,
   int64_t step = 0;
   if (std::abs(clip.fps - 50.0) < 1e-6) step = 2;
   else if (std::abs(clip.fps - 25.0) < 1e-6) step = 1;
-  else fail(clip_path + ": frame rate " + std::to_string(clip.fps) + " Hz; the model needs 25 or 50 Hz input");
+  else fail(core::shown_path(clip_path) + ": frame rate " + std::to_string(clip.fps) + " Hz; the model needs 25 or 50 Hz input");
   const int64_t T = observed_frames;
   const int64_t need = T * step - (step - 1);
   if (clip.frames < need)
-    fail(clip_path + ": " + std::to_string(clip.frames) + " frames at " + std::to_string(static_cast<int>(clip.fps)) +
+    fail(core::shown_path(clip_path) + ": " + std::to_string(clip.frames) + " frames at " + std::to_string(static_cast<int>(clip.fps)) +
          " Hz; the model observes one second (" + std::to_string(T) + " frames at 25 Hz) and needs at least " +
          std::to_string(need) + " frames");
   const std::vector<int>& used = *target.used;

@@ -12,6 +12,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "deploy/blob_writer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/tns.hpp"
@@ -30,7 +31,7 @@ int cmd_export(const Args& args) {
   if (!flags.parse(args)) return 0;
   const std::string format = flags.str("format");
   if (format != "tns" && format != "blob" && format != "c-array")
-    fail("reschunk export: --format must be tns, blob or c-array, got '" + format + "'");
+    fail("reschunk export: --format must be tns, blob or c-array, got " + core::quote_untrusted(format));
   const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   if (format != "tns") {
     const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);

@@ -59,10 +59,10 @@ bool has_suffix(const std::string& s, const std::string& suf) {
 std::string pad(const std::string& s, size_t n) { return s.size() >= n ? s + " " : s + std::string(n - s.size(), ' '); }
 
 int inspect_bvh(const std::string& path) {
-  const motion::BvhFile b = motion::parse_bvh(motion::read_text_file(path), path, true);
+  const motion::BvhFile b = motion::parse_bvh(motion::read_text_file(path), core::shown_path(path), true);
   int64_t nonfinite = 0;
   for (double v : b.motion) nonfinite += std::isfinite(v) ? 0 : 1;
-  std::cout << "file: " << path << "\nformat: BVH\njoints: " << b.joints.size() << " (+" << b.end_sites.size()
+  std::cout << "file: " << core::shown_path(path) << "\nformat: BVH\njoints: " << b.joints.size() << " (+" << b.end_sites.size()
             << " End Sites)\nchannels per frame: " << b.channels_per_frame << "\nframes: " << b.frames
             << "\nframe time: " << b.frame_time << " s (" << 1.0 / b.frame_time << " Hz), duration "
             << static_cast<double>(b.frames) * b.frame_time << " s\nnon-finite values: " << nonfinite << "\n\n";
@@ -103,7 +103,7 @@ int inspect_expmap(const std::string& path) {
   const motion::Skeleton* sk = v == 99 ? &motion::h36m_skeleton() : v == 117 ? &motion::cmu_skeleton() : nullptr;
   int64_t nonfinite = 0;
   for (double x : s.data) nonfinite += std::isfinite(x) ? 0 : 1;
-  std::cout << "file: " << path << "\nformat: expmap text (" << (v == 99 ? "H3.6M, 32 joints" : v == 117 ? "CMU, 38 joints" : "unknown skeleton")
+  std::cout << "file: " << core::shown_path(path) << "\nformat: expmap text (" << (v == 99 ? "H3.6M, 32 joints" : v == 117 ? "CMU, 38 joints" : "unknown skeleton")
             << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\nframe rate: 50 Hz assumed (the files do not say), duration "
             << static_cast<double>(s.frames) / 50.0 << " s\nnon-finite values: " << nonfinite << "\n\n";
   std::cout << pad("group", 22) << pad("columns", 10) << pad("component range", 28) << "max |r| (rad)\n";
@@ -128,10 +128,10 @@ int inspect_expmap(const std::string& path) {
 }
 
 int inspect_csv(const std::string& path) {
-  const motion::CsvTable t = motion::parse_csv_motion(motion::read_text_file(path), path, true);
+  const motion::CsvTable t = motion::parse_csv_motion(motion::read_text_file(path), core::shown_path(path), true);
   int64_t nonfinite = 0;
   for (double x : t.data) nonfinite += std::isfinite(x) ? 0 : 1;
-  std::cout << "file: " << path << "\nformat: CSV motion table\ncolumns: " << t.columns.size() << "\nrows (frames): " << t.rows
+  std::cout << "file: " << core::shown_path(path) << "\nformat: CSV motion table\ncolumns: " << t.columns.size() << "\nrows (frames): " << t.rows
             << "\nnon-finite values: " << nonfinite << "\n\n";
   std::cout << pad("column", 26) << "range\n";
   for (size_t c = 0; c < t.columns.size(); ++c) {
@@ -146,7 +146,7 @@ constexpr const char* kStepCounter = "start_gcn.bn1d.num_batches_tracked";
 
 int inspect_checkpoint(const std::string& path) {
   const core::Bundle f = io::read_checkpoint_file(path);
-  std::cout << "file: " << path << "\nformat: reschunk checkpoint, version " << io::kCheckpointVersion << ", " << f.names().size()
+  std::cout << "file: " << core::shown_path(path) << "\nformat: reschunk checkpoint, version " << io::kCheckpointVersion << ", " << f.names().size()
             << " entries\n";
   const run::RunConfig cfg = run::checkpoint_config(f);
   int64_t params = 0, floats = 0;
@@ -181,7 +181,7 @@ int inspect_tns(const std::string& path) {
     const core::Bundle::Entry& e = b.entry(n);
     values += std::holds_alternative<core::Tensor>(e) ? std::get<core::Tensor>(e).numel() : std::get<core::IntTensor>(e).numel();
   }
-  std::cout << "file: " << path << "\nformat: tns 1, " << b.names().size() << " tensors, " << values << " values, "
+  std::cout << "file: " << core::shown_path(path) << "\nformat: tns 1, " << b.names().size() << " tensors, " << values << " values, "
             << b.comments.size() << " comment lines\n";
   for (size_t i = 0; i < b.comments.size() && i < 4; ++i) std::cout << "# " << core::quote_untrusted(b.comments[i], 120) << "\n";
   if (b.has_i64("progress/step") && b.i64("progress/step").numel() == 1) {
@@ -205,7 +205,7 @@ int cmd_inspect(const Args& args) {
   core::check_input_file(path, "a file to inspect");
   if (has_suffix(path, ".rcb")) {
     const std::string bytes = motion::read_text_file(path);
-    std::cout << deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), path);
+    std::cout << deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), core::shown_path(path));
     return 0;
   }
   if (has_suffix(path, ".ckpt") || eval::looks_like_checkpoint(path)) return inspect_checkpoint(path);
@@ -213,7 +213,7 @@ int cmd_inspect(const Args& args) {
   if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
   if (has_suffix(path, ".csv")) return inspect_csv(path);
   if (has_suffix(path, ".txt")) return inspect_expmap(path);
-  fail("reschunk inspect: " + path + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt, .tns or .rcb");
+  fail("reschunk inspect: " + core::shown_path(path) + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt, .tns or .rcb");
 }
 
 }  // namespace rc::app

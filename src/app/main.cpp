@@ -60,14 +60,15 @@ int main(int argc, char** argv) {
     try {
       return c.run(args);
     } catch (const rc::Error& e) {
-      std::cerr << "reschunk " << name << ": error: " << e.what() << "\n";
+      // Readers quote what they embed; one_line is the guard for whatever a message still holds.
+      std::cerr << "reschunk " << name << ": error: " << rc::core::one_line(e.what()) << "\n";
       return 2;
     } catch (const std::filesystem::filesystem_error& e) {
       // A path the user gave that the system refuses (too long, no permission, ...): bad input.
       std::cerr << "reschunk " << name << ": error: " << rc::core::quote_untrusted(e.path1().string(), 200) << ": " << e.code().message() << "\n";
       return 2;
     } catch (const std::exception& e) {
-      std::cerr << "reschunk " << name << ": internal error: " << e.what() << "\n";
+      std::cerr << "reschunk " << name << ": internal error: " << rc::core::one_line(e.what()) << "\n";
       return 3;
     }
   }

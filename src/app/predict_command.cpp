@@ -18,6 +18,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "motion/bvh_writer.hpp"
 #include "motion/clip.hpp"
 #include "motion/dataset.hpp"
@@ -62,22 +63,22 @@ int cmd_predict(const Args& args) {
   const ClipForecast fc = forecast_clip(model, clip, target, mc.t_in, mc.t_out, in_path);
   const motion::Clip& out = fc.predicted;
   const std::string out_path = flags.str("out");
-  std::cerr << "predict: observed the last second of " << in_path << " (" << clip.frames << " frames at " << clip.fps
+  std::cerr << "predict: observed the last second of " << core::shown_path(in_path) << " (" << clip.frames << " frames at " << clip.fps
             << " Hz), predicted " << mc.t_out << " frames at 25 Hz; " << model.inference_note() << "\n";
   if (out_path.empty()) {
     std::cout << motion::format_csv_motion(motion::clip_to_csv(out));
   } else if (lower_extension(out_path) == ".bvh") {
     const motion::Clip both = join_clips(fc.observed, fc.predicted);
     motion::write_bvh(out_path, motion::bvh_from_clip(both, out_path));
-    std::cerr << "wrote " << out_path << " (BVH, 25 Hz, " << both.frames << " frames): frames 1-" << fc.observed.frames
+    std::cerr << "wrote " << core::shown_path(out_path) << " (BVH, 25 Hz, " << both.frames << " frames): frames 1-" << fc.observed.frames
               << " are the observed last second of " << in_path << ", frame " << fc.observed.frames + 1 << " (t = "
               << static_cast<double>(fc.observed.frames) / 25.0 << " s; 1-based, as viewers count) is the first predicted frame\n";
   } else if (lower_extension(out_path) == ".txt") {
     motion::write_expmap_text(out_path, motion::clip_to_expmap(out));
-    std::cerr << "wrote " << out_path << " (expmap text, 25 Hz)\n";
+    std::cerr << "wrote " << core::shown_path(out_path) << " (expmap text, 25 Hz)\n";
   } else {
     motion::write_csv_motion(out_path, motion::clip_to_csv(out));
-    std::cerr << "wrote " << out_path << " (CSV, 25 Hz)\n";
+    std::cerr << "wrote " << core::shown_path(out_path) << " (CSV, 25 Hz)\n";
   }
   return 0;
 }

@@ -50,7 +50,7 @@ std::string render_bvh(const std::string& path, const std::string& model_spec, i
   std::string note;
   const motion::Clip clip = motion::load_clip(path, motion::ClipFormat::Bvh, &note);
   if (!note.empty()) std::cerr << "render: " << note << "\n";
-  if (clip.frames == 0) fail("render: " + path + " has no frames to draw");
+  if (clip.frames == 0) fail("render: " + core::shown_path(path) + " has no frames to draw");
   viz::FigureOptions options;
   std::vector<viz::FigureColumn> columns;
   const std::string file = std::filesystem::path(path).filename().string();
@@ -72,7 +72,7 @@ std::string render_bvh(const std::string& path, const std::string& model_spec, i
   if (clip.skeleton.names == motion::h36m_skeleton().names) dataset = motion::DatasetId::h36m;
   else if (clip.skeleton.names == motion::cmu_skeleton().names) dataset = motion::DatasetId::cmu;
   else
-    fail("render: " + path + ": the clip's skeleton (" + std::to_string(clip.num_joints()) + " joints, first " +
+    fail("render: " + core::shown_path(path) + ": the clip's skeleton (" + std::to_string(clip.num_joints()) + " joints, first " +
          core::quote_untrusted(clip.skeleton.names[0]) + ") is neither the H3.6M (32 joints) nor the CMU (38 joints) skeleton a model "
          "predicts; --model needs a BVH with one of those skeletons' joint names in order (as `reschunk convert` writes from expmap "
          "text); without --model the clip itself is drawn");

@@ -15,6 +15,7 @@
 #include "app/heap_policy.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/quote.hpp"
 #include "io/atomic_file.hpp"
 #include "run/checkpoint.hpp"
 #include "io/config_file.hpp"
@@ -122,7 +123,7 @@ int cmd_train(const Args& args) {
   core::Bundle ckpt;
   const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
   if (resume) {
-    if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + last);
+    if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + core::shown_path(last));
     ckpt = io::read_checkpoint_file(last);
     cfg = run::checkpoint_config(ckpt);
     if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
@@ -149,7 +150,8 @@ int cmd_train(const Args& args) {
       train::run_training(trainer, run_dir, std::cout, resume, [] { return g_caught_signal.load(); });
   if (s.interrupted_by) {
     std::cerr << "reschunk train: interrupted by " << signal_name(s.interrupted_by) << " at step " << s.steps << "; saved "
-              << s.last_checkpoint << "; resume with: reschunk train --out " << run_dir << " --resume\n";
+              << core::shown_path(s.last_checkpoint) << "; resume with: reschunk train --out " << core::shown_path(run_dir)
+              << " --resume\n";
     return 128 + s.interrupted_by;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
   }
   return 0;

@@ -42,7 +42,7 @@ bool Bundle::has_i64(const std::string& name) const {
 
 const Bundle::Entry& Bundle::entry(const std::string& name) const {
   auto it = entries_.find(name);
-  if (it == entries_.end()) fail(where() + ": no entry named '" + name + "'");
+  if (it == entries_.end()) fail(where() + ": no entry named " + quote_untrusted(name, 80));
   return it->second;
 }
 
@@ -53,11 +53,11 @@ EntryType Bundle::type(const std::string& name) const {
 const Bundle::Entry& Bundle::get(const std::string& name, EntryType want) const {
   auto it = entries_.find(name);
   if (it == entries_.end()) {
-    fail(where() + ": no entry named '" + name + "' (expected " + entry_type_name(want) + ")");
+    fail(where() + ": no entry named " + quote_untrusted(name, 80) + " (expected " + entry_type_name(want) + ")");
   }
   const auto found = static_cast<EntryType>(it->second.index() + 1);
   if (found != want) {
-    fail(where() + ": entry '" + name + "' is " + entry_type_name(found) + ", expected " + entry_type_name(want));
+    fail(where() + ": entry " + quote_untrusted(name, 80) + " is " + entry_type_name(found) + ", expected " + entry_type_name(want));
   }
   return it->second;
 }
@@ -72,7 +72,7 @@ const std::string& Bundle::text(const std::string& name) const { return std::get
 int64_t Bundle::i64_scalar(const std::string& name) const {
   const IntTensor& t = i64(name);
   if (t.numel() != 1) {
-    fail(where() + ": entry '" + name + "' has shape " + shape_str(t.shape()) + ", expected a single value");
+    fail(where() + ": entry " + quote_untrusted(name, 80) + " has shape " + shape_str(t.shape()) + ", expected a single value");
   }
   return t[0];
 }
@@ -80,7 +80,7 @@ int64_t Bundle::i64_scalar(const std::string& name) const {
 float Bundle::f32_scalar(const std::string& name) const {
   const Tensor& t = f32(name);
   if (t.numel() != 1) {
-    fail(where() + ": entry '" + name + "' has shape " + shape_str(t.shape()) + ", expected a single value");
+    fail(where() + ": entry " + quote_untrusted(name, 80) + " has shape " + shape_str(t.shape()) + ", expected a single value");
   }
   return t[0];
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 
 namespace rc::core {
 namespace {
@@ -162,7 +163,7 @@ int parse_thread_count(const std::string& text, const std::string& what) {
   const char* end = text.data() + text.size();
   const auto r = std::from_chars(text.data(), end, v);
   if (r.ec != std::errc() || r.ptr != end || text.empty() || v < 1 || v > kMaxThreads) {
-    fail(what + ": expected an integer in [1, " + std::to_string(kMaxThreads) + "], got '" + text.substr(0, 40) + "'");
+    fail(what + ": expected an integer in [1, " + std::to_string(kMaxThreads) + "], got " + quote_untrusted(text));
   }
   return v;
 }

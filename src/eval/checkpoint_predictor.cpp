@@ -1,4 +1,5 @@
 // Checkpoint-backed Predictor (see checkpoint_predictor.hpp).
+#include "core/quote.hpp"
 #include "eval/checkpoint_predictor.hpp"
 
 #include <cstring>
@@ -67,7 +68,7 @@ std::unique_ptr<CheckpointPredictor> try_make_checkpoint_predictor(const std::st
       path = spec.substr(0, colon);
       char* end = nullptr;
       const unsigned long long v = std::strtoull(opt.c_str() + 5, &end, 10);
-      if (opt.size() == 5 || *end != '\0') rc::fail("--model " + spec + ": expected FILE:seed=N with an integer N");
+      if (opt.size() == 5 || *end != '\0') rc::fail("--model " + core::quote_untrusted(spec, core::kShownPathBytes) + ": expected FILE:seed=N with an integer N");
       seed = v;
     }
   }

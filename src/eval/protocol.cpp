@@ -129,7 +129,7 @@ ProtocolWindows build_protocol(motion::DatasetId dataset, Protocol protocol, con
                                const std::vector<std::string>& actions) {
   const motion::DatasetInfo& info = motion::dataset_info(dataset);
   if (!std::filesystem::is_directory(data_dir))
-    fail("eval: data folder '" + data_dir + "' does not exist or is not a folder");
+    fail("eval: data folder " + core::quote_untrusted(data_dir, core::kShownPathBytes) + " does not exist or is not a folder");
   ProtocolWindows out;
   out.dataset = dataset;
   out.protocol = protocol;
@@ -184,7 +184,7 @@ ProtocolWindows build_protocol(motion::DatasetId dataset, Protocol protocol, con
     const std::string expected = h36m ? "S5/ACTION_1.txt and S5/ACTION_2.txt" : "test/ACTION/ACTION_1.txt";
     std::string first;
     if (!out.skipped.empty()) first = " (" + out.skipped[0].action + ": " + out.skipped[0].reason + ")";
-    fail("eval: no evaluable action in data folder '" + data_dir + "': expected " + info.name + " files " + expected +
+    fail("eval: no evaluable action in data folder " + core::quote_untrusted(data_dir, core::kShownPathBytes) + ": expected " + info.name + " files " + expected +
          " long enough for the protocol, found none" + first);
   }
   return out;

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 
 namespace rc::io {
 namespace {
@@ -46,19 +47,19 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
     f = std::fopen(tmp.c_str(), "wbx");   // "x": fail if the name exists (C11), never reuse a file
     if (!f && !std::filesystem::exists(tmp)) break;   // not a collision: the directory is the problem
   }
-  if (!f) rc::fail(path + ": cannot create a temporary file next to it for writing (missing directory or no permission?)");
+  if (!f) rc::fail(core::shown_path(path) + ": cannot create a temporary file next to it for writing (missing directory or no permission?)");
   const bool written = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
   const bool flushed = std::fflush(f) == 0;
   const bool closed = std::fclose(f) == 0;
   if (!written || !flushed || !closed) {
     remove_quietly(tmp);
-    rc::fail(path + ": write error (disk full?); nothing was written");
+    rc::fail(core::shown_path(path) + ": write error (disk full?); nothing was written");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);   // replaces an existing file, also on Windows
   if (ec) {
     remove_quietly(tmp);
-    rc::fail(path + ": cannot rename the temporary file into place: " + ec.message());
+    rc::fail(core::shown_path(path) + ": cannot rename the temporary file into place: " + ec.message());
   }
 }
 

@@ -271,7 +271,7 @@ void write_checkpoint_file(const std::string& path, const core::Bundle& file) {
 core::Bundle read_checkpoint_file(const std::string& path) {
   const std::string text = core::read_input_file(path, "a checkpoint file");
   const std::vector<uint8_t> bytes(text.begin(), text.end());
-  return decode_checkpoint(bytes, path);
+  return decode_checkpoint(bytes, core::shown_path(path));
 }
 
 }  // namespace rc::io

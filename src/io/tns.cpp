@@ -182,24 +182,27 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
   while (cur.skip_to_token()) {
     auto [nb, ne] = cur.token("a tensor name");
     const std::string name(nb, ne);
-    if (!core::Bundle::valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+, at most 256 characters), found " + core::quote_untrusted(name));
-    if (bundle.has(name)) cur.error("duplicate tensor name '" + name + "'");
-    auto [db, de] = cur.token("a dtype (f32 or i64) for '" + name + "'");
+    if (!core::Bundle::valid_name(name)) cur.error("expected a tensor name ([A-Za-z0-9_.:/-]+, at most " + std::to_string(core::Bundle::kMaxNameBytes) +
+                " characters), found " + core::quote_untrusted(name));
+    // A valid name can still be 4096 bytes long: messages show its start.
+    const std::string shown = core::quote_untrusted(name, 80);
+    if (bundle.has(name)) cur.error("duplicate tensor name " + shown);
+    auto [db, de] = cur.token("a dtype (f32 or i64) for " + shown);
     const std::string dtype(db, de);
     if (dtype != "f32" && dtype != "i64") {
-      cur.error("unknown dtype " + core::quote_untrusted(dtype) + " for '" + name + "' (expected f32 or i64)");
+      cur.error("unknown dtype " + core::quote_untrusted(dtype) + " for " + shown + " (expected f32 or i64)");
     }
-    const int64_t ndim = cur.integer("the number of dimensions of '" + name + "'");
+    const int64_t ndim = cur.integer("the number of dimensions of " + shown);
     if (ndim < 0 || ndim > kMaxNdim) {
-      cur.error("'" + name + "': number of dimensions must be in [0, " + std::to_string(kMaxNdim) + "], got " +
+      cur.error(shown + ": number of dimensions must be in [0, " + std::to_string(kMaxNdim) + "], got " +
                 std::to_string(ndim));
     }
     Shape shape;
     int64_t nonzero = 1;
     bool overflow = false, has_zero = false;
     for (int64_t d = 0; d < ndim; ++d) {
-      const int64_t dim = cur.integer("dimension " + std::to_string(d) + " of '" + name + "'");
-      if (dim < 0) cur.error("'" + name + "': dimension " + std::to_string(d) + " is negative (" + std::to_string(dim) + ")");
+      const int64_t dim = cur.integer("dimension " + std::to_string(d) + " of " + shown);
+      if (dim < 0) cur.error(shown + ": dimension " + std::to_string(d) + " is negative (" + std::to_string(dim) + ")");
       shape.push_back(dim);
       // The product of the non-zero dimensions must fit in int64 even when another dimension is
       // 0: the tensor computes its size left to right ([2^40, 2^40, 0] would overflow first).
@@ -210,12 +213,12 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
     const int64_t count = has_zero ? 0 : nonzero;
     // Refuse absurd sizes before allocating: the file cannot hold more values than tokens left.
     if (overflow || count > cur.max_tokens_left()) {
-      cur.error("'" + name + "' declares shape " + shape_str(shape) + " but the file cannot hold that many values"
+      cur.error(shown + " declares shape " + shape_str(shape) + " but the file cannot hold that many values"
                 " (truncated file or corrupt header)");
     }
     int64_t i = 0;
     auto what = [&] {
-      return "a value of '" + name + "' " + shape_str(shape) + " (value " + std::to_string(i) + " of " +
+      return "a value of " + shown + " " + shape_str(shape) + " (value " + std::to_string(i) + " of " +
              std::to_string(count) + ")";
     };
     if (dtype == "f32") {
@@ -233,7 +236,7 @@ Bundle parse_tns(const std::string& text, const std::string& source_name) {
 }
 
 Bundle read_tns(const std::string& path) {
-  return parse_tns(core::read_input_file(path, "a tns file"), path);
+  return parse_tns(core::read_input_file(path, "a tns file"), core::shown_path(path));
 }
 
 std::string format_tns(const Bundle& bundle) {
@@ -251,7 +254,7 @@ std::string format_tns(const Bundle& bundle) {
     } else if (const IntTensor* i = std::get_if<IntTensor>(&e)) {
       format_entry(out, name, "i64", *i, format_i64);
     } else {
-      fail("format_tns: entry '" + name + "' is " + core::entry_type_name(bundle.type(name)) +
+      fail("format_tns: entry " + core::quote_untrusted(name, 80) + " is " + core::entry_type_name(bundle.type(name)) +
            "; a tns file holds f32 and i64 tensors only");
     }
   }

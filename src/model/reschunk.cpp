@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "model/edge_sampling.hpp"
 #include "model/grouping.hpp"
 #include "model/losses.hpp"
@@ -133,13 +134,13 @@ struct Loader : nn::StateVisitor {
   Loader(const core::Bundle& bb, std::string p) : b(bb), prefix(std::move(p)) {}
   const core::Tensor& get(const std::string& n, const core::Shape& want) {
     const std::string full = prefix + n;
-    if (!b.has(full)) rc::fail(b.source + ": state entry '" + full + "' is missing");
+    if (!b.has(full)) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " is missing");
     const core::Tensor& t = b.f32(full);
     if (t.shape() != want)
-      rc::fail(b.source + ": state entry '" + full + "' has shape " + core::shape_str(t.shape()) + ", the model needs " +
+      rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " has shape " + core::shape_str(t.shape()) + ", the model needs " +
                core::shape_str(want));
     for (int64_t i = 0; i < t.numel(); ++i)
-      if (!std::isfinite(t[i])) rc::fail(b.source + ": state entry '" + full + "' holds a non-finite value");
+      if (!std::isfinite(t[i])) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " holds a non-finite value");
     return t;
   }
   void param(const std::string& n, ad::Var& p) override { p.mutable_value() = get(n, p.shape()); }
@@ -147,16 +148,16 @@ struct Loader : nn::StateVisitor {
     const core::Tensor& src = get(n, t.shape());
     if (n.size() >= 13 && n.compare(n.size() - 13, 13, "edge2node_mat") == 0) {
       if (src.values() != t.values())
-        rc::fail(b.source + ": '" + prefix + n + "' must be the constant incoming-edge matrix of the joint graph");
+        rc::fail(b.source + ": " + core::quote_untrusted(prefix + n, 80) + " must be the constant incoming-edge matrix of the joint graph");
       return;
     }
     t = src;
   }
   void count(const std::string& n, int64_t& c) override {
     const std::string full = prefix + n;
-    if (!b.has(full)) rc::fail(b.source + ": state entry '" + full + "' is missing");
+    if (!b.has(full)) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " is missing");
     c = b.i64_scalar(full);
-    if (c < 0) rc::fail(b.source + ": '" + full + "' must be >= 0");
+    if (c < 0) rc::fail(b.source + ": " + core::quote_untrusted(full, 80) + " must be >= 0");
   }
 };
 

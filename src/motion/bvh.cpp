@@ -402,7 +402,7 @@ BvhFile parse_bvh(const std::string& text, const std::string& name, bool allow_n
 
 BvhFile parse_bvh(const std::string& text, const std::string& name) { return parse_bvh(text, name, false); }
 
-BvhFile read_bvh(const std::string& path) { return parse_bvh(read_text_file(path), path, false); }
+BvhFile read_bvh(const std::string& path) { return parse_bvh(read_text_file(path), core::shown_path(path), false); }
 
 Mat3 bvh_local_rotation(const BvhFile& bvh, int joint, int64_t frame) {
   const BvhJoint& j = bvh.joints.at(static_cast<size_t>(joint));

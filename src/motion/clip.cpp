@@ -174,18 +174,18 @@ Clip clip_from_csv(const CsvTable& t, double fps) {
   const char* root[3] = {"root_x", "root_y", "root_z"};
   for (int k = 0; k < 3; ++k)
     if (t.columns[static_cast<size_t>(k)] != root[k])
-      rc::fail("csv clip: column " + std::to_string(k + 1) + " is '" + t.columns[static_cast<size_t>(k)] + "', expected '" + root[k] + "'");
+      rc::fail("csv clip: column " + std::to_string(k + 1) + " is " + core::quote_untrusted(t.columns[static_cast<size_t>(k)]) + ", expected '" + root[k] + "'");
   std::vector<std::string> names;
   for (size_t i = 3; i < nc; i += 3) {
     const std::string& a = t.columns[i];
     if (a.size() < 4 || !ends_with(a, "_rx"))
-      rc::fail("csv clip: column " + std::to_string(i + 1) + " is '" + a + "', expected <joint>_rx");
+      rc::fail("csv clip: column " + std::to_string(i + 1) + " is " + core::quote_untrusted(a) + ", expected <joint>_rx");
     const std::string name = a.substr(0, a.size() - 3);
     for (int k = 1; k < 3; ++k) {
       const std::string want = name + (k == 1 ? "_ry" : "_rz");
       if (t.columns[i + static_cast<size_t>(k)] != want)
-        rc::fail("csv clip: column " + std::to_string(i + 1 + static_cast<size_t>(k)) + " is '" + t.columns[i + static_cast<size_t>(k)] +
-                 "', expected '" + want + "'");
+        rc::fail("csv clip: column " + std::to_string(i + 1 + static_cast<size_t>(k)) + " is " + core::quote_untrusted(t.columns[i + static_cast<size_t>(k)]) +
+                 ", expected " + core::quote_untrusted(want));
     }
     names.push_back(name);
   }
@@ -219,7 +219,7 @@ Clip load_clip(const std::string& path, ClipFormat format, std::string* note) {
     } else if (ends_with(path, ".txt")) {
       format = ClipFormat::ExpmapText;
     } else {
-      rc::fail(path + ": cannot tell the format from the extension, expected .txt (expmap text), .bvh or .csv");
+      rc::fail(core::shown_path(path) + ": cannot tell the format from the extension, expected .txt (expmap text), .bvh or .csv");
     }
   }
   switch (format) {
@@ -229,8 +229,8 @@ Clip load_clip(const std::string& path, ClipFormat format, std::string* note) {
         return clip_from_csv(read_csv_motion(path));
       } catch (const rc::Error& e) {
         const std::string msg = e.what();
-        if (msg.rfind(path, 0) == 0) throw;
-        rc::fail(path + ": " + msg);
+        if (msg.rfind(core::shown_path(path), 0) == 0) throw;
+        rc::fail(core::shown_path(path) + ": " + msg);
       }
     }
     case ClipFormat::ExpmapText:

@@ -106,7 +106,7 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
 
 CsvTable parse_csv_motion(const std::string& text, const std::string& name) { return parse_csv_motion(text, name, false); }
 
-CsvTable read_csv_motion(const std::string& path) { return parse_csv_motion(read_text_file(path), path, false); }
+CsvTable read_csv_motion(const std::string& path) { return parse_csv_motion(read_text_file(path), core::shown_path(path), false); }
 
 std::string format_csv_motion(const CsvTable& t) {
   if (t.columns.empty()) rc::fail("csv: a table needs at least one column");
@@ -140,7 +140,7 @@ void write_csv_motion(const std::string& path, const CsvTable& table) {
   try {
     text = format_csv_motion(table);
   } catch (const rc::Error& e) {
-    rc::fail(path + ": " + e.what());
+    rc::fail(core::shown_path(path) + ": " + e.what());
   }
   io::write_file_atomic(path, text);
 }

@@ -52,7 +52,7 @@ MotionSequence reduce(const DatasetInfo& info, const ExpmapSequence& full, int s
 }
 
 void require_folder(const std::string& dir, const std::string& what) {
-  if (!fs::is_directory(dir)) fail(what + ": data folder '" + dir + "' does not exist or is not a folder");
+  if (!fs::is_directory(dir)) fail(what + ": data folder " + core::quote_untrusted(dir, core::kShownPathBytes) + " does not exist or is not a folder");
 }
 
 }  // namespace
@@ -143,7 +143,7 @@ MotionSet load_h36m(const std::string& dir, const std::vector<int>& subjects, co
 MotionSet load_cmu(const std::string& dir, const std::string& split, const LoadOptions& options) {
   const DatasetInfo& info = dataset_info(DatasetId::cmu);
   require_folder(dir, "load_cmu");
-  if (split != "train" && split != "test") fail("load_cmu: split must be 'train' or 'test', got '" + split + "'");
+  if (split != "train" && split != "test") fail("load_cmu: split must be 'train' or 'test', got " + core::quote_untrusted(split));
   const int standard_count = split == "train" ? 5 : 1;
   const std::vector<std::string> actions = resolve_actions(info, options.actions);
   MotionSet set;

@@ -86,11 +86,11 @@ const double* ExpmapSequence::frame(int64_t f) const {
 }
 
 ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values) {
-  return parse(read_text_file(path), path, expected_values, false);
+  return parse(read_text_file(path), core::shown_path(path), expected_values, false);
 }
 
 ExpmapSequence read_expmap_text(const std::string& path, int64_t expected_values, bool allow_nonfinite) {
-  return parse(read_text_file(path), path, expected_values, allow_nonfinite);
+  return parse(read_text_file(path), core::shown_path(path), expected_values, allow_nonfinite);
 }
 
 ExpmapSequence parse_expmap_text(const std::string& text, const std::string& name, int64_t expected_values) {
@@ -98,7 +98,7 @@ ExpmapSequence parse_expmap_text(const std::string& text, const std::string& nam
 }
 
 void write_expmap_text(const std::string& path, const ExpmapSequence& seq) {
-  io::write_file_atomic(path, format_expmap_text(seq, path));
+  io::write_file_atomic(path, format_expmap_text(seq, core::shown_path(path)));
 }
 
 std::string format_expmap_text(const ExpmapSequence& seq, const std::string& path) {

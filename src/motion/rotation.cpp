@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 
 namespace rc::motion {
 
@@ -167,16 +168,16 @@ Mat3 axis_rotation(char axis, double radians) {
     case 'Z': case 'z': return {c, -s, 0, s, c, 0, 0, 0, 1};
     default: break;
   }
-  rc::fail(std::string("axis_rotation: axis must be X, Y or Z, got '") + axis + "'");
+  rc::fail("axis_rotation: axis must be X, Y or Z, got " + core::quote_untrusted(std::string_view(&axis, 1)));
 }
 
 Mat3 euler_to_rotmat(const std::string& order, const Vec3& degrees) {
-  if (order.size() != 3) rc::fail("euler_to_rotmat: order must be 3 letters of X/Y/Z, got '" + order + "'");
+  if (order.size() != 3) rc::fail("euler_to_rotmat: order must be 3 letters of X/Y/Z, got " + core::quote_untrusted(order));
   Mat3 r = identity3();
   for (int i = 0; i < 3; ++i) {
     const char a = order[static_cast<size_t>(i)];
     if (a != 'X' && a != 'Y' && a != 'Z' && a != 'x' && a != 'y' && a != 'z')
-      rc::fail("euler_to_rotmat: order must be 3 letters of X/Y/Z, got '" + order + "'");
+      rc::fail("euler_to_rotmat: order must be 3 letters of X/Y/Z, got " + core::quote_untrusted(order));
     if (!std::isfinite(degrees[static_cast<size_t>(i)])) rc::fail("euler_to_rotmat: non-finite angle");
     r = mat_mul(r, axis_rotation(a, degrees[static_cast<size_t>(i)] * (kPi / 180.0)));  // listed order
   }

@@ -49,7 +49,7 @@ void load_model_state(const core::Bundle& file, model::ResChunk& model) {
     const core::EntryType t = file.type(entry);
     if (t == core::EntryType::F32) state.set(name, file.f32(entry));
     else if (t == core::EntryType::I64) state.set(name, file.i64(entry));
-    else rc::fail(file.source + ": checkpoint entry '" + entry + "' is " + core::entry_type_name(t) + ", expected f32 or i64");
+    else rc::fail(file.source + ": checkpoint entry " + core::quote_untrusted(entry, 80) + " is " + core::entry_type_name(t) + ", expected f32 or i64");
   }
   for (const auto& name : names)
     if (!state.has(name)) rc::fail(file.source + ": checkpoint lacks 'model/" + name + "' needed by the configured model");

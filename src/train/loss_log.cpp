@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "core/input_file.hpp"
 #include "core/number_text.hpp"
 #include "io/atomic_file.hpp"
@@ -45,7 +46,7 @@ std::vector<LogRow> read_log(const std::string& path) {
     std::istringstream is(text);
     while (std::getline(is, line)) lines.push_back(line);
   }
-  if (lines.empty() || lines[0] != log_header()) rc::fail(path + ":1: not a training log (expected header '" + log_header() + "')");
+  if (lines.empty() || lines[0] != log_header()) rc::fail(core::shown_path(path) + ":1: not a training log (expected header '" + log_header() + "')");
   std::vector<LogRow> rows;
   for (size_t i = 1; i < lines.size(); ++i) {
     std::vector<std::string> f;
@@ -58,7 +59,7 @@ std::vector<LogRow> read_log(const std::string& path) {
     for (int k = 0; ok && k < 9; ++k) ok = parse_double(f[static_cast<size_t>(k + 1)], v[k]);
     if (!ok) {
       if (i + 1 == lines.size() && !last_complete) break;  // killed mid-line
-      rc::fail(path + ":" + std::to_string(i + 1) + ": malformed log row '" + lines[i] + "'");
+      rc::fail(core::shown_path(path) + ":" + std::to_string(i + 1) + ": malformed log row " + core::quote_untrusted(lines[i], 80));
     }
     r.kind = f[0];
     r.epoch = static_cast<int64_t>(v[0]);
@@ -86,7 +87,7 @@ LossLog::LossLog(const std::string& path, int64_t keep_up_to_step) : path_(path)
   }
   io::write_file_atomic(path, text);
   out_.open(path, std::ios::binary | std::ios::app);
-  if (!out_) rc::fail(path + ": cannot open training log for appending");
+  if (!out_) rc::fail(core::shown_path(path) + ": cannot open training log for appending");
 }
 
 void LossLog::append(const LogRow& row) {

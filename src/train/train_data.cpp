@@ -16,7 +16,7 @@ std::string dataset_dir(const std::string& dir, const std::string& name) {
   if (dir.empty()) rc::fail("--data: a data folder is needed for dataset " + name);
   const std::filesystem::path sub = std::filesystem::path(dir) / name;
   if (std::filesystem::is_directory(sub)) return sub.string();
-  if (!std::filesystem::is_directory(dir)) rc::fail("--data: '" + dir + "' is not a folder");
+  if (!std::filesystem::is_directory(dir)) rc::fail("--data: " + core::quote_untrusted(dir, core::kShownPathBytes) + " is not a folder");
   return dir;
 }
 
@@ -105,8 +105,8 @@ TrainData load_train_data(const run::RunConfig& cfg, const std::string& data_dir
   if (d.train.channels != cfg.model.nodes())
     rc::fail("the " + t.dataset + " data have " + std::to_string(d.train.channels) + " channels but the model has num_joints = " +
              std::to_string(cfg.model.num_joints) + " (K = " + std::to_string(cfg.model.nodes()) + ")");
-  if (d.train.sequences.empty()) rc::fail("no training sequences found for " + t.dataset + " in '" + data_dir + "'");
-  if (d.validation.sequences.empty()) rc::fail("no validation sequences found for " + t.dataset + " in '" + data_dir + "'");
+  if (d.train.sequences.empty()) rc::fail("no training sequences found for " + t.dataset + " in " + core::quote_untrusted(data_dir, core::kShownPathBytes));
+  if (d.validation.sequences.empty()) rc::fail("no validation sequences found for " + t.dataset + " in " + core::quote_untrusted(data_dir, core::kShownPathBytes));
   d.description += " (" + std::to_string(d.train.sequences.size()) + " + " + std::to_string(d.validation.sequences.size()) +
                    " sequences, " + std::to_string(count_records(d.train, d.windows)) + " training / " +
                    std::to_string(count_records(d.validation, validation_windows(d.windows))) + " validation windows)";

@@ -53,7 +53,7 @@ std::string first_difference(const std::string& a, const std::string& b) {
     const bool ga = static_cast<bool>(std::getline(sa, la));
     const bool gb = static_cast<bool>(std::getline(sb, lb));
     if (!ga && !gb) return "";
-    if (la != lb || ga != gb) return "checkpoint '" + la + "' vs requested '" + lb + "'";
+    if (la != lb || ga != gb) return "checkpoint " + core::quote_untrusted(la, 80) + " vs requested " + core::quote_untrusted(lb, 80);
   }
 }
 
@@ -208,7 +208,7 @@ void Trainer::load(const core::Bundle& f) {
   const std::string& src = f.source;
   const run::RunConfig stored = run::checkpoint_config(f);
   if (f.text("kind") != run::kKindTraining)
-    rc::fail(src + ": a weights-only checkpoint (kind '" + f.text("kind") + "') cannot be resumed; use it with predict / eval");
+    rc::fail(src + ": a weights-only checkpoint (kind " + core::quote_untrusted(f.text("kind")) + ") cannot be resumed; use it with predict / eval");
   // Everything that shapes the trajectory must match; run-length options may change.
   run::RunConfig a = stored, b = cfg_;
   for (run::RunConfig* c : {&a, &b}) {
@@ -244,7 +244,7 @@ void Trainer::load(const core::Bundle& f) {
     auto moment = [&](const std::string& entry) {
       const core::Tensor& t = f.f32(entry);
       if (t.shape() != params_[i].shape())
-        rc::fail(src + ": inconsistent checkpoint: '" + entry + "' has shape " + core::shape_str(t.shape()) +
+        rc::fail(src + ": inconsistent checkpoint: " + core::quote_untrusted(entry, 80) + " has shape " + core::shape_str(t.shape()) +
                  ", the parameter has " + core::shape_str(params_[i].shape()));
       return t;
     };

@@ -3,7 +3,8 @@
 // stderr within a time limit. No crash, no "internal error" (status 3), no run-away allocation,
 // no silent success. The files are made here: folders where files are expected, empty and binary
 // files under every extension, sizes in headers that the file cannot hold, configurations and
-// checkpoints whose dimensions or memory estimate exceed the limits, a 20,000-level BVH.
+// checkpoints whose dimensions or memory estimate exceed the limits, a 20,000-level BVH, damaged
+// weights blobs, and file names with control bytes or 10 kB long (the message quotes them cut).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -191,6 +192,30 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
   fs::create_directories(resume_bin);
   dir.write("resume_bin/last.ckpt", binary_garbage());
   const std::string out_file = dir.file("out.csv");
+  // Weights blobs: a real one (exported here) cut short, empty, binary, a folder.
+  const std::string good_rcb = dir.file("good.rcb");
+  ASSERT_EQ(run_bad(dir, {"export", "--checkpoint", good_ckpt, "--format", "blob", "--out", good_rcb}).status, 0);
+  const std::string rcb_bytes = read_all(good_rcb);
+  const std::string cut_rcb = dir.write("cut.rcb", rcb_bytes.substr(0, rcb_bytes.size() - 9));
+  std::string flipped = rcb_bytes;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x40);
+  const std::string flip_rcb = dir.write("flipped.rcb", flipped);
+  const std::string empty_rcb = dir.write("empty.rcb", ""), bin_rcb = dir.write("binary.rcb", binary_garbage());
+  const std::string dir_rcb = dir.file("dir.rcb");
+  fs::create_directories(dir_rcb);
+  // Hostile file names: control bytes (an existing file of bad content), and 10 kB (no such file;
+  // longer than the system allows). Messages must quote them, cut, on one line.
+  const std::string ctrl = "evil\n\x1b[2J\x07\x01name";
+  const std::string ctrl_bvh = dir.write(ctrl + ".bvh", "HIERARCHY\nROOT\n");
+  const std::string ctrl_csv = dir.write(ctrl + ".csv", "a,b\n1,x\n");
+  const std::string ctrl_tns = dir.write(ctrl + ".tns", "tns 1\nx f32 1 5\n1\n");
+  const std::string ctrl_ckpt = dir.write(ctrl + ".ckpt", "not a checkpoint");
+  const std::string ctrl_cfg = dir.write(ctrl + ".cfg", "dataset = synthetic\nhidden = x\n");
+  const std::string ctrl_dir = dir.file(ctrl + "_data");
+  fs::create_directories(ctrl_dir);
+  std::string long_name = dir.file("");
+  while (long_name.size() < 10000) long_name += "\x1b[31m\x01x/";
+  const std::string long_bvh = long_name + "a.bvh", long_ckpt = long_name + "a.ckpt", long_tns = long_name + "a.tns";
 
   using A = std::vector<std::string>;
   const std::vector<A> cases = {
@@ -252,9 +277,52 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
       {"demo", "--config", cfg_synth, "--out", dir.file("d")},
       {"bench", "gemm", "--reps", "0"}, {"bench", "train", "--batch", "100000000"}, {"bench", "infer", "--batch", "0"},
       {"bench", "nothing"},
+      // weights blobs: export --format blob | c-array, inspect M.rcb
+      {"export", "--checkpoint", dir_ckpt, "--format", "blob", "--out", dir.file("e.rcb")},
+      {"export", "--checkpoint", bin["ckpt"], "--format", "blob", "--out", dir.file("e.rcb")},
+      {"export", "--checkpoint", ckpt_hidden, "--format", "blob", "--out", dir.file("e.rcb")},
+      {"export", "--checkpoint", ckpt_trunc, "--format", "c-array", "--out", dir.file("e.c")},
+      {"export", "--checkpoint", empty["ckpt"], "--format", "c-array", "--out", dir.file("e.c")},
+      {"export", "--checkpoint", good_ckpt, "--format", "blob", "--out", folder},
+      {"export", "--checkpoint", good_ckpt, "--format", "c-array", "--symbol", "1 bad\x1b", "--out", dir.file("e.c")},
+      {"export", "--checkpoint", good_ckpt, "--format", "c-array", "--out", folder},
+      {"export", "--checkpoint", good_ckpt, "--format", std::string("b\x01lob"), "--out", dir.file("e.rcb")},
+      {"inspect", empty_rcb}, {"inspect", bin_rcb}, {"inspect", cut_rcb}, {"inspect", flip_rcb}, {"inspect", dir_rcb},
+      {"inspect", bin["tns"]}, {"inspect", bin["ckpt"]}, {"inspect", empty["ckpt"]}, {"inspect", ckpt_trunc},
+      {"inspect", empty["tns"]}, {"inspect", huge_tns}, {"inspect", name_tns}, {"inspect", regular},
+      {"render", "--bvh", deep_bvh, "--out", dir.file("f.svg")}, {"render", "--bvh", bin["bvh"], "--out", dir.file("f.svg")},
+      {"bench", "infer", "--engine", "core", "--batch", "0"},
+  };
+  // File names with control bytes, and 10 kB long, for every command that reads or writes one.
+  // The message shows at most kShownPathBytes (200) bytes of a name, escaped (<= 4 characters
+  // each): far below the front end's last-resort cut at 1500 bytes, which these must not need.
+  const std::vector<A> hostile_names = {
+      {"inspect", ctrl_bvh}, {"inspect", ctrl_csv}, {"inspect", ctrl_tns}, {"inspect", ctrl_ckpt}, {"inspect", ctrl_dir},
+      {"inspect", long_bvh}, {"inspect", long_ckpt},
+      {"fk", "--bvh", ctrl_bvh, "--out", out_file}, {"fk", "--bvh", long_bvh, "--out", out_file},
+      {"fk", "--bvh", good_bvh, "--out", long_name + "o.csv"},
+      {"convert", "--in", ctrl_csv, "--out", out_file}, {"convert", "--in", long_bvh, "--out", out_file},
+      {"convert", "--in", good_bvh, "--out", long_name + "o.csv"},
+      {"predict", "--checkpoint", ctrl_ckpt, "--input", good_bvh}, {"predict", "--checkpoint", long_ckpt, "--input", good_bvh},
+      {"predict", "--checkpoint", good_ckpt, "--input", ctrl_bvh}, {"predict", "--checkpoint", good_ckpt, "--input", long_bvh},
+      {"export", "--checkpoint", ctrl_ckpt, "--out", dir.file("e.tns")}, {"export", "--checkpoint", long_ckpt, "--out", dir.file("e.tns")},
+      {"export", "--checkpoint", good_ckpt, "--format", "blob", "--out", long_name + "e.rcb"},
+      {"import", "--tns", ctrl_tns, "--out", dir.file("i.ckpt")}, {"import", "--tns", long_tns, "--out", dir.file("i.ckpt")},
+      {"import", "--tns", golden_dir() + "/j2_t6_n6.tns", "--prefix", "after.", "--config", ctrl_cfg, "--out", dir.file("i.ckpt")},
+      {"crosscheck", ctrl_tns}, {"crosscheck", long_tns},
+      {"train", "--config", ctrl_cfg, "--out", dir.file("r3")}, {"train", "--config", long_name + "c.cfg", "--out", dir.file("r3")},
+      {"train", "--dataset", "synthetic", "--out", long_name + "run"}, {"train", "--out", ctrl_dir, "--resume"},
+      {"train", "--dataset", "h36m", "--data", ctrl_dir, "--out", dir.file("r4")},
+      {"eval", "--data", ctrl_dir}, {"eval", "--data", long_name}, {"eval", "--data", empty_dir, "--model", ctrl_ckpt},
+      {"eval", "--data", empty_dir, "--model", long_ckpt},
+      {"render", "--bvh", ctrl_bvh, "--out", dir.file("f.svg")}, {"render", "--data", long_name, "--out", dir.file("f.svg")},
+      {"demo", "--out", long_name + "d"}, {"demo", "--config", ctrl_cfg, "--out", dir.file("d2")},
   };
   double total = 0;
-  for (const auto& args : cases) {
+  std::vector<A> all = cases;
+  all.insert(all.end(), hostile_names.begin(), hostile_names.end());
+  for (size_t i = 0; i < all.size(); ++i) {
+    const A& args = all[i];
     const Outcome o = run_bad(dir, args);
     total += o.seconds;
     std::string shown;
@@ -266,8 +334,12 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
     EXPECT_TRUE(one_printable_line(o.err)) << shown << "\nstderr: " << o.err.substr(0, 3000);
     EXPECT_EQ(o.err.find("internal error"), std::string::npos) << shown << "\n" << o.err;
     EXPECT_LT(o.seconds, 20.0) << shown;
+    if (i >= cases.size()) {
+      EXPECT_LE(o.err.size(), 1100u) << shown << "\nstderr: " << o.err.substr(0, 3000);
+    }
   }
-  std::cout << "bad-input corpus: " << cases.size() << " runs, " << total << " s\n";
+  std::cout << "bad-input corpus: " << all.size() << " runs (" << hostile_names.size() << " with hostile file names), "
+            << total << " s\n";
 }
 
 }  // namespace
