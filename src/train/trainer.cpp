@@ -1,6 +1,7 @@
 // Training step, validation, checkpoint state and the run loop (see trainer.hpp).
 #include "train/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <vector>
 
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
@@ -325,6 +327,9 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
       << (resumed ? ", resumed at step " + std::to_string(first_step) : std::string()) << "\n";
   out.flush();
 
+  std::vector<double> step_seconds;  // this invocation's steps, for the median
+  step_seconds.reserve(size_t(std::clamp<int64_t>(planned - first_step, 0, 1 << 20)));
+  const auto loop_t0 = Clock::now();
   while (true) {
     if (opt.max_steps > 0 && tr.steps_done() >= opt.max_steps) { s.stop_reason = "max_steps reached"; break; }
     if (tr.epoch() >= opt.epochs) { s.stop_reason = "epoch limit reached"; break; }
@@ -338,6 +343,7 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
     }
     saved_now = false;
     const StepResult r = tr.step();
+    step_seconds.push_back(r.seconds);
     session_train_s += r.seconds;
     window_s += r.seconds;
     ++window_steps;
@@ -398,15 +404,27 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
     }
   }
   if (!saved_now) save_last();
+  const double loop_s = seconds_since(loop_t0);
   s.steps = tr.steps_done();
   s.epochs = tr.epoch();
   s.train_seconds = tr.elapsed_s();
   const int64_t session_steps = tr.steps_done() - first_step;
   s.samples_per_s = session_train_s > 0 ? static_cast<double>(session_steps * opt.batch) / session_train_s : 0.0;
+  s.wall_samples_per_s = loop_s > 0 ? static_cast<double>(session_steps * opt.batch) / loop_s : 0.0;
+  if (step_seconds.size() > 1) step_seconds.erase(step_seconds.begin());  // the first step fills the heap
+  if (!step_seconds.empty()) {
+    std::sort(step_seconds.begin(), step_seconds.end());
+    const size_t n = step_seconds.size();
+    s.median_step_s = n % 2 ? step_seconds[n / 2] : 0.5 * (step_seconds[n / 2 - 1] + step_seconds[n / 2]);
+    s.implied_samples_per_s = s.median_step_s > 0 ? static_cast<double>(opt.batch) / s.median_step_s : 0.0;
+  }
   s.best_val_nll_1 = tr.early_stopping().best();
   s.best_epoch = tr.early_stopping().best_epoch();
   out << "stopped: " << s.stop_reason << " after " << s.steps << " steps (" << s.epochs << " epochs), training time "
       << hms(s.train_seconds) << ", " << g4(s.samples_per_s) << " samples/s\n"
+      << "  throughput " << g4(s.wall_samples_per_s) << " samples/s of wall clock (data, validation, logging and"
+      << " checkpoints included); the median step, " << g4(1e3 * s.median_step_s) << " ms, implies "
+      << g4(s.implied_samples_per_s) << " samples/s (as `reschunk bench train --batch " << opt.batch << "` measures)\n"
       << "  last checkpoint " << s.last_checkpoint << "\n";
   if (s.interrupted_by)
     out << "  saved " << s.last_checkpoint << " at step " << s.steps << " (weights, Adam state, RNG and sampler position);"

@@ -105,7 +105,14 @@ struct RunSummary {
   int interrupted_by = 0;         // the non-zero value `interrupted` returned, else 0
   int64_t steps = 0, epochs = 0;
   double train_seconds = 0;
-  double samples_per_s = 0;       // over this invocation's steps
+  double samples_per_s = 0;       // over this invocation's steps (their time alone)
+  // Throughput against what the benchmark implies: samples per second of wall clock over the
+  // whole loop (data windows, validation, logging and checkpoints included), and batch / the
+  // median step time -- the figure `reschunk bench train --batch B` measures (median of steps,
+  // first step left out when there are more).
+  double wall_samples_per_s = 0;
+  double median_step_s = 0;
+  double implied_samples_per_s = 0;
   double best_val_nll_1 = 0;      // per sample; inf if no validation ran
   int64_t best_epoch = -1;
   std::string best_checkpoint;    // empty if none was written
