@@ -69,7 +69,7 @@ std::vector<KeyValue> parse_key_values(const std::string& text, const std::strin
 }
 
 std::vector<KeyValue> read_key_value_file(const std::string& path) {
-  return parse_key_values(core::read_input_file(path, "a config file (key = value lines)"), core::shown_path(path));
+  return parse_key_values(core::read_input_file(path, "a config file (key = value lines)", kMaxConfigFileBytes), core::shown_path(path));
 }
 
 KeyValueReader::KeyValueReader(std::vector<KeyValue> entries, std::string source)

@@ -21,6 +21,9 @@ struct KeyValue {
 
 // Parses text; `source` is the file name used in messages.
 std::vector<KeyValue> parse_key_values(const std::string& text, const std::string& source);
+// Config files are a few hundred bytes; a larger file (or an endless device such as /dev/zero)
+// is refused at this limit instead of the 2 GiB every reader accepts.
+inline constexpr uint64_t kMaxConfigFileBytes = uint64_t{1} << 20;
 std::vector<KeyValue> read_key_value_file(const std::string& path);
 
 class KeyValueReader {

@@ -132,7 +132,7 @@ void apply_config(io::KeyValueReader& r, RunConfig& cfg) {
 }
 
 void apply_config_file(const std::string& path, RunConfig& cfg) {
-  io::KeyValueReader r(io::read_key_value_file(path), path);
+  io::KeyValueReader r(io::read_key_value_file(path), core::shown_path(path));
   apply_config(r, cfg);
 }
 

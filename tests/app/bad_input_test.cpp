@@ -268,6 +268,7 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
       {"train", "--config", cfg_hidden, "--out", dir.file("r1")}, {"train", "--config", cfg_synth, "--out", dir.file("r1")},
       {"train", "--config", cfg_synth2, "--out", dir.file("r1")}, {"train", "--config", cfg_mem, "--out", dir.file("r1")},
       {"train", "--config", cfg_big, "--out", dir.file("r1")}, {"train", "--dataset", "synthetic", "--out", regular},
+      {"train", "--config", "/dev/zero", "--out", dir.file("r1")}, {"demo", "--config", "/dev/urandom", "--out", dir.file("d")},
       {"train", "--out", resume_dir_ckpt, "--resume"}, {"train", "--out", resume_bin, "--resume"},
       {"train", "--dataset", "h36m", "--data", empty_dir, "--out", dir.file("r2")},
       {"train", "--dataset", "cmu", "--data", regular, "--out", dir.file("r2")},
