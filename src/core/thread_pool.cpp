@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
+#include "core/recycler.hpp"
 
 namespace rc::core {
 namespace {
@@ -162,7 +164,7 @@ int parse_thread_count(const std::string& text, const std::string& what) {
   const char* end = text.data() + text.size();
   const auto r = std::from_chars(text.data(), end, v);
   if (r.ec != std::errc() || r.ptr != end || text.empty() || v < 1 || v > kMaxThreads) {
-    fail(what + ": expected an integer in [1, " + std::to_string(kMaxThreads) + "], got '" + text.substr(0, 40) + "'");
+    fail(what + ": expected an integer in [1, " + std::to_string(kMaxThreads) + "], got " + quote_untrusted(text));
   }
   return v;
 }
@@ -190,7 +192,7 @@ void parallel_for(int64_t n, int64_t grain, const std::function<void(int64_t, in
     fn(0, n);
     return;
   }
-  auto job = std::make_shared<Job>();
+  auto job = make_recycled_shared<Job>();  // no heap call in a steady-state step (recycler.hpp)
   job->fn = &fn;
   job->n = n;
   job->chunks = chunks;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "model/edge_sampling.hpp"
 #include "model/grouping.hpp"
 #include "model/losses.hpp"
@@ -32,12 +33,14 @@ struct ResChunk::Impl {
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
   nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
   std::unique_ptr<PlannedPredict> planned;   // the inference path, made on first predict()
+  std::vector<int> lengths;                  // cfg.chunk_lengths(), computed once
 
-  int chunks() const { return int(cfg.chunk_lengths().size()); }
+  int chunks() const { return int(lengths.size()); }
   bool has_coarse() const { return !cfg.single_scale; }
 
   explicit Impl(const Config& c) : cfg(c) {
     cfg.validate();
+    lengths = cfg.chunk_lengths();
     const int K = cfg.nodes(), F = cfg.hidden, T = cfg.t_out;
     const double mom = nn::decimal_of(cfg.bn_momentum);
     if (has_coarse() && cfg.fixed_labels.empty()) encoder = std::make_unique<RelationEncoder>(cfg);
@@ -133,13 +136,13 @@ struct Loader : nn::StateVisitor {
   Loader(const core::Bundle& bb, std::string p) : b(bb), prefix(std::move(p)) {}
   const core::Tensor& get(const std::string& n, const core::Shape& want) {
     const std::string full = prefix + n;
-    if (!b.has(full)) rc::fail(b.source + ": state entry '" + full + "' is missing");
+    if (!b.has(full)) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " is missing");
     const core::Tensor& t = b.f32(full);
     if (t.shape() != want)
-      rc::fail(b.source + ": state entry '" + full + "' has shape " + core::shape_str(t.shape()) + ", the model needs " +
+      rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " has shape " + core::shape_str(t.shape()) + ", the model needs " +
                core::shape_str(want));
     for (int64_t i = 0; i < t.numel(); ++i)
-      if (!std::isfinite(t[i])) rc::fail(b.source + ": state entry '" + full + "' holds a non-finite value");
+      if (!std::isfinite(t[i])) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " holds a non-finite value");
     return t;
   }
   void param(const std::string& n, ad::Var& p) override { p.mutable_value() = get(n, p.shape()); }
@@ -147,16 +150,16 @@ struct Loader : nn::StateVisitor {
     const core::Tensor& src = get(n, t.shape());
     if (n.size() >= 13 && n.compare(n.size() - 13, 13, "edge2node_mat") == 0) {
       if (src.values() != t.values())
-        rc::fail(b.source + ": '" + prefix + n + "' must be the constant incoming-edge matrix of the joint graph");
+        rc::fail(b.source + ": " + core::quote_untrusted(prefix + n, 80) + " must be the constant incoming-edge matrix of the joint graph");
       return;
     }
     t = src;
   }
   void count(const std::string& n, int64_t& c) override {
     const std::string full = prefix + n;
-    if (!b.has(full)) rc::fail(b.source + ": state entry '" + full + "' is missing");
+    if (!b.has(full)) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " is missing");
     c = b.i64_scalar(full);
-    if (c < 0) rc::fail(b.source + ": '" + full + "' must be >= 0");
+    if (c < 0) rc::fail(b.source + ": " + core::quote_untrusted(full, 80) + " must be >= 0");
   }
 };
 
@@ -263,7 +266,7 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
   const ad::Var xv(x);
   ad::Var h = m.start_gcn.forward(xv, training, cfg.gcn_dropout, rng, m.path);
   out.pre = h;
-  const std::vector<int> lengths = cfg.chunk_lengths();
+  const std::vector<int>& lengths = m.lengths;
   for (int c = 0; c < m.chunks(); ++c) {
     h = m.gate(m.gc_blocks[size_t(c)].forward(h, training, cfg.gcn_dropout, rng, m.path), h);
     out.feat.push_back(h);
