@@ -15,6 +15,11 @@ void graph_conv_forward(const Exec& ex, const float* h, int64_t batch, int64_t n
   g.b = weight, g.ldb = out;
   g.c = S, g.ldc = out;
   gemm(ex, g);
+  graph_conv_propagate(ex, S, batch, nodes, out, att, bias, z);
+}
+
+void graph_conv_propagate(const Exec& ex, const float* S, int64_t batch, int64_t nodes, int64_t out,
+                          const float* att, const float* bias, float* z) {
   // z[b] = att S[b]: [K, K] x [K, out] per sample, att shared (stride 0)
   GemmArgs a;
   a.m = nodes, a.n = out, a.k = nodes;

@@ -15,6 +15,10 @@ namespace rc::kernels {
 // S [B*K, b] = h W;  z [B, K, b] = att S[b] + bias.
 void graph_conv_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
                         const float* weight, const float* att, const float* bias, float* S, float* z);
+// The second half alone: z [B, K, b] = att S[b] + bias, the same numbers graph_conv_forward
+// writes (the fused GC layer recomputes z from the S it keeps instead of keeping xhat).
+void graph_conv_propagate(const Exec& ex, const float* S, int64_t batch, int64_t nodes, int64_t out,
+                          const float* att, const float* bias, float* z);
 
 // Floats of `scratch` graph_conv_backward needs: B*K*K (per-sample d att) + B*K*b (dS).
 size_t graph_conv_backward_scratch(int64_t batch, int64_t nodes, int64_t out);

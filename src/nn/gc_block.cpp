@@ -1,11 +1,14 @@
 // The GC layer on the tape (fused kernel or composite chain) and the GC blocks (see gc_block.hpp).
 #include "nn/gc_block.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "kernels/batch_norm.hpp"
 #include "kernels/gc_layer.hpp"
+#include "kernels/graph_conv.hpp"
 #include "nn/elementwise.hpp"
 #include "nn/exec.hpp"
 #include "nn/op_util.hpp"
@@ -14,10 +17,10 @@
 namespace rc::nn {
 namespace {
 
-// What the fused layer keeps for its backward.
+// What the fused layer keeps for its backward. Not the BN-normalised pre-activation xhat (one
+// more [B, K, b] tensor per layer): the backward recomputes it from S (recompute_xhat).
 struct GcSaved {
   core::Tensor S;       // h W          [B, K, b]
-  core::Tensor xhat;    // BN-normalised pre-activation
   core::Tensor invstd;  // [K*b]
   core::Tensor y;       // tanh output (only when dropout is active; else the output itself)
   // Dropout: which elements were kept (1 byte each instead of a float scale mask; the scale
@@ -26,6 +29,24 @@ struct GcSaved {
   core::RecycledVector<uint8_t> kept;
   float keep_scale = 0.0f;
 };
+
+// xhat of the forward, again, into `xhat` [B*K*b]: z = att S + bias by the GraphConv kernel, then
+// the BatchNorm forward kernel (batch statistics in train mode, the running ones in eval mode),
+// so every value is the forward's bit for bit. Its running-statistic update and output go to
+// `scratch` (2 K*b + B*K*b floats): the layer's own statistics were updated once, in the forward.
+void recompute_xhat(const kernels::GcLayerWeights& w, const float* S, int64_t B, int64_t K, int64_t out,
+                    bool training, float* xhat, float* scratch) {
+  const int64_t channels = K * out;
+  float* rm = scratch;
+  float* rv = scratch + channels;
+  float* y_unused = scratch + 2 * channels;
+  std::copy(w.running_mean, w.running_mean + channels, rm);
+  std::copy(w.running_var, w.running_var + channels, rv);
+  const kernels::Exec ex = pool_exec();
+  kernels::graph_conv_propagate(ex, S, B, K, out, w.att, w.bias, xhat);
+  kernels::batch_norm_forward(ex, xhat, B, channels, w.bn_weight, w.bn_bias, rm, rv, training, w.bn_eps,
+                              w.bn_momentum, xhat, y_unused, nullptr);
+}
 
 }  // namespace
 
@@ -60,16 +81,15 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   ScratchLease mask_lease(dropped ? size_t(n) : 0);
   float* mask = mask_lease.data();
   if (dropped) draw_dropout_mask(p_drop, rng, mask, n);
-  // Without a tape S and xhat are temporaries; with one they are kept (docs/memory.md).
-  ScratchLease tmp(rec ? 0 : size_t(2 * n));
-  float* S = tmp.data();
-  float* xhat = tmp.data() + n;
+  // xhat is a temporary (the backward recomputes it); so is S without a tape (docs/memory.md).
+  ScratchLease tmp(rec ? size_t(n) : size_t(2 * n));
+  float* xhat = tmp.data();
+  float* S = tmp.data() + n;
   float* invstd = nullptr;
   if (rec) {
     saved->S = core::Tensor({B, K, out});
-    saved->xhat = core::Tensor({B, K, out});
     saved->invstd = core::Tensor({K * out});
-    S = saved->S.data(), xhat = saved->xhat.data(), invstd = saved->invstd.data();
+    S = saved->S.data(), invstd = saved->invstd.data();
   }
   core::Tensor y({B, K, out});
   core::Tensor result_value = dropped ? core::Tensor({B, K, out}) : core::Tensor();
@@ -102,14 +122,16 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     g.dbn_weight = ptr(ad::grad_target(gn));
     g.dbn_bias = ptr(ad::grad_target(betan));
     const size_t bwd_floats = kernels::gc_layer_backward_scratch(B, K, out);
-    ScratchLease scratch(bwd_floats + (masked ? size_t(n) : 0));
+    ScratchLease scratch(bwd_floats + (masked ? size_t(n) : 0) + size_t(2 * n + 2 * K * out));
     float* mask_back = masked ? scratch.data() + bwd_floats : nullptr;
+    float* xhat_back = scratch.data() + bwd_floats + (masked ? size_t(n) : 0);
+    recompute_xhat(wb, saved->S.data(), B, K, out, training, xhat_back, xhat_back + n);
     if (masked) {
       const float keep = saved->keep_scale;
       for (int64_t i = 0; i < n; ++i) mask_back[i] = saved->kept[size_t(i)] ? keep : 0.0f;
     }
     kernels::gc_layer_backward(pool_exec(), o.grad.data(), mask_back,
-                               masked ? saved->y.data() : o.value.data(), saved->xhat.data(), saved->invstd.data(),
+                               masked ? saved->y.data() : o.value.data(), xhat_back, saved->invstd.data(),
                                saved->S.data(), hn->value.data(), B, K, in, out, wb, training, g, scratch.data());
   });
   return result;

@@ -40,16 +40,22 @@ TEST(GraphConv, GradientsMatchFiniteDifferences) {
 }
 
 // Runs one layer + a weighted sum + backward; returns output and all gradients.
-std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor& h0, int threads) {
+// Eval mode (training = false) uses running statistics set to non-trivial values.
+std::vector<core::Tensor> run_layer(bool fused, float p_drop, const core::Tensor& h0, int threads,
+                                    bool training = true) {
   const core::ScopedThreads scoped(threads);
   core::Rng init(21);
   GraphConv gc(4, 6, 5);
   gc.init_uniform(init);
   BatchNorm1d bn(5 * 6, 1e-5f, 0.1);
   bn.weight.mutable_value() = ad::uniform_tensor({30}, init, 0.5f, 1.5f);
+  if (!training) {
+    bn.buffers.running_mean = ad::uniform_tensor({30}, init, -0.5f, 0.5f);
+    bn.buffers.running_var = ad::uniform_tensor({30}, init, 0.5f, 2.0f);
+  }
   ad::Var h(h0, true);
   core::Rng drop(5);
-  ad::Var y = gc_layer(h, gc, bn, true, p_drop, drop, fused ? LayerPath::Fused : LayerPath::Composite);
+  ad::Var y = gc_layer(h, gc, bn, training, p_drop, drop, fused ? LayerPath::Fused : LayerPath::Composite);
   ad::tape().backward(y, ad::uniform_tensor(y.shape(), init));  // d/d. of sum(y * w)
   return {y.value(), h.grad(), gc.weight.grad(), gc.att.grad(), gc.bias.grad(), bn.weight.grad(), bn.bias.grad(),
           bn.buffers.running_mean, bn.buffers.running_var};
@@ -67,6 +73,20 @@ TEST(GcLayer, FusedEqualsCompositeBitForBit) {
       for (float v : a[i].values()) nonzero = nonzero || v != 0.0f;
       EXPECT_TRUE(nonzero) << "tensor " << i << " is all zeros";
     }
+  }
+}
+
+// Eval mode with a tape (the fused layer's backward recomputes xhat from the running statistics).
+TEST(GcLayer, FusedEqualsCompositeBitForBitInEvalMode) {
+  core::Rng rng(15);
+  const core::Tensor h0 = ad::uniform_tensor({6, 5, 4}, rng);
+  const auto a = run_layer(true, 0.3f, h0, 2, false), b = run_layer(false, 0.3f, h0, 2, false);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].values(), b[i].values()) << "tensor " << i;
+    bool nonzero = false;
+    for (float v : a[i].values()) nonzero = nonzero || v != 0.0f;
+    EXPECT_TRUE(nonzero) << "tensor " << i << " is all zeros";
   }
 }
 
