@@ -15,7 +15,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 option(RESCHUNK_NATIVE "compile with -march=native" ON)
 option(RESCHUNK_WERROR "treat warnings as errors" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 if(RESCHUNK_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -57,7 +57,7 @@ ifeq (,$(filter -j%,$(MAKEFLAGS)))
 endif
 
 WARN     := -Wall -Wextra -Wpedantic
-CXXFLAGS := -std=c++20 $(WARN) -Isrc -ffp-contract=off -MMD -MP
+CXXFLAGS := -std=c++20 $(WARN) -Isrc -ffp-contract=off -fno-math-errno -MMD -MP
 ifeq ($(DEBUG),1)
   CXXFLAGS += -O0 -g -fsanitize=address,undefined
   LDFLAGS  += -fsanitize=address,undefined

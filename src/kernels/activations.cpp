@@ -2,7 +2,7 @@
 // split over threads never changes a result.
 #include "kernels/activations.hpp"
 
-#include <cmath>
+#include "kernels/fast_math.hpp"
 
 namespace rc::kernels {
 namespace {
@@ -21,7 +21,7 @@ void add_forward(const Exec& ex, const float* a, const float* b, float* y, int64
 }
 
 void tanh_forward(const Exec& ex, const float* x, float* y, int64_t n) {
-  each(ex, n, [&](int64_t i) { y[i] = std::tanh(x[i]); });
+  each(ex, n, [&](int64_t i) { y[i] = tanh_f32(x[i]); });
 }
 
 void tanh_backward(const Exec& ex, const float* dy, const float* y, float* dx, bool accumulate, int64_t n) {
@@ -32,7 +32,7 @@ void tanh_backward(const Exec& ex, const float* dy, const float* y, float* dx, b
 }
 
 void elu_forward(const Exec& ex, const float* x, float* y, int64_t n) {
-  each(ex, n, [&](int64_t i) { y[i] = x[i] > 0.0f ? x[i] : std::exp(x[i]) - 1.0f; });
+  each(ex, n, [&](int64_t i) { y[i] = pick(x[i] > 0.0f, x[i], exp_f32(x[i]) - 1.0f); });
 }
 
 void elu_backward(const Exec& ex, const float* dy, const float* y, float* dx, bool accumulate, int64_t n) {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "kernels/fast_math.hpp"
+
 namespace rc::kernels {
 
 size_t pono_forward_scratch(int64_t batch, int64_t features) { return size_t(2 * batch * features); }
@@ -37,7 +39,7 @@ void pono_forward(const Exec& ex, const float* pa, const float* pb, int64_t B, i
         for (int64_t f = 0; f < F; ++f) {
           const int64_t i = s * K * F + k * F + f;
           const float nv = (pa[i] - float(mean[f])) / float(var[f]);
-          const float sg = 1.0f / (1.0f + std::exp(-pb[i]));
+          const float sg = sigmoid_f32(pb[i]);
           if (norm) norm[i] = nv;
           if (gate) gate[i] = sg;
           out[i] = nv * sg;
