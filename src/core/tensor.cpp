@@ -1,9 +1,11 @@
 // Tensor bookkeeping: construction, shape checks, reshape. No arithmetic lives here.
 #include "core/tensor.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/thread_pool.hpp"
 
 namespace rc::core {
 
@@ -33,8 +35,19 @@ int normalize_axis(int axis, int ndim, const char* op) {
   return resolved;
 }
 
-Tensor::Tensor(Shape shape, float fill)
-    : shape_(std::move(shape)), data_(static_cast<size_t>(shape_numel(shape_)), fill) {}
+void fill_values(float* p, int64_t n, float v) {
+  constexpr int64_t kGrain = int64_t(1) << 16;
+  if (n < 4 * kGrain) {
+    std::fill(p, p + n, v);
+    return;
+  }
+  auto body = [p, v](int64_t b, int64_t e) { std::fill(p + b, p + e, v); };
+  parallel_for(n, kGrain, [&body](int64_t b, int64_t e) { body(b, e); });  // one reference: no heap call
+}
+
+Tensor::Tensor(Shape shape, float fill) : shape_(std::move(shape)), data_(static_cast<size_t>(shape_numel(shape_))) {
+  fill_values(data_.data(), numel(), fill);
+}
 
 Tensor::Tensor(Shape shape, const std::vector<float>& values)
     : shape_(std::move(shape)), data_(values.begin(), values.end()) {
@@ -79,7 +92,7 @@ Tensor Tensor::reshaped(const Shape& new_shape) const {
 
 void Tensor::reshape_inplace(const Shape& new_shape) { shape_ = resolve_reshape(shape_, new_shape); }
 
-void Tensor::fill(float value) { data_.assign(data_.size(), value); }
+void Tensor::fill(float value) { fill_values(data_.data(), numel(), value); }
 
 IntTensor::IntTensor(Shape shape, int64_t fill)
     : shape_(std::move(shape)), data_(static_cast<size_t>(shape_numel(shape_)), fill) {}

@@ -19,7 +19,35 @@
 namespace rc::core {
 
 using Shape = RecycledVector<int64_t>;
-using FloatVector = RecycledVector<float>;
+
+// The allocator of tensor values: recycled blocks, and a size-only construction leaves the
+// elements uninitialised. Every Tensor constructor writes all values itself (a large fill runs
+// on the thread pool: it is most of what a step's main thread does alone otherwise).
+template <class T>
+struct ValueAllocator : RecyclingAllocator<T> {
+  template <class U>
+  struct rebind {
+    using other = ValueAllocator<U>;
+  };
+  ValueAllocator() noexcept = default;
+  template <class U>
+  ValueAllocator(const ValueAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialised: no zeroing pass
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(args)...);
+  }
+};
+using FloatVector = std::vector<float, ValueAllocator<float>>;
+inline bool operator==(const FloatVector& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
+// p[0, n) = v; on the thread pool for large n (each range filled whole: no result depends on it).
+void fill_values(float* p, int64_t n, float v);
 
 int64_t shape_numel(const Shape& shape);         // product of dims (1 for a scalar, shape {})
 std::string shape_str(const Shape& shape);       // "[2, 3, 4]"

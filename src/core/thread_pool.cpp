@@ -21,13 +21,13 @@
 
 #include "core/error.hpp"
 #include "core/quote.hpp"
-#include "core/recycler.hpp"
 
 namespace rc::core {
 namespace {
 
-// One parallel_for call. Shared with the workers through a shared_ptr so a worker that wakes up
-// late only sees an exhausted chunk counter, never a dangling job.
+// One parallel_for call. The pool owns one and reuses it: a call returns only when every worker
+// that joined it has left it (Pool::run), and a worker that wakes up later finds no job to join,
+// so a job is never reset under a worker (and a call makes no heap allocation).
 struct Job {
   const std::function<void(int64_t, int64_t)>* fn = nullptr;
   int64_t n = 0;
@@ -79,20 +79,36 @@ class Pool {
 
   int threads() const { return threads_; }
 
-  // Runs the job with the workers; returns when every chunk is done. Caller holds `busy`.
-  void run(const std::shared_ptr<Job>& job) {
+  // Runs fn over n indices in `chunks` chunks with the workers; returns when every chunk is done
+  // and every worker that joined has left. Caller holds `busy`. Rethrows fn's first exception.
+  void run(const std::function<void(int64_t, int64_t)>& fn, int64_t n, int64_t chunks) {
+    Job& job = job_;  // no worker holds it (the last run waited for them) and current_ is null
+    job.fn = &fn;
+    job.n = n;
+    job.chunks = chunks;
+    job.next.store(0);
+    job.done.store(0);
+    job.failed.store(false);
+    job.error = nullptr;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      current_ = job;
+      current_ = &job;
       ++generation_;
     }
     wake_.notify_all();
     t_inside_pool = true;
-    run_chunks(*job);
+    run_chunks(job);
     t_inside_pool = false;
-    std::unique_lock<std::mutex> lock(mutex_);
-    finished_.wait(lock, [&] { return job->done.load() == job->chunks; });
-    current_.reset();
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      finished_.wait(lock, [&] { return job.done.load() == job.chunks && holders_ == 0; });
+      current_ = nullptr;
+    }
+    if (job.error) {
+      std::exception_ptr error = std::move(job.error);
+      job.error = nullptr;
+      std::rethrow_exception(error);
+    }
   }
 
   std::mutex busy;   // held by the thread whose job the pool is running
@@ -102,20 +118,22 @@ class Pool {
     t_inside_pool = true;
     uint64_t seen = 0;
     for (;;) {
-      std::shared_ptr<Job> job;
+      Job* job = nullptr;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
         if (stop_) return;
         seen = generation_;
         job = current_;
+        if (job) ++holders_;
       }
       if (!job) continue;
       run_chunks(*job);
-      if (job->done.load() == job->chunks) {
+      {
         std::lock_guard<std::mutex> lock(mutex_);
-        finished_.notify_all();
+        --holders_;
       }
+      finished_.notify_all();
     }
   }
 
@@ -125,7 +143,9 @@ class Pool {
   std::condition_variable wake_, finished_;
   uint64_t generation_ = 0;
   bool stop_ = false;
-  std::shared_ptr<Job> current_;
+  Job job_;
+  Job* current_ = nullptr;  // &job_ while a run accepts workers
+  int holders_ = 0;         // workers inside the current run
 };
 
 std::mutex g_pool_mutex;        // guards g_pool replacement
@@ -192,12 +212,7 @@ void parallel_for(int64_t n, int64_t grain, const std::function<void(int64_t, in
     fn(0, n);
     return;
   }
-  auto job = make_recycled_shared<Job>();  // no heap call in a steady-state step (recycler.hpp)
-  job->fn = &fn;
-  job->n = n;
-  job->chunks = chunks;
-  p.run(job);
-  if (job->error) std::rethrow_exception(job->error);
+  p.run(fn, n, chunks);
 }
 
 }  // namespace rc::core

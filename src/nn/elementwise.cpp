@@ -13,6 +13,9 @@
 #include "nn/scratch.hpp"
 
 namespace rc::nn {
+namespace {
+constexpr int64_t kElementGrain = int64_t(1) << 15;  // elements per range of the mask loops
+}  // namespace
 
 ad::Var add(const ad::Var& a, const ad::Var& b) {
   core::check_same_shape(a.shape(), b.shape(), "nn::add");
@@ -104,7 +107,9 @@ ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng) {
     kernels::dropout_draw_mask(p, rng, mask.data(), n);
     kernels::dropout_forward(pool_exec(), x.value().data(), mask.data(), y.data(), n);
     if (rec)
-      for (int64_t i = 0; i < n; ++i) (*kept)[size_t(i)] = mask.data()[i] != 0.0f;
+      kernels::for_range(pool_exec(), n, kElementGrain, [&](int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) (*kept)[size_t(i)] = mask.data()[i] != 0.0f;
+      });
   }
   ad::Var out = ad::make_result(std::move(y), rec, "nn::dropout");
   if (!rec) return out;
@@ -112,7 +117,9 @@ ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng) {
     if (!ad::wants_grad(xn)) return;
     const int64_t m = o.value.numel();
     ScratchLease mask{static_cast<size_t>(m)};
-    for (int64_t i = 0; i < m; ++i) mask.data()[i] = (*kept)[size_t(i)] ? scale : 0.0f;
+    kernels::for_range(pool_exec(), m, kElementGrain, [&](int64_t b, int64_t e) {
+      for (int64_t i = b; i < e; ++i) mask.data()[i] = (*kept)[size_t(i)] ? scale : 0.0f;
+    });
     core::Tensor g(o.value.shape());
     kernels::dropout_backward(pool_exec(), o.grad.data(), mask.data(), g.data(), false, m);
     ad::give_grad(xn, std::move(g));

@@ -17,6 +17,8 @@
 namespace rc::nn {
 namespace {
 
+constexpr int64_t kElementGrain = int64_t(1) << 15;  // elements per range of the mask loops
+
 // What the fused layer keeps for its backward. Not the BN-normalised pre-activation xhat (one
 // more [B, K, b] tensor per layer): the backward recomputes it from S (recompute_xhat).
 struct GcSaved {
@@ -100,7 +102,10 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     if (rec) {
       saved->y = std::move(y);
       saved->kept.resize(size_t(n));
-      for (int64_t i = 0; i < n; ++i) saved->kept[size_t(i)] = mask[i] != 0.0f;
+      uint8_t* kept = saved->kept.data();
+      kernels::for_range(pool_exec(), n, kElementGrain, [&](int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) kept[i] = mask[i] != 0.0f;
+      });
       saved->keep_scale = dropout_keep_scale(p_drop);
     }
   } else {
@@ -128,7 +133,10 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     recompute_xhat(wb, saved->S.data(), B, K, out, training, xhat_back, xhat_back + n);
     if (masked) {
       const float keep = saved->keep_scale;
-      for (int64_t i = 0; i < n; ++i) mask_back[i] = saved->kept[size_t(i)] ? keep : 0.0f;
+      const uint8_t* kept = saved->kept.data();
+      kernels::for_range(pool_exec(), n, kElementGrain, [&](int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) mask_back[i] = kept[i] ? keep : 0.0f;
+      });
     }
     kernels::gc_layer_backward(pool_exec(), o.grad.data(), mask_back,
                                masked ? saved->y.data() : o.value.data(), xhat_back, saved->invstd.data(),
