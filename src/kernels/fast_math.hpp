@@ -6,11 +6,11 @@
 // binary32 with round-to-nearest, which -ffp-contract=off keeps (the Makefile's global flag).
 //
 // Error against double-precision std::exp / std::tanh, measured on every float of the range
-// (docs/numerics.md "Elementwise functions" has the command): exp_f32 1.22 ulp on [-87.3, 88.7),
-// tanh_f32 1.34 ulp on [-12, 12) (glibc's tanhf: 2.19), sigmoid_f32 2.48 ulp on [-80, 20);
+// (docs/numerics.md "Elementwise functions" has the command): exp_f32 1.221 ulp on [-87.3, 88.7),
+// tanh_f32 1.343 ulp on [-12, 12) (glibc's tanhf: 2.189), sigmoid_f32 2.481 ulp on [-80, 20);
 // tests/kernels/fast_math_test.cpp holds these bounds on a sample of every 1021st float. NaN in
 // gives NaN out; +-inf, overflow and signed zeros behave as std::exp and std::tanh do; exp's
-// subnormal results are correct to 0.78 ulp of the smallest subnormal.
+// subnormal results are correct to 0.778 ulp of the smallest subnormal.
 #pragma once
 
 #include <bit>

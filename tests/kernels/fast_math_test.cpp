@@ -48,7 +48,7 @@ double worst_ulp(const std::vector<float>& xs, F f, R ref) {
 
 TEST(FastMath, ExpWithinStatedUlp) {
   const auto xs = sample(-87.3f, 88.7f, 1021);
-  EXPECT_LE(worst_ulp(xs, exp_f32, [](double x) { return std::exp(x); }), 1.222);
+  EXPECT_LE(worst_ulp(xs, exp_f32, [](double x) { return std::exp(x); }), 1.221);
   const auto sub = sample(-104.0f, -87.3f, 1021);  // subnormal results
   EXPECT_LE(worst_ulp(sub, exp_f32, [](double x) { return std::exp(x); }), 0.778);
 }
@@ -63,7 +63,7 @@ TEST(FastMath, TanhWithinStatedUlp) {
 
 TEST(FastMath, SigmoidWithinStatedUlp) {
   const auto xs = sample(-80.0f, 20.0f, 1021);
-  EXPECT_LE(worst_ulp(xs, sigmoid_f32, [](double x) { return 1.0 / (1.0 + std::exp(-x)); }), 2.482);
+  EXPECT_LE(worst_ulp(xs, sigmoid_f32, [](double x) { return 1.0 / (1.0 + std::exp(-x)); }), 2.481);
 }
 
 TEST(FastMath, SpecialValues) {
