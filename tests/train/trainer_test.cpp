@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
+#include "motion/temp_dir.hpp"
 #include "run/checkpoint.hpp"
 #include "train/loss_log.hpp"
 
@@ -163,8 +164,10 @@ TEST(Trainer, RunWritesLogCurveAndCheckpoints) {
   run::RunConfig cfg = small_config();
   cfg.train.epochs = 2;
   const TrainData data = load_train_data(cfg, "");
-  const auto dir = (std::filesystem::temp_directory_path() / "rc_trainer_run").string();
-  std::filesystem::remove_all(dir);
+  // A folder of its own: a fixed name under /tmp collides with another run of the suite at the
+  // same time (e.g. a cross-target suite under qemu next to the native one).
+  const rc::testing::TempDir tmp;
+  const std::string dir = tmp.file("run");
   std::ostringstream out;
   Trainer t(cfg, data);
   const RunSummary s = run_training(t, dir, out, false);
@@ -189,7 +192,6 @@ TEST(Trainer, RunWritesLogCurveAndCheckpoints) {
   const RunSummary s2 = run_training(r, dir, out2, true);
   EXPECT_EQ(s2.steps, 9);
   EXPECT_EQ(read_log(dir + "/log.csv").size(), 12u);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
