@@ -1,6 +1,6 @@
 // Exhaustive error scan of src/kernels/fast_math.hpp against double-precision libm: every float
 // of each range (about 9e9 evaluations, several minutes). Build and run from the repository root:
-//   g++ -std=c++20 -O2 -ffp-contract=off -Isrc data_tools/check_fast_math.cpp -o build/check_fast_math
+//   g++ -std=c++20 -O2 -ffp-contract=off -Isrc -Itests data_tools/check_fast_math.cpp -o build/check_fast_math
 //   build/check_fast_math
 // The figures it prints are the bounds stated in fast_math.hpp and docs/numerics.md, which
 // tests/kernels/fast_math_test.cpp holds on a sample.
@@ -9,19 +9,11 @@
 #include <limits>
 
 #include "kernels/fast_math.hpp"
+#include "support/ulp.hpp"
 
 namespace {
 
-// |y - ref| in units of the float ulp at ref (the subnormal spacing below the normal range).
-double ulp_error(float y, double ref) {
-  double ulp = std::numeric_limits<float>::denorm_min();
-  if (std::fabs(ref) >= double(std::numeric_limits<float>::min())) {
-    int e = 0;
-    std::frexp(std::fabs(ref), &e);
-    ulp = std::ldexp(1.0, e - 24);
-  }
-  return std::fabs(double(y) - ref) / ulp;
-}
+using rc::test::ulp_error;
 
 template <class F, class R>
 void scan(const char* name, float lo, float hi, F f, R ref) {

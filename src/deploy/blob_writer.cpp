@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 
@@ -173,9 +174,12 @@ std::string blob_c_array(const std::vector<unsigned char>& blob, const std::stri
 std::string describe_blob(const std::vector<unsigned char>& bytes, const std::string& source) {
   // The core needs a 16-byte aligned blob; a vector's data may not be, so copy (std::copy:
   // an empty file's vector has no data pointer, which memcpy must not be given).
-  std::vector<uint64_t> aligned((bytes.size() + 15) / 8);
-  std::copy(bytes.begin(), bytes.end(), reinterpret_cast<unsigned char*>(aligned.data()));
-  const void* blob = aligned.data();
+  // malloc aligns to 8 bytes only on 32-bit targets, hence the offset to the next 16.
+  std::vector<uint64_t> words(bytes.size() / 8 + 3);
+  unsigned char* start = reinterpret_cast<unsigned char*>(words.data());
+  start += (16 - reinterpret_cast<uintptr_t>(start) % 16) % 16;
+  std::copy(bytes.begin(), bytes.end(), start);
+  const void* blob = start;
   BlobView v;
   const int code = parse_blob(blob, bytes.size(), &v);
   if (code != RC_OK) rc::fail(source + ": " + rc_error_string(code));

@@ -85,10 +85,12 @@ std::vector<Seed> seeds() {
 
 // Seeds live beside each other in memory at malloc's alignment; the core needs 16.
 int info_code(const std::vector<unsigned char>& blob) {
-  std::vector<uint64_t> words(blob.size() / 8 + 2);
-  std::memcpy(words.data(), blob.data(), blob.size());
+  std::vector<uint64_t> words(blob.size() / 8 + 3);  // 8-byte aligned on 32-bit hosts: offset to 16
+  unsigned char* start = reinterpret_cast<unsigned char*>(words.data());
+  start += (16 - reinterpret_cast<uintptr_t>(start) % 16) % 16;
+  std::memcpy(start, blob.data(), blob.size());
   rc_info info{};
-  return rc_blob_info(words.data(), blob.size(), &info);
+  return rc_blob_info(start, blob.size(), &info);
 }
 
 TEST(BlobFuzzSeeds, AreWhatTheWriterWritesToday) {

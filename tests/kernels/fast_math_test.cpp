@@ -12,20 +12,12 @@
 
 #include "kernels/activations.hpp"
 #include "kernels/fast_math.hpp"
+#include "support/ulp.hpp"
 
 namespace rc::kernels {
 namespace {
 
-// |y - ref| in units of the float ulp at ref (the subnormal spacing below the normal range).
-double ulp_error(float y, double ref) {
-  double ulp = std::numeric_limits<float>::denorm_min();
-  if (std::fabs(ref) >= double(std::numeric_limits<float>::min())) {
-    int e = 0;
-    std::frexp(std::fabs(ref), &e);
-    ulp = std::ldexp(1.0, e - 24);
-  }
-  return std::fabs(double(y) - ref) / ulp;
-}
+using rc::test::ulp_error;
 
 // Every `stride`-th float of [lo, hi) in bit-pattern order, positive and negative side apart.
 std::vector<float> sample(float lo, float hi, uint32_t stride) {
