@@ -18,6 +18,7 @@
 #include "infer/blob_format.hpp"
 #include "infer/reschunk_infer.h"
 #include "model/config.hpp"
+#include "infer/infer_test_util.hpp"
 #include "support/paths.hpp"
 
 namespace rc::deploy {
@@ -85,12 +86,9 @@ std::vector<Seed> seeds() {
 
 // Seeds live beside each other in memory at malloc's alignment; the core needs 16.
 int info_code(const std::vector<unsigned char>& blob) {
-  std::vector<uint64_t> words(blob.size() / 8 + 3);  // 8-byte aligned on 32-bit hosts: offset to 16
-  unsigned char* start = reinterpret_cast<unsigned char*>(words.data());
-  start += (16 - reinterpret_cast<uintptr_t>(start) % 16) % 16;
-  std::memcpy(start, blob.data(), blob.size());
+  rc::infer::testing::Aligned copy(blob);
   rc_info info{};
-  return rc_blob_info(start, blob.size(), &info);
+  return rc_blob_info(copy.data(), copy.bytes, &info);
 }
 
 TEST(BlobFuzzSeeds, AreWhatTheWriterWritesToday) {
