@@ -21,7 +21,7 @@ constexpr const char* kMessages[RC_ERR_COUNT] = {
     "misaligned pointer (blob and arena need 16-byte alignment, x and y 4-byte)",
     "truncated blob: fewer bytes than its header records",
     "not a ResChunk weights blob (bad magic)",
-    "unsupported blob version (this library reads version 1)",
+    "unsupported blob version (this library reads versions 1 and 2)",
     "bad byte-order mark (the blob must be stored little-endian, byte for byte)",
     "corrupted blob: checksum mismatch",
     "malformed blob: inconsistent configuration or tensor directory",

@@ -24,7 +24,7 @@ void expected_dims(const BlobView& v, uint32_t layer, uint32_t role, uint32_t* d
     case kWeight: *d0 = in, *d1 = out; break;
     case kAtt: *d0 = K, *d1 = K; break;
     case kBias: *d0 = out; break;
-    default: *d0 = K * out; break;  // BatchNorm over the K*out (node, feature) columns
+    default: *d0 = K * out; break;  // BatchNorm (or its scale/shift) over the K*out (node, feature) columns
   }
 }
 
@@ -32,36 +32,54 @@ bool finite_positive(double d) { return std::isfinite(d) && d > 0.0; }
 
 }  // namespace
 
+bool BlobView::folded() const { return (flags & kFlagBnFolded) != 0; }
+
+uint32_t BlobView::roles(uint32_t layer) const { return layer == out_layer(n_chunks) ? kOutRoles : layer_roles(folded()); }
+
 uint32_t BlobView::chunk_length(uint32_t c) const { return load_u32(base + kHeaderBytes + 4 * c); }
 
 uint64_t BlobView::tensor_offset(uint32_t layer, uint32_t role) const {
-  const unsigned char* e = base + load_u32(base + hdr::dir_offset) + kDirEntryBytes * tensor_index(layer, role);
+  const unsigned char* e =
+      base + load_u32(base + hdr::dir_offset) + kDirEntryBytes * tensor_index(layer, role, folded());
   return load_u64(e + 16);
 }
 
 uint32_t BlobView::tensor_dim(uint32_t layer, uint32_t role, int which) const {
-  const unsigned char* e = base + load_u32(base + hdr::dir_offset) + kDirEntryBytes * tensor_index(layer, role);
+  const unsigned char* e =
+      base + load_u32(base + hdr::dir_offset) + kDirEntryBytes * tensor_index(layer, role, folded());
   return load_u32(e + 8 + 4 * which);
 }
 
-int parse_blob(const void* blob, size_t blob_bytes, BlobView* view) {
+int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char** detail) {
+  if (detail) *detail = nullptr;
+  // RC_ERR_MALFORMED with the name of what is wrong.
+  auto malformed = [detail](const char* what) {
+    if (detail) *detail = what;
+    return RC_ERR_MALFORMED;
+  };
   if (!blob || !view) return RC_ERR_NULL;
   if (reinterpret_cast<uintptr_t>(blob) % kBlobAlign != 0) return RC_ERR_ALIGNMENT;
   const unsigned char* p = static_cast<const unsigned char*>(blob);
   if (blob_bytes < 16) return RC_ERR_TRUNCATED;
   for (size_t i = 0; i < 8; ++i)
     if (p[i] != kBlobMagic[i]) return RC_ERR_MAGIC;
-  if (load_u32(p + hdr::version) != kBlobVersion) return RC_ERR_VERSION;
+  const uint32_t version = load_u32(p + hdr::version);
+  if (version < 1 || version > kBlobVersion) {
+    if (detail) *detail = "the version field (offset 8) is neither 1 nor 2";
+    return RC_ERR_VERSION;
+  }
   if (load_u32(p + hdr::bom) != kByteOrderMark) return RC_ERR_BYTE_ORDER;
   if (blob_bytes < kHeaderBytes + kTrailerBytes) return RC_ERR_TRUNCATED;
   const uint64_t total = load_u64(p + hdr::total_bytes);
   if (total > blob_bytes) return RC_ERR_TRUNCATED;
-  if (total < kHeaderBytes + kTrailerBytes || total % 8 != 0) return RC_ERR_MALFORMED;
+  if (total < kHeaderBytes + kTrailerBytes || total % 8 != 0)
+    return malformed("total size (offset 16) below the header or not a multiple of 8");
   const uint64_t stored = load_u64(p + total - kTrailerBytes);
   if (blob_checksum(p, size_t(total - kTrailerBytes)) != stored) return RC_ERR_CHECKSUM;
 
   BlobView v;
   v.base = p;
+  v.version = version;
   v.total_bytes = total;
   v.checksum = stored;
   v.joints = load_u32(p + hdr::joints);
@@ -73,43 +91,53 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view) {
   v.flags = load_u32(p + hdr::flags);
   v.bn_eps = std::bit_cast<double>(load_u64(p + hdr::bn_eps));
   v.pono_eps = std::bit_cast<double>(load_u64(p + hdr::pono_eps));
-  if (v.joints < 2 || v.joints > kMaxJoints || v.nodes != 3 * v.joints) return RC_ERR_MALFORMED;
-  if (v.t_in < 1 || v.t_in > kMaxFrames || v.t_out < 1 || v.t_out > kMaxFrames) return RC_ERR_MALFORMED;
-  if (v.hidden < 1 || v.hidden > kMaxHidden) return RC_ERR_MALFORMED;
-  if (v.n_chunks < 1 || v.n_chunks > v.t_out) return RC_ERR_MALFORMED;
-  if ((v.flags & ~kKnownFlags) != 0) return RC_ERR_MALFORMED;
-  if (!finite_positive(v.bn_eps) || !finite_positive(v.pono_eps)) return RC_ERR_MALFORMED;
-  if (load_u32(p + hdr::n_tensors) != tensor_count(v.n_chunks)) return RC_ERR_MALFORMED;
+  if (v.joints < 2 || v.joints > kMaxJoints) return malformed("joints (offset 24) outside 2..1024");
+  if (v.nodes != 3 * v.joints) return malformed("nodes (offset 28) is not 3 x joints");
+  if (v.t_in < 1 || v.t_in > kMaxFrames || v.t_out < 1 || v.t_out > kMaxFrames)
+    return malformed("t_in or t_out (offsets 32, 36) outside 1..4096");
+  if (v.hidden < 1 || v.hidden > kMaxHidden) return malformed("hidden (offset 40) outside 1..8192");
+  if (v.n_chunks < 1 || v.n_chunks > v.t_out) return malformed("chunk count (offset 44) outside 1..t_out");
+  if (version == 1 && (v.flags & ~kKnownFlagsV1) != 0)
+    return malformed("flags (offset 48): a version-1 blob may set bits 0-1 only (bit 2, BatchNorm folded, needs version 2)");
+  if ((v.flags & ~kKnownFlagsV2) != 0) return malformed("flags (offset 48): bits above 2 are set");
+  if (!finite_positive(v.bn_eps) || !finite_positive(v.pono_eps))
+    return malformed("bn_eps or pono_eps (offsets 56, 64) not finite and positive");
+  if (load_u32(p + hdr::n_tensors) != tensor_count(v.n_chunks, v.folded()))
+    return malformed(v.folded() ? "tensor count (offset 52) is not 5 (6n + 7) + 3 for a folded blob"
+                                : "tensor count (offset 52) is not 7 (6n + 7) + 3");
 
   // Chunk lengths: >= 1 each, summing to t_out; chunk-level residuals read L frames back.
   const uint64_t dir = align16(kHeaderBytes + 4ull * v.n_chunks);
-  if (load_u32(p + hdr::dir_offset) != dir) return RC_ERR_MALFORMED;
-  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(v.n_chunks));
-  if (load_u32(p + hdr::data_offset) != data || data > total - kTrailerBytes) return RC_ERR_MALFORMED;
+  if (load_u32(p + hdr::dir_offset) != dir) return malformed("directory offset (offset 72) is not align16(80 + 4n)");
+  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(v.n_chunks, v.folded()));
+  if (load_u32(p + hdr::data_offset) != data || data > total - kTrailerBytes)
+    return malformed("data offset (offset 76) is not the directory's aligned end, or past the checksum");
   uint32_t sum = 0;
   for (uint32_t c = 0; c < v.n_chunks; ++c) {
     const uint32_t L = v.chunk_length(c);
-    if (L < 1 || L > v.t_out) return RC_ERR_MALFORMED;
-    if ((v.flags & kFlagChunkLevel) && L > v.t_in) return RC_ERR_MALFORMED;
+    if (L < 1 || L > v.t_out) return malformed("a chunk length is outside 1..t_out");
+    if ((v.flags & kFlagChunkLevel) && L > v.t_in) return malformed("a chunk length exceeds t_in (chunk-level residuals)");
     sum += L;
   }
-  if (sum != v.t_out) return RC_ERR_MALFORMED;
+  if (sum != v.t_out) return malformed("the chunk lengths do not sum to t_out");
 
   // Directory: canonical order, expected shapes, aligned, ascending, inside [data, total - 8).
   uint64_t next = data;
   const uint32_t layers = layer_count(v.n_chunks);
   for (uint32_t layer = 0; layer < layers; ++layer) {
-    const uint32_t roles = layer + 1 == layers ? kOutRoles : kRoles;
-    for (uint32_t role = 0; role < roles; ++role) {
-      const unsigned char* e = p + dir + kDirEntryBytes * tensor_index(layer, role);
+    for (uint32_t role = 0; role < v.roles(layer); ++role) {
+      const unsigned char* e = p + dir + kDirEntryBytes * tensor_index(layer, role, v.folded());
       uint32_t d0 = 0, d1 = 0;
       expected_dims(v, layer, role, &d0, &d1);
-      if (load_u32(e) != layer || load_u32(e + 4) != role || load_u32(e + 8) != d0 || load_u32(e + 12) != d1)
-        return RC_ERR_MALFORMED;
+      if (load_u32(e) != layer || load_u32(e + 4) != role)
+        return malformed("a directory entry's layer or role is not the canonical order's");
+      if (load_u32(e + 8) != d0 || load_u32(e + 12) != d1)
+        return malformed("a directory entry's shape is not the configuration's");
       const uint64_t off = load_u64(e + 16);
-      if (off % kBlobAlign != 0 || off < next) return RC_ERR_MALFORMED;
+      if (off % kBlobAlign != 0) return malformed("a tensor offset is not a multiple of 16");
+      if (off < next) return malformed("tensor offsets overlap or do not ascend");
       next = off + 4ull * d0 * d1;
-      if (next > total - kTrailerBytes) return RC_ERR_MALFORMED;
+      if (next > total - kTrailerBytes) return malformed("a tensor runs into the checksum or past the blob");
     }
   }
   v.data_offset = data;

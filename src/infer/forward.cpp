@@ -38,13 +38,19 @@ struct Net {
     return reinterpret_cast<const float*>(weights + (v.tensor_offset(layer, role) - v.data_offset));
   }
   // One GC layer, eval mode: out = tanh(BN(att (in W) + bias)); in [B,K,a] -> out [B,K,F].
+  // BN is the eval-mode flatBN: from the running statistics (version 1, the model's own
+  // arithmetic), or folded (kFlagBnFolded): BN(z) = z * scale + shift.
   void layer(uint32_t l, const float* in, int64_t a, float* out) const {
     kernels::GcLayerWeights w;
     w.weight = t(l, kWeight), w.att = t(l, kAtt), w.bias = t(l, kBias);
-    w.bn_weight = t(l, kBnWeight), w.bn_bias = t(l, kBnBias);
-    // Eval mode reads the running statistics and never writes them (the blob may be in flash).
-    w.running_mean = const_cast<float*>(t(l, kBnMean));
-    w.running_var = const_cast<float*>(t(l, kBnVar));
+    if (v.folded()) {
+      w.bn_scale = t(l, kBnScale), w.bn_shift = t(l, kBnShift);
+    } else {
+      w.bn_weight = t(l, kBnWeight), w.bn_bias = t(l, kBnBias);
+      // Eval mode reads the running statistics and never writes them (the blob may be in flash).
+      w.running_mean = const_cast<float*>(t(l, kBnMean));
+      w.running_var = const_cast<float*>(t(l, kBnVar));
+    }
     w.bn_eps = v.bn_eps;
     kernels::gc_layer_forward(ex, in, B, K, a, F, w, /*training=*/false, /*mask=*/nullptr, prod, xhat,
                               /*invstd=*/nullptr, out, out);

@@ -23,13 +23,16 @@
  * sizes, directory, alignment of every tensor, checksum of every byte) before it computes, and
  * returns a code (RC_OK = 0) instead of crashing; x must be finite. On any error y is not
  * written. Cost of the checks: one pass of additions over the blob (about 1-2 ms for the
- * 23 MB paper model on a desktop core).
+ * 17 MB paper model, BatchNorm folded, on a desktop core).
  *
  * Byte order. Blobs are little-endian on every host. On a big-endian host rc_arena_bytes()
  * includes room for a converted copy of the weights, which rc_predict() makes on every call.
  *
- * Determinism. The result does not depend on the arena's address or previous contents, and is
- * the prediction of the full model (`reschunk predict` in eval mode) computed by the same kernels.
+ * Determinism. The result does not depend on the arena's address or previous contents. For a
+ * blob that keeps BatchNorm as the model holds it (version 1) it is the prediction of the full
+ * model (`reschunk predict` in eval mode) computed by the same kernels; a blob with BatchNorm
+ * folded into scale and shift (version 2, the default of `reschunk export`) differs from it by
+ * float32 rounding only (docs/blob_format.md gives the measured size of that difference).
  */
 #ifndef RESCHUNK_INFER_H
 #define RESCHUNK_INFER_H
@@ -42,7 +45,7 @@ extern "C" {
 
 #define RC_BLOB_ALIGN 16
 #define RC_ARENA_ALIGN 16
-#define RC_BLOB_VERSION 1
+#define RC_BLOB_VERSION 2 /* the newest blob version this library reads (it reads 1 and 2) */
 
 /* What a blob describes. n_chunks = number of residual chunks the decoder is run for. */
 typedef struct rc_info {

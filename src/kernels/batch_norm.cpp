@@ -59,6 +59,17 @@ void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t ch
   });
 }
 
+void batch_norm_folded_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* scale,
+                               const float* shift, float* y) {
+  for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
+    for (int64_t r = 0; r < rows; ++r) {
+      const float* xr = x + r * channels;
+      float* yr = y + r * channels;
+      for (int64_t c = c0; c < c1; ++c) yr[c] = xr[c] * scale[c] + shift[c];
+    }
+  });
+}
+
 void batch_norm_backward(const Exec& ex, const float* dy, const float* xhat, const float* invstd,
                          const float* weight, int64_t rows, int64_t channels, bool training, float* dx,
                          bool accumulate, float* dweight, float* dbias) {

@@ -4,6 +4,8 @@
 //   train: mean and biased variance per channel (double sums over rows in order), then
 //          running_mean = (1-m) running_mean + m mean, running_var = (1-m) running_var + m var_unbiased
 //   eval:  the running statistics;   y = (x - mean) / sqrt(var + eps) * weight + bias
+//   folded eval (inference core, version-2 blobs): y = x * scale + shift, with
+//          scale = weight / sqrt(var + eps) and shift = bias - mean * scale precomputed once
 // Callers pass eps and momentum as the decimals torch applies (nn::decimal_of), need N >= 2 in
 // train mode, and count num_batches_tracked themselves.
 #pragma once
@@ -19,6 +21,11 @@ namespace rc::kernels {
 void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
                         const float* bias, float* running_mean, float* running_var, bool training, double eps,
                         double momentum, float* xhat, float* y, float* invstd);
+
+// Eval-mode BatchNorm folded into one affine map per channel: y = x * scale + shift in float32
+// (scale, shift [channels]); no statistics, no square root. y may equal x.
+void batch_norm_folded_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* scale,
+                               const float* shift, float* y);
 
 // dx = (or +=, if accumulate) d/dx; dweight += sum dy xhat; dbias += sum dy. Any output may be null.
 //   train: dx = weight invstd (dy - mean(dy) - xhat mean(dy xhat));  eval: dx = weight invstd dy

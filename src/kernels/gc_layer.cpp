@@ -14,9 +14,12 @@ void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nod
   const int64_t n = batch * nodes * out;
   // Eq. 1: z = att (h W) + bias, written into xhat's buffer and normalised there in place
   graph_conv_forward(ex, h, batch, nodes, in, out, w.weight, w.att, w.bias, S, xhat);
-  // flatBN over the B rows of K*out columns, then tanh in place
-  batch_norm_forward(ex, xhat, batch, nodes * out, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, training,
-                     w.bn_eps, w.bn_momentum, xhat, y, invstd);
+  // flatBN over the B rows of K*out columns (folded: one affine map), then tanh in place
+  if (w.bn_scale)
+    batch_norm_folded_forward(ex, xhat, batch, nodes * out, w.bn_scale, w.bn_shift, y);
+  else
+    batch_norm_forward(ex, xhat, batch, nodes * out, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, training,
+                       w.bn_eps, w.bn_momentum, xhat, y, invstd);
   tanh_forward(ex, y, y, n);
   if (mask) dropout_forward(ex, y, mask, result, n);
 }

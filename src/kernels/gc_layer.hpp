@@ -1,6 +1,7 @@
 // The fused GCN layer, the trunk's hot path (SPEC (shared oracle folder, not in this repository) "Building blocks"; paper Eq. 1, Sec. 3.2):
 //   z = att (h W) + bias            GraphConv, Eq. 1        (graph_conv.hpp)
-//   u = flatBN(z)                   BatchNorm over the K*b (node, feature) columns (batch_norm.hpp)
+//   u = flatBN(z)                   BatchNorm over the K*b (node, feature) columns (batch_norm.hpp);
+//                                   folded (eval only): u = z * scale + shift
 //   y = tanh(u)                     (activations.hpp)
 //   out = y * mask                  dropout; mask null = identity (eval, p = 0)
 // One forward and one backward that call those kernels in order over caller-owned buffers, so a
@@ -22,10 +23,14 @@ struct GcLayerWeights {
   const float* bn_weight = nullptr, * bn_bias = nullptr;  // [K*out]
   float* running_mean = nullptr, * running_var = nullptr; // [K*out], updated in train mode
   double bn_eps = 1e-5, bn_momentum = 0.1;                // torch's decimals (nn::decimal_of)
+  // Eval only: BatchNorm folded into u = z * scale + shift ([K*out] each). When set, the four
+  // BatchNorm tensors above are not read (the inference core's version-2 blobs).
+  const float* bn_scale = nullptr, * bn_shift = nullptr;
 };
 
 // h [B,K,in] -> out [B,K,out]. S and xhat: [B*K*out] each (xhat also holds z on the way);
 // invstd [K*out] or null; y [B*K*out]: tanh output; out may equal y when mask is null.
+// With w.bn_scale set (eval, no invstd, no mask): xhat holds z only, y = tanh(z * scale + shift).
 void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
                       const GcLayerWeights& w, bool training, const float* mask, float* S, float* xhat,
                       float* invstd, float* y, float* result);
