@@ -4,6 +4,10 @@
     python3 data_tools/rcblob.py model.rcb            # validate, print config and tensor table
     python3 data_tools/rcblob.py model.rcb --tns out.tns   # the tensors under their state-dict names
 
+Reads versions 1 and 2. A version-2 blob with the "BatchNorm folded" flag (bit 2) holds per layer
+scale and shift instead of the four BatchNorm tensors; they are listed (and written to --tns) as
+MODULE.scale / MODULE.shift, which are not state-dict names.
+
 Written from the format document alone, as a check that the document is enough to read a blob;
 exit status 2 with a message on any problem.
 """
@@ -34,9 +38,9 @@ def fail(msg):
     sys.exit("rcblob: " + msg)
 
 
-def tensor_name(n, layer, role):
+def tensor_name(n, layer, role, folded=False):
     gc = ["weight", "att", "bias"]
-    bn = ["weight", "bias", "running_mean", "running_var"]
+    bn = ["scale", "shift"] if folded else ["weight", "bias", "running_mean", "running_var"]
     is_bn = role >= 3
     if layer == 0:
         mod = "start_gcn.bn1d." if is_bn else "start_gcn.gcn."
@@ -55,8 +59,8 @@ def read_blob(data):
     if len(data) < 16 or data[:8] != MAGIC:
         fail("not a ResChunk weights blob")
     version, bom, total = struct.unpack_from("<IIQ", data, 8)
-    if version != 1:
-        fail("unsupported version %d" % version)
+    if version not in (1, 2):
+        fail("unsupported version %d (this reader knows 1 and 2)" % version)
     if bom != 0x0A0B0C0D:
         fail("bad byte-order mark")
     if total > len(data) or total < 88 or total % 8:
@@ -67,20 +71,28 @@ def read_blob(data):
     joints, nodes, t_in, t_out, hidden, n, flags, count = struct.unpack_from("<8I", data, 24)
     bn_eps, pono_eps = struct.unpack_from("<dd", data, 56)
     dir_off, data_off = struct.unpack_from("<II", data, 72)
+    if flags & ~(7 if version == 2 else 3):
+        fail("flags 0x%x not allowed in a version-%d blob (bit 2, BatchNorm folded, needs version 2)"
+             % (flags, version))
+    folded = bool(flags & 4)
+    roles = 5 if folded else 7
+    if n < 1 or n > t_out:
+        fail("inconsistent header: %d chunks for t_out %d" % (n, t_out))
     lengths = list(struct.unpack_from("<%dI" % n, data, 80))
-    if nodes != 3 * joints or sum(lengths) != t_out or count != 7 * (6 * n + 7) + 3:
-        fail("inconsistent header")
-    cfg = dict(joints=joints, nodes=nodes, t_in=t_in, t_out=t_out, hidden=hidden, n_chunks=n,
-               pono=bool(flags & 1), chunk_level=bool(flags & 2), bn_eps=bn_eps, pono_eps=pono_eps,
-               chunk_lengths=lengths)
+    if nodes != 3 * joints or sum(lengths) != t_out or count != roles * (6 * n + 7) + 3:
+        fail("inconsistent header (nodes, chunk lengths or tensor count %d; expected %d)"
+             % (count, roles * (6 * n + 7) + 3))
+    cfg = dict(version=version, joints=joints, nodes=nodes, t_in=t_in, t_out=t_out, hidden=hidden,
+               n_chunks=n, pono=bool(flags & 1), chunk_level=bool(flags & 2),
+               batchnorm_folded=folded, bn_eps=bn_eps, pono_eps=pono_eps, chunk_lengths=lengths)
     tensors = []
     for i in range(count):
         layer, role, d0, d1, off = struct.unpack_from("<IIIIQ", data, dir_off + 24 * i)
-        if i != 7 * layer + role or off % 16 or off + 4 * d0 * d1 > total - 8:
+        if i != roles * layer + role or off % 16 or off + 4 * d0 * d1 > total - 8:
             fail("bad directory entry %d" % i)
         vals = struct.unpack_from("<%df" % (d0 * d1), data, off)
         shape = [d0, d1] if role in (0, 1) else [d0]
-        tensors.append((tensor_name(n, layer, role), shape, vals))
+        tensors.append((tensor_name(n, layer, role, folded), shape, vals))
     return cfg, tensors
 
 

@@ -1,5 +1,6 @@
 // `reschunk bench infer --engine core`: the inference core (src/infer) on the blob exported from
-// the benchmark's model, one thread, the caller's arena allocated once outside the timing.
+// the benchmark's model (BatchNorm folded, as `reschunk export` writes it, unless --batchnorm keep),
+// one thread, the caller's arena allocated once outside the timing.
 // Each timed call is a whole rc_predict: argument and blob validation (checksum included) and
 // the forward. Prints `infer engine=core batch=N threads=1 ms=X` (median of --reps calls).
 #include <algorithm>
@@ -15,10 +16,11 @@
 
 namespace rc::app {
 
-int bench_infer_core(const model::ResChunk& model, const core::Tensor& x, int64_t warmup, int64_t reps) {
+int bench_infer_core(const model::ResChunk& model, const core::Tensor& x, int64_t warmup, int64_t reps, bool fold) {
   core::Bundle state;
   model.save_state(state);
-  const std::vector<unsigned char> bytes = deploy::make_blob(model.config(), state);
+  const std::vector<unsigned char> bytes =
+      deploy::make_blob(model.config(), state, fold ? deploy::BatchNormStorage::fold : deploy::BatchNormStorage::keep);
   std::vector<uint64_t> blob_words(bytes.size() / 8 + 2);  // 8-byte aligned; + offset for 16
   unsigned char* blob = reinterpret_cast<unsigned char*>(blob_words.data());
   blob += (16 - reinterpret_cast<uintptr_t>(blob) % 16) % 16;

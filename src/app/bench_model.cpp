@@ -105,6 +105,8 @@ int bench_infer(const Args& args) {
   f.add("engine", "model: ResChunk::predict, the planned trunk-only path; reference: the full eval forward; "
                   "core: the inference core (src/infer) on the exported blob, one thread", "model");
   f.add_bool("skip-unused", "reference engine: leave out the encoder, clustering and coarse branch (same prediction)");
+  f.add("batchnorm", "core engine: fold (the blob stores BatchNorm as scale and shift, export's default) or keep "
+                     "(running statistics, version-1 blob)", "fold");
   if (!f.parse(args)) return 0;
   apply_thread_flag(f);
   keep_freed_memory();
@@ -114,6 +116,8 @@ int bench_infer(const Args& args) {
   const std::string engine = f.str("engine");
   if (engine != "model" && engine != "reference" && engine != "core")
     rc::fail("bench infer: --engine must be model, reference or core, got " + core::quote_untrusted(engine));
+  const std::string bn = f.str("batchnorm");
+  if (bn != "fold" && bn != "keep") rc::fail("bench infer: --batchnorm must be fold or keep, got " + core::quote_untrusted(bn));
   if (engine == "core" && f.has("threads") && f.integer("threads") != 1)
     rc::fail("bench infer: --engine core runs on one thread; give --threads 1 or leave it out");
   model::Config cfg;
@@ -121,7 +125,7 @@ int bench_infer(const Args& args) {
   cfg.validate(B, /*training=*/false);
   model::ResChunk m(cfg, uint64_t(f.integer("seed")));
   const core::Tensor x = synthetic_motion(B, cfg.nodes(), cfg.t_in, 2);
-  if (engine == "core") return bench_infer_core(m, x, warmup, reps);
+  if (engine == "core") return bench_infer_core(m, x, warmup, reps, bn == "fold");
   core::Rng rng(4);
   std::vector<double> ms;
   for (int64_t i = 0; i < warmup + reps; ++i) {

@@ -14,6 +14,7 @@ namespace rc::app {
 int bench_train(const Args& args);
 int bench_infer(const Args& args);
 // bench infer --engine core (bench_core.cpp): rc_predict on the blob of `model`, input x.
-int bench_infer_core(const model::ResChunk& model, const core::Tensor& x, int64_t warmup, int64_t reps);
+// fold: the blob stores BatchNorm folded (version 2, export's default) or kept (version 1).
+int bench_infer_core(const model::ResChunk& model, const core::Tensor& x, int64_t warmup, int64_t reps, bool fold);
 
 }  // namespace rc::app

@@ -3,6 +3,8 @@
 //   reschunk export --checkpoint run/best.ckpt --out best.tns
 //   reschunk export --checkpoint run/best.ckpt --format blob --out best.rcb      (docs/blob_format.md)
 //   reschunk export --checkpoint run/best.ckpt --format c-array --out model.c    (same bytes, for flash)
+//   ... --batchnorm keep: BatchNorm as the model holds it (version-1 blob, bit-identical to the
+//   model's prediction) instead of the default fold (version 2: scale/shift, 25% fewer bytes)
 //   reschunk import --tns state_dict.tns --config model.cfg --out model.ckpt [--prefix after.]
 #include <iostream>
 #include <memory>
@@ -28,24 +30,31 @@ int cmd_export(const Args& args) {
   flags.add("format", "tns (state dict under the reference names), blob (weights blob for the inference core) "
                       "or c-array (the blob's bytes as C source)", "tns");
   flags.add("symbol", "c-array: name of the array", "reschunk_model");
+  flags.add("batchnorm", "blob, c-array: fold (BatchNorm as scale and shift, version-2 blob: smaller and faster, "
+                         "equal to the model up to float32 rounding) or keep (weight, bias and running statistics, "
+                         "version-1 blob: the model's prediction bit for bit); docs/blob_format.md", "fold");
   if (!flags.parse(args)) return 0;
   const std::string format = flags.str("format");
   if (format != "tns" && format != "blob" && format != "c-array")
     fail("reschunk export: --format must be tns, blob or c-array, got " + core::quote_untrusted(format));
+  const std::string bn = flags.str("batchnorm");
+  if (bn != "fold" && bn != "keep") fail("reschunk export: --batchnorm must be fold or keep, got " + core::quote_untrusted(bn));
   const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   if (format != "tns") {
     const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);
     core::Bundle state;
     state.source = flags.str("checkpoint");
     m->save_state(state);
-    const std::vector<unsigned char> blob = deploy::make_blob(m->config(), state);
+    const std::vector<unsigned char> blob = deploy::make_blob(
+        m->config(), state, bn == "fold" ? deploy::BatchNormStorage::fold : deploy::BatchNormStorage::keep);
     if (format == "blob") {
       io::write_file_atomic(flags.str("out"), std::string(blob.begin(), blob.end()));
     } else {
       io::write_file_atomic(flags.str("out"), deploy::blob_c_array(blob, flags.str("symbol")));
     }
     std::cout << "wrote " << flags.str("out") << ": " << (format == "blob" ? "weights blob" : "C array of the weights blob")
-              << ", " << blob.size() << " bytes\n";
+              << " (version " << (bn == "fold" ? 2 : 1) << ", BatchNorm " << (bn == "fold" ? "folded" : "kept") << "), "
+              << blob.size() << " bytes\n";
     return 0;
   }
   const core::Bundle b = run::export_to_bundle(ckpt);

@@ -1,6 +1,8 @@
 // `reschunk inspect FILE`: a summary of a motion file (expmap text .txt, BVH .bvh, CSV .csv):
 // joints, frames, frame rate, value ranges per channel group and the count of NaN/Inf values.
-// A weights blob (.rcb, docs/blob_format.md) is validated and summarised the same way.
+// A weights blob (.rcb, docs/blob_format.md, versions 1 and 2) is validated and summarised the
+// same way: configuration, how BatchNorm is stored (kept, or folded into scale/shift), sizes,
+// checksum, arena bytes and the tensor table; a refused blob names the field that is wrong.
 // Non-finite values are read (not refused) here so a damaged file can be diagnosed; any other
 // malformation is still an error naming file:line. Checkpoints (.ckpt, or any file with the
 // checkpoint magic) and tns bundles (.tns) get a summary of their entries, the model and a line
@@ -199,7 +201,7 @@ int inspect_tns(const std::string& path) {
 int cmd_inspect(const Args& args) {
   Flags flags("reschunk inspect");
   flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv; checkpoint (.ckpt), tns bundle (.tns) "
-                               "or weights blob (.rcb)");
+                               "or weights blob (.rcb, version 1 or 2: config, BatchNorm kept or folded, sizes, checksum, arena, tensors)");
   if (!flags.parse(args)) return 0;
   const std::string path = flags.str("FILE");
   core::check_input_file(path, "a file to inspect");

@@ -26,9 +26,11 @@ constexpr uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
 
 const char* const kGcRole[3] = {"weight", "att", "bias"};
 const char* const kBnRole[4] = {"weight", "bias", "running_mean", "running_var"};
+const char* const kFoldedRole[2] = {"scale", "shift"};
 
 struct Layout {
   uint32_t K, F, Tin, T, n;
+  bool folded;
   uint32_t in(uint32_t layer) const { return layer == 0 ? Tin : F; }
   uint32_t out(uint32_t layer) const { return layer == out_layer(n) ? T : F; }
   void dims(uint32_t layer, uint32_t role, uint32_t* d0, uint32_t* d1) const {
@@ -38,7 +40,7 @@ struct Layout {
     else if (role == kBias) *d0 = out(layer);
     else *d0 = K * out(layer);
   }
-  uint32_t roles(uint32_t layer) const { return layer == out_layer(n) ? kOutRoles : kRoles; }
+  uint32_t roles(uint32_t layer) const { return layer == out_layer(n) ? kOutRoles : layer_roles(folded); }
 };
 
 std::string fmt_bytes(uint64_t b) {
@@ -49,7 +51,7 @@ std::string fmt_bytes(uint64_t b) {
 
 }  // namespace
 
-std::string blob_tensor_name(uint32_t n, uint32_t layer, uint32_t role) {
+std::string blob_tensor_name(uint32_t n, uint32_t layer, uint32_t role, bool folded) {
   // Appends only: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
   std::string name;
   const bool bn = role >= kBnWeight;
@@ -72,21 +74,66 @@ std::string blob_tensor_name(uint32_t n, uint32_t layer, uint32_t role) {
     name += std::to_string(i % 2 + 1);
     name += '.';
   }
-  name += bn ? kBnRole[role - kBnWeight] : kGcRole[role];
+  name += !bn ? kGcRole[role] : folded ? kFoldedRole[role - kBnScale] : kBnRole[role - kBnWeight];
   return name;
 }
 
-std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundle& state) {
+namespace {
+
+// A state entry the blob needs, checked: present, shaped `want`, finite.
+const core::Tensor& state_entry(const core::Bundle& state, const std::string& name, const core::Shape& want) {
+  if (!state.has_f32(name)) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " is missing (needed for the blob)");
+  const core::Tensor& t = state.f32(name);
+  if (t.shape() != want)
+    rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " has shape " + core::shape_str(t.shape()) +
+             ", the blob needs " + core::shape_str(want));
+  for (int64_t i = 0; i < t.numel(); ++i)
+    if (!std::isfinite(t[i])) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " holds a non-finite value");
+  return t;
+}
+
+// Eval-mode BatchNorm of one layer folded into y = z * scale + shift:
+//   scale = weight / sqrt(running_var + eps),  shift = bias - running_mean * scale,
+// each in double from the float32 state (eps the double the model computes with), rounded once.
+void fold_batchnorm(const core::Bundle& state, uint32_t n, uint32_t layer, uint32_t channels, double eps,
+                    std::vector<float>* scale, std::vector<float>* shift) {
+  const core::Shape want{int64_t(channels)};
+  const core::Tensor& w = state_entry(state, blob_tensor_name(n, layer, kBnWeight), want);
+  const core::Tensor& b = state_entry(state, blob_tensor_name(n, layer, kBnBias), want);
+  const core::Tensor& m = state_entry(state, blob_tensor_name(n, layer, kBnMean), want);
+  const std::string var_name = blob_tensor_name(n, layer, kBnVar);
+  const core::Tensor& v = state_entry(state, var_name, want);
+  scale->resize(channels);
+  shift->resize(channels);
+  for (uint32_t c = 0; c < channels; ++c) {
+    const double denom = double(v[c]) + eps;
+    if (!(denom > 0.0))
+      rc::fail(state.source + ": state entry " + core::quote_untrusted(var_name, 80) + " has running_var + eps <= 0 at " +
+               std::to_string(c) + ": BatchNorm cannot be folded");
+    const double s = double(w[c]) / std::sqrt(denom);
+    const double t = double(b[c]) - double(m[c]) * s;
+    (*scale)[c] = float(s);
+    (*shift)[c] = float(t);
+    if (!std::isfinite((*scale)[c]) || !std::isfinite((*shift)[c]))
+      rc::fail(state.source + ": folding " + core::quote_untrusted(var_name, 80) + " overflows float32 at " + std::to_string(c));
+  }
+}
+
+}  // namespace
+
+std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundle& state, BatchNormStorage bn) {
   cfg.validate();
   const std::vector<int> lengths = cfg.chunk_lengths();
   const uint32_t n = uint32_t(lengths.size());
-  const Layout lay{uint32_t(cfg.nodes()), uint32_t(cfg.hidden), uint32_t(cfg.t_in), uint32_t(cfg.t_out), n};
+  const bool folded = bn == BatchNormStorage::fold;
+  const Layout lay{uint32_t(cfg.nodes()), uint32_t(cfg.hidden), uint32_t(cfg.t_in), uint32_t(cfg.t_out), n, folded};
   const bool chunk_level = cfg.one_chunk_global_residual || cfg.residual_mode == model::ResidualMode::ChunkLevel;
   if (uint32_t(cfg.num_joints) > kMaxJoints || lay.Tin > kMaxFrames || lay.T > kMaxFrames || lay.F > kMaxHidden)
     rc::fail("blob: the configuration exceeds the inference core's limits (joints <= 1024, frames <= 4096, hidden <= 8192)");
+  const uint32_t count = tensor_count(n, folded);
 
   const uint64_t dir = align16(kHeaderBytes + 4ull * n);
-  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(n));
+  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * count);
   // Offsets: tensors in canonical order, each 16-byte aligned.
   std::vector<uint64_t> offsets;
   uint64_t at = data;
@@ -101,7 +148,9 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   std::vector<unsigned char> blob(size_t(total), 0);
   unsigned char* p = blob.data();
   std::memcpy(p, kBlobMagic, 8);
-  store_u32(p + hdr::version, kBlobVersion);
+  // Unfolded blobs stay version 1, byte for byte what earlier writers wrote and readable by
+  // version-1 readers; only the folded layout needs version 2.
+  store_u32(p + hdr::version, folded ? kBlobVersion : kBlobVersionUnfolded);
   store_u32(p + hdr::bom, kByteOrderMark);
   store_u64(p + hdr::total_bytes, total);
   store_u32(p + hdr::joints, uint32_t(cfg.num_joints));
@@ -110,30 +159,23 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   store_u32(p + hdr::t_out, lay.T);
   store_u32(p + hdr::hidden, lay.F);
   store_u32(p + hdr::n_chunks, n);
-  store_u32(p + hdr::flags, (cfg.use_pono ? kFlagPono : 0u) | (chunk_level ? kFlagChunkLevel : 0u));
-  store_u32(p + hdr::n_tensors, tensor_count(n));
+  store_u32(p + hdr::flags, (cfg.use_pono ? kFlagPono : 0u) | (chunk_level ? kFlagChunkLevel : 0u) |
+                                (folded ? kFlagBnFolded : 0u));
+  store_u32(p + hdr::n_tensors, count);
   // The epsilons as the model computes with them: the shortest decimal of the float32 value.
-  store_u64(p + hdr::bn_eps, std::bit_cast<uint64_t>(nn::decimal_of(cfg.bn_eps)));
+  const double bn_eps = nn::decimal_of(cfg.bn_eps);
+  store_u64(p + hdr::bn_eps, std::bit_cast<uint64_t>(bn_eps));
   store_u64(p + hdr::pono_eps, std::bit_cast<uint64_t>(nn::decimal_of(cfg.pono_eps)));
   store_u32(p + hdr::dir_offset, uint32_t(dir));
   store_u32(p + hdr::data_offset, uint32_t(data));
   for (uint32_t c = 0; c < n; ++c) store_u32(p + kHeaderBytes + 4 * c, uint32_t(lengths[c]));
 
   size_t idx = 0;
+  std::vector<float> scale, shift;
   for (uint32_t layer = 0; layer < layer_count(n); ++layer)
     for (uint32_t role = 0; role < lay.roles(layer); ++role, ++idx) {
       uint32_t d0, d1;
       lay.dims(layer, role, &d0, &d1);
-      const std::string name = blob_tensor_name(n, layer, role);
-      if (!state.has_f32(name)) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " is missing (needed for the blob)");
-      const core::Tensor& t = state.f32(name);
-      // GraphConv weight and att are matrices even when a side is 1 (hidden = 1, t_out = 1):
-      // the model's [in, 1] weight is what a state dict holds.
-      const bool matrix = role == kWeight || role == kAtt;
-      const core::Shape want = matrix ? core::Shape{d0, d1} : core::Shape{d0};
-      if (t.shape() != want)
-        rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " has shape " + core::shape_str(t.shape()) +
-                 ", the blob needs " + core::shape_str(want));
       unsigned char* e = p + dir + kDirEntryBytes * idx;
       store_u32(e, layer);
       store_u32(e + 4, role);
@@ -141,10 +183,18 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
       store_u32(e + 12, d1);
       store_u64(e + 16, offsets[idx]);
       unsigned char* dst = p + offsets[idx];
-      for (int64_t i = 0; i < t.numel(); ++i) {
-        if (!std::isfinite(t[i])) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " holds a non-finite value");
-        store_u32(dst + 4 * i, std::bit_cast<uint32_t>(t[i]));
+      if (folded && role >= kBnScale) {
+        if (role == kBnScale) fold_batchnorm(state, n, layer, d0, bn_eps, &scale, &shift);
+        const std::vector<float>& src = role == kBnScale ? scale : shift;
+        for (uint32_t i = 0; i < d0; ++i) store_u32(dst + 4 * i, std::bit_cast<uint32_t>(src[i]));
+        continue;
       }
+      // GraphConv weight and att are matrices even when a side is 1 (hidden = 1, t_out = 1):
+      // the model's [in, 1] weight is what a state dict holds.
+      const bool matrix = role == kWeight || role == kAtt;
+      const core::Tensor& t = state_entry(state, blob_tensor_name(n, layer, role),
+                                          matrix ? core::Shape{d0, d1} : core::Shape{d0});
+      for (int64_t i = 0; i < t.numel(); ++i) store_u32(dst + 4 * i, std::bit_cast<uint32_t>(t[i]));
     }
   store_u64(p + total - kTrailerBytes, blob_checksum(p, size_t(total - kTrailerBytes)));
   return blob;
@@ -181,15 +231,19 @@ std::string describe_blob(const std::vector<unsigned char>& bytes, const std::st
   std::copy(bytes.begin(), bytes.end(), start);
   const void* blob = start;
   BlobView v;
-  const int code = parse_blob(blob, bytes.size(), &v);
-  if (code != RC_OK) rc::fail(source + ": " + rc_error_string(code));
+  const char* detail = nullptr;
+  const int code = parse_blob(blob, bytes.size(), &v, &detail);
+  if (code != RC_OK) rc::fail(source + ": " + rc_error_string(code) + (detail ? std::string(": ") + detail : std::string()));
   char line[256];
-  std::string s = "file: " + source + "\nformat: ResChunk weights blob, version " + std::to_string(kBlobVersion) + "\n";
+  std::string s = "file: " + source + "\nformat: ResChunk weights blob, version " + std::to_string(v.version) + "\n";
   std::snprintf(line, sizeof line,
                 "config: joints %u, nodes %u, t_in %u, t_out %u, hidden %u, chunks %u, gate %s, residual %s\n", v.joints,
                 v.nodes, v.t_in, v.t_out, v.hidden, v.n_chunks, (v.flags & kFlagPono) ? "pono" : "sum (no PONO)",
                 (v.flags & kFlagChunkLevel) ? "chunk-level" : "frame-cumulative");
   s += line;
+  s += v.folded() ? "batchnorm: folded (eval BatchNorm as y = z * scale + shift; scale = weight / sqrt(running_var + eps), "
+                    "shift = bias - running_mean * scale)\n"
+                  : "batchnorm: kept (weight, bias, running_mean, running_var; the model's own eval arithmetic)\n";
   s += "chunk lengths:";
   for (uint32_t c = 0; c < v.n_chunks; ++c) {
     s += ' ';
@@ -200,9 +254,9 @@ std::string describe_blob(const std::vector<unsigned char>& bytes, const std::st
   uint64_t floats = 0;
   const uint32_t layers = layer_count(v.n_chunks);
   for (uint32_t layer = 0; layer < layers; ++layer)
-    for (uint32_t role = 0; role < (layer + 1 == layers ? kOutRoles : kRoles); ++role)
+    for (uint32_t role = 0; role < v.roles(layer); ++role)
       floats += uint64_t(v.tensor_dim(layer, role, 0)) * v.tensor_dim(layer, role, 1);
-  std::snprintf(line, sizeof line, "tensors: %u in %u layers, %llu float32 values\n", tensor_count(v.n_chunks), layers,
+  std::snprintf(line, sizeof line, "tensors: %u in %u layers, %llu float32 values\n", tensor_count(v.n_chunks, v.folded()), layers,
                 static_cast<unsigned long long>(floats));
   s += line;
   s += "blob: " + fmt_bytes(v.total_bytes) + "\n";
@@ -212,14 +266,14 @@ std::string describe_blob(const std::vector<unsigned char>& bytes, const std::st
   s += "arena at batch 128: " + fmt_bytes(rc_arena_bytes(blob, bytes.size(), 128)) + "\n";
   s += "\n  layer role  shape          offset  name\n";
   for (uint32_t layer = 0; layer < layers; ++layer)
-    for (uint32_t role = 0; role < (layer + 1 == layers ? kOutRoles : kRoles); ++role) {
+    for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const uint32_t d0 = v.tensor_dim(layer, role, 0), d1 = v.tensor_dim(layer, role, 1);
       char shape[48];
       if (d1 > 1) std::snprintf(shape, sizeof shape, "[%u, %u]", d0, d1);
       else std::snprintf(shape, sizeof shape, "[%u]", d0);
       std::snprintf(line, sizeof line, "  %5u %4u  %-13s %8llu  %s\n", layer, role, shape,
                     static_cast<unsigned long long>(v.tensor_offset(layer, role)),
-                    blob_tensor_name(v.n_chunks, layer, role).c_str());
+                    blob_tensor_name(v.n_chunks, layer, role, v.folded()).c_str());
       s += line;
     }
   return s;

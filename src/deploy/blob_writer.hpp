@@ -1,6 +1,6 @@
 // Packaging a trained model for the inference core (src/infer): the weights blob of
 // docs/blob_format.md, the same bytes as a C array for flash, and a readable summary of a blob
-// (reschunk export --format blob|c-array, reschunk inspect M.rcb). Host-side code: it may
+// (reschunk export --format blob|c-array [--batchnorm fold|keep], reschunk inspect M.rcb). Host-side code: it may
 // allocate and throw rc::Error; the core that reads the blob does neither.
 #pragma once
 
@@ -14,13 +14,24 @@
 
 namespace rc::deploy {
 
-// Reference (state-dict) name of blob tensor (layer, role) for a model with n chunks.
-std::string blob_tensor_name(uint32_t n_chunks, uint32_t layer, uint32_t role);
+// Reference (state-dict) name of blob tensor (layer, role) for a model with n chunks. In a
+// folded blob roles 3 and 4 are derived tensors, named after their BatchNorm module:
+// "gc_block_1.0.bn1.scale", "gc_block_1.0.bn1.shift" (not state-dict names).
+std::string blob_tensor_name(uint32_t n_chunks, uint32_t layer, uint32_t role, bool folded = false);
+
+// How the blob stores each eval-mode BatchNorm (docs/blob_format.md):
+//   keep: weight, bias, running_mean, running_var (version 1; the core's prediction equals the
+//         full model's bit for bit);
+//   fold: scale = weight / sqrt(running_var + eps), shift = bias - running_mean * scale, each
+//         computed in double and rounded once to float32 (version 2, flag kFlagBnFolded; half the
+//         BatchNorm bytes, no square root per call; differs from the model by float32 rounding).
+enum class BatchNormStorage { keep, fold };
 
 // The blob for `cfg` from a state dict under the reference names (un-prefixed, as
 // ResChunk::save_state writes it): every tensor pred_1 needs must be there with its shape and
-// finite values (rc::Error naming the entry otherwise). Nothing is folded.
-std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundle& state);
+// finite values (rc::Error naming the entry otherwise), and, to fold, running_var + eps > 0.
+std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundle& state,
+                                     BatchNormStorage bn = BatchNormStorage::keep);
 
 // C source defining `const unsigned char SYMBOL[N]` (16-byte aligned, GCC/Clang attribute) and
 // `const size_t SYMBOL_bytes`, holding exactly the blob's bytes.
