@@ -11,7 +11,9 @@
 // truncated length; the result does not depend on the arena's address or previous contents; a
 // valid blob whose configuration a model::Config can express is written again by the project's
 // writer (deploy::make_blob), which must give a blob with the same configuration, chunk lengths
-// and tensor bits that predicts the same bits.
+// and tensor bits that predicts the same bits. Blobs of both layouts are read (version 1, and
+// version 2 with BatchNorm folded into scale/shift); the round trip covers the unfolded layout
+// only, since a folded blob no longer holds the state the writer folds from.
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -134,7 +136,7 @@ rc::core::Bundle state_of(const BlobView& v) {
   state.source = "fuzz.rcb";
   const uint32_t layers = layer_count(v.n_chunks);
   for (uint32_t layer = 0; layer < layers; ++layer)
-    for (uint32_t role = 0; role < (layer + 1 == layers ? kOutRoles : kRoles); ++role) {
+    for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const uint32_t d0 = v.tensor_dim(layer, role, 0), d1 = v.tensor_dim(layer, role, 1);
       const bool matrix = role == kWeight || role == kAtt;  // as the model holds them: [in, out], [K, K]
       rc::core::Tensor t(matrix ? rc::core::Shape{d0, d1} : rc::core::Shape{d0});
@@ -147,7 +149,7 @@ rc::core::Bundle state_of(const BlobView& v) {
 
 void check_round_trip(const BlobView& v, const rc_info& info, int batch, const std::vector<float>& y) {
   rc::model::Config cfg;
-  if (!config_of(v, &cfg)) return;
+  if (v.folded() || !config_of(v, &cfg)) return;
   std::vector<unsigned char> again;
   try {
     again = rc::deploy::make_blob(cfg, state_of(v));
@@ -158,7 +160,7 @@ void check_round_trip(const BlobView& v, const rc_info& info, int batch, const s
   std::memcpy(w.data(), again.data(), again.size());
   BlobView u;
   if (parse_blob(w.data(), w.bytes, &u) != RC_OK) rc::fuzz::finding("make_blob wrote a blob the reader refuses");
-  if (u.joints != v.joints || u.t_in != v.t_in || u.t_out != v.t_out || u.hidden != v.hidden ||
+  if (u.version != v.version || u.joints != v.joints || u.t_in != v.t_in || u.t_out != v.t_out || u.hidden != v.hidden ||
       u.n_chunks != v.n_chunks || u.flags != v.flags || std::bit_cast<uint64_t>(u.bn_eps) != std::bit_cast<uint64_t>(v.bn_eps) ||
       std::bit_cast<uint64_t>(u.pono_eps) != std::bit_cast<uint64_t>(v.pono_eps))
     rc::fuzz::finding("blob round trip changed the configuration");
@@ -166,7 +168,7 @@ void check_round_trip(const BlobView& v, const rc_info& info, int batch, const s
     if (u.chunk_length(k) != v.chunk_length(k)) rc::fuzz::finding("blob round trip changed the chunk lengths");
   const uint32_t layers = layer_count(v.n_chunks);
   for (uint32_t layer = 0; layer < layers; ++layer)
-    for (uint32_t role = 0; role < (layer + 1 == layers ? kOutRoles : kRoles); ++role) {
+    for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const size_t bytes = size_t(4) * v.tensor_dim(layer, role, 0) * v.tensor_dim(layer, role, 1);
       if (std::memcmp(v.base + v.tensor_offset(layer, role), u.base + u.tensor_offset(layer, role), bytes) != 0)
         rc::fuzz::finding("blob round trip changed the tensor " + rc::deploy::blob_tensor_name(v.n_chunks, layer, role));

@@ -1,5 +1,6 @@
 // The committed seed corpus of the blob fuzzer (fuzz/corpus/blob, fuzz/fuzz_blob.cpp) is what the
-// project's blob writer produces today for a few tiny configurations, plus truncated copies: each
+// project's blob writer produces today for a few tiny configurations (BatchNorm kept: version 1;
+// folded: version 2), plus truncated copies: each
 // seed file is one mode byte (fuzz_blob.cpp: bit 0 reseal, bits 1-2 batch - 1) and the blob's
 // bytes. The weights are small dyadic fractions, exact on every target, so the bytes are the
 // same everywhere. When the format or the writer changes, regenerate the seeds with
@@ -71,6 +72,10 @@ std::vector<Seed> seeds() {
   const std::vector<unsigned char> a = make_blob(tiny(2, 4, 2, 2, true, false), state_for(tiny(2, 4, 2, 2, true, false)));
   const std::vector<unsigned char> b = make_blob(tiny(2, 3, 1, 1, false, true), state_for(tiny(2, 3, 1, 1, false, true)));
   const std::vector<unsigned char> c = make_blob(tiny(3, 4, 2, 2, true, true), state_for(tiny(3, 4, 2, 2, true, true)));
+  const std::vector<unsigned char> af =
+      make_blob(tiny(2, 4, 2, 2, true, false), state_for(tiny(2, 4, 2, 2, true, false)), BatchNormStorage::fold);
+  const std::vector<unsigned char> cf =
+      make_blob(tiny(3, 4, 2, 2, true, true), state_for(tiny(3, 4, 2, 2, true, true)), BatchNormStorage::fold);
   auto cut = [](const std::vector<unsigned char>& v, size_t n) { return std::vector<unsigned char>(v.begin(), v.begin() + long(n)); };
   return {
       {"j2_t4_h2_n2.bin", 0x00, a, RC_OK},                          // PONO, frame-cumulative, batch 1
@@ -81,6 +86,9 @@ std::vector<Seed> seeds() {
       {"cut_half.bin", 0x00, cut(c, c.size() / 2), RC_ERR_TRUNCATED},
       {"cut_checksum.bin", 0x00, cut(b, b.size() - 8), RC_ERR_TRUNCATED},
       {"cut_half_resealed.bin", 0x01, cut(a, a.size() / 2), RC_ERR_TRUNCATED},  // reseal: malformed
+      {"j2_t4_h2_n2_folded.bin", 0x00, af, RC_OK},                  // version 2, BatchNorm folded, batch 1
+      {"j3_t4_h2_n2_chunk_folded.bin", 0x03, cf, RC_OK},            // folded, chunk-level, batch 2, resealed
+      {"cut_half_folded_resealed.bin", 0x01, cut(cf, cf.size() / 2), RC_ERR_TRUNCATED},
   };
 }
 

@@ -171,7 +171,23 @@ TEST(BlobCli, ExportBlobCArrayAndInspect) {
   ASSERT_EQ(run({"import", "--tns", golden, "--prefix", "after.", "--out", dir.file("m.ckpt")}).status, 0);
   const auto ex = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "blob", "--out", dir.file("m.rcb")});
   ASSERT_EQ(ex.status, 0) << ex.output;
-  EXPECT_NE(ex.output.find("weights blob"), std::string::npos);
+  EXPECT_NE(ex.output.find("weights blob (version 2, BatchNorm folded)"), std::string::npos) << ex.output;
+  // --batchnorm keep: the version-1 layout, as export wrote before folding existed.
+  const auto kept = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "blob", "--batchnorm", "keep", "--out",
+                         dir.file("k.rcb")});
+  ASSERT_EQ(kept.status, 0) << kept.output;
+  EXPECT_NE(kept.output.find("weights blob (version 1, BatchNorm kept)"), std::string::npos) << kept.output;
+  const std::string kept_blob = rc::testing::read_all(dir.file("k.rcb"));
+  ASSERT_GT(kept_blob.size(), 12u);
+  EXPECT_EQ(kept_blob[8], 1);
+  const auto ki = run({"inspect", dir.file("k.rcb")});
+  ASSERT_EQ(ki.status, 0) << ki.output;
+  for (const char* want : {"version 1", "batchnorm: kept", "gc_block_1.0.bn1.running_var"})
+    EXPECT_NE(ki.output.find(want), std::string::npos) << want << "\n" << ki.output;
+  const auto bad_bn = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "blob", "--batchnorm", "half",
+                           "--out", dir.file("h.rcb")});
+  EXPECT_EQ(bad_bn.status, 2);
+  EXPECT_NE(bad_bn.output.find("--batchnorm must be fold or keep, got 'half'"), std::string::npos) << bad_bn.output;
   const auto ca = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "c-array", "--out", dir.file("m.c")});
   ASSERT_EQ(ca.status, 0) << ca.output;
   const std::string blob = rc::testing::read_all(dir.file("m.rcb"));
@@ -179,8 +195,9 @@ TEST(BlobCli, ExportBlobCArrayAndInspect) {
             std::string::npos);
   const auto in = run({"inspect", dir.file("m.rcb")});
   ASSERT_EQ(in.status, 0) << in.output;
-  for (const char* want : {"config: joints 3, nodes 9, t_in 8, t_out 8, hidden 6, chunks 3", "chunk lengths: 4 2 2",
-                           "checksum: ", "(ok)", "arena at batch 1: ", "end_gcn_1.3.gcn.bias"})
+  for (const char* want : {"version 2", "config: joints 3, nodes 9, t_in 8, t_out 8, hidden 6, chunks 3",
+                           "batchnorm: folded", "chunk lengths: 4 2 2", "checksum: ", "(ok)", "arena at batch 1: ",
+                           "gc_block_1.0.bn1.scale", "end_gcn_1.3.gcn.bias"})
     EXPECT_NE(in.output.find(want), std::string::npos) << want << "\n" << in.output;
   // A corrupted blob: one line naming the file and the problem, status 2.
   std::string bad = blob;

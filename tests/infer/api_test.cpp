@@ -156,10 +156,10 @@ TEST(InferApi, HeaderErrorsHaveTheirOwnCodes) {
     a.data()[0] = 'X';
     EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_MAGIC);
   }
-  {
+  for (uint32_t version : {0u, 3u, 0x01000000u}) {  // this library reads versions 1 and 2
     Aligned a(f.bm.blob);
-    store_u32(a.data() + hdr::version, 2);
-    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_VERSION);
+    store_u32(a.data() + hdr::version, version);
+    EXPECT_EQ(f.predict(a.data(), a.bytes), RC_ERR_VERSION) << version;
   }
   {
     Aligned a(f.bm.blob);  // the byte-order mark as a big-endian writer would store it

@@ -2,9 +2,16 @@
 // golden bundle, rc_predict on the blob exported from the bundle's trained (after.) state must
 // reproduce the bundle's eval.pred within the oracle's rule (20 x err.eval.pred + 1e-6 x max),
 // and the full model's eval-mode pred_1 (the reference forward and the planned predict) in the
-// same build within the same rule.
+// same build within the same rule. Both blob layouts: BatchNorm kept (version 1: the core must
+// then give the full model's planned prediction bit for bit, as it did before folding existed)
+// and folded into scale/shift (version 2: float32 rounding differs, and the same oracle rule,
+// which allows 20x the float32 rounding error of the torch model, bounds the difference).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,10 +28,12 @@ namespace {
 using testing::Aligned;
 using testing::BundleModel;
 
-void expect_core_matches(const std::string& path) {
+void expect_core_matches(const std::string& path, deploy::BatchNormStorage bn) {
   const core::Bundle b = io::read_tns(path);
   ASSERT_TRUE(b.has("after.start_gcn.gcn.weight")) << path << " has no trained state";
-  BundleModel bm(b, "after.");
+  BundleModel bm(b, "after.", bn);
+  const bool folded = bn == deploy::BatchNormStorage::fold;
+  SCOPED_TRACE(folded ? "BatchNorm folded (version 2)" : "BatchNorm kept (version 1)");
   Aligned blob(bm.blob);
   const core::Tensor& x = b.f32("x");
   const int batch = int(x.dim(0));
@@ -50,6 +59,21 @@ void expect_core_matches(const std::string& path) {
   EXPECT_TRUE(testing::within_oracle_rule(y.data(), full, err)) << path << ": core vs the full model's eval pred_1";
   const core::Tensor planned = bm.model.predict(x);
   EXPECT_TRUE(testing::within_oracle_rule(y.data(), planned, err)) << path << ": core vs ResChunk::predict";
+  if (folded) {
+    // The folding's cost on this bundle, for docs/blob_format.md.
+    double worst = 0.0, emax = 0.0;
+    for (int64_t i = 0; i < planned.numel(); ++i) {
+      worst = std::max(worst, std::fabs(double(y[size_t(i)]) - double(planned[i])));
+      emax = std::max(emax, std::fabs(double(planned[i])));
+    }
+    std::printf("[fold] %s: max |folded core - model| %.3g, max |model| %.3g, oracle tolerance %.3g\n",
+                std::filesystem::path(path).filename().string().c_str(), worst, emax, 20.0 * err + 1e-6 * emax);
+  } else {
+    // Version 1: the same kernels in the same order as the planned predict, hence the same bits.
+    ASSERT_EQ(planned.numel(), int64_t(y.size()));
+    EXPECT_EQ(std::memcmp(planned.data(), y.data(), y.size() * sizeof(float)), 0)
+        << path << ": a version-1 blob no longer predicts ResChunk::predict's bits";
+  }
 }
 
 class CoreOracleBundle : public ::testing::TestWithParam<const char*> {};
@@ -57,20 +81,32 @@ class CoreOracleBundle : public ::testing::TestWithParam<const char*> {};
 TEST_P(CoreOracleBundle, MatchesEvalPredAndTheFullModel) {
   const std::string path = rc::testing::shared_dir() + "/oracle/bundles/" + GetParam();
   RC_REQUIRE_PATH(path);
-  expect_core_matches(path);
+  expect_core_matches(path, deploy::BatchNormStorage::keep);
+}
+
+TEST_P(CoreOracleBundle, FoldedBlobMatchesEvalPredAndTheFullModel) {
+  const std::string path = rc::testing::shared_dir() + "/oracle/bundles/" + GetParam();
+  RC_REQUIRE_PATH(path);
+  expect_core_matches(path, deploy::BatchNormStorage::fold);
 }
 INSTANTIATE_TEST_SUITE_P(Shipped, CoreOracleBundle, ::testing::Values("tiny.tns", "tiny_n4.tns", "small.tns"));
 
 // Every committed golden bundle (the list is the folder, so a new golden is covered).
-TEST(CoreGoldenBundles, MatchEvalPredAndTheFullModel) {
+void expect_golden_bundles_match(deploy::BatchNormStorage bn) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(rc::testing::golden_dir()))
     if (e.path().extension() == ".tns") {
       SCOPED_TRACE(e.path().string());
-      expect_core_matches(e.path().string());
+      expect_core_matches(e.path().string(), bn);
       ++n;
     }
   EXPECT_GE(n, 7) << "golden bundles missing from " << rc::testing::golden_dir();
+}
+
+TEST(CoreGoldenBundles, MatchEvalPredAndTheFullModel) { expect_golden_bundles_match(deploy::BatchNormStorage::keep); }
+
+TEST(CoreGoldenBundles, FoldedBlobsMatchEvalPredAndTheFullModel) {
+  expect_golden_bundles_match(deploy::BatchNormStorage::fold);
 }
 
 }  // namespace

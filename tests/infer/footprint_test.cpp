@@ -3,7 +3,8 @@
 //    operator new/delete (replaced) are counted around the call (support/heap_calls.hpp);
 //  * peak stack of rc_predict: the call runs on a thread whose stack is a painted buffer; the
 //    deepest overwritten byte gives the stack used;
-//  * blob and arena bytes, and the peak stack, of the paper H3.6M and CMU configurations.
+//  * blob and arena bytes, and the peak stack, of the paper H3.6M and CMU configurations, with
+//    BatchNorm kept (version 1) and folded (version 2, which must fit the 20 MB shipping limit).
 // Each test prints its figures (`[footprint] ...`) for the docs table.
 #include <gtest/gtest.h>
 
@@ -33,9 +34,10 @@ namespace {
 using testing::Aligned;
 
 struct Case {
+  explicit Case(deploy::BatchNormStorage bn = deploy::BatchNormStorage::fold) : bm{bundle, "after.", bn}, blob{bm.blob} {}
   core::Bundle bundle = io::read_tns(rc::testing::golden_dir() + "/h36m_real_j21_t6_n2.tns");
-  testing::BundleModel bm{bundle, "after."};
-  Aligned blob{bm.blob};
+  testing::BundleModel bm;
+  Aligned blob;
   const core::Tensor& x = bundle.f32("x");
 };
 
@@ -43,7 +45,8 @@ TEST(InferFootprint, PredictMakesNoHeapCall) {
 #if defined(RC_SANITIZED)
   GTEST_SKIP() << "the sanitizer runtime owns malloc and operator new; counted in the plain builds";
 #else
-  Case c;
+  for (const deploy::BatchNormStorage bn : {deploy::BatchNormStorage::keep, deploy::BatchNormStorage::fold}) {
+  Case c(bn);
   const int batch = int(c.x.dim(0));
   Aligned arena(rc_arena_bytes(c.blob.data(), c.blob.bytes, batch));
   std::vector<float> y(size_t(c.x.numel()));
@@ -69,7 +72,9 @@ TEST(InferFootprint, PredictMakesNoHeapCall) {
   ASSERT_EQ(rc2, RC_OK);
   ASSERT_GT(bytes, 0u);
   EXPECT_EQ(heap_calls, 0) << "rc_predict / rc_blob_info / rc_arena_bytes called the heap";
-  std::printf("[footprint] heap calls in rc_predict (batch %d, 21 joints): %ld\n", batch, heap_calls);
+  std::printf("[footprint] heap calls in rc_predict (batch %d, 21 joints, BatchNorm %s): %ld\n", batch,
+              bn == deploy::BatchNormStorage::fold ? "folded" : "kept", heap_calls);
+  }
 #endif
 }
 
@@ -129,19 +134,26 @@ TEST(InferFootprint, PeakStackOfPredictIsSmall) {
 // Blob, arena and stack bytes of the paper configurations (weights from the default
 // initialisation: the sizes do not depend on the values).
 TEST(InferFootprint, PaperConfigurations) {
-  for (int joints : {21, 24}) {
+  for (int joints : {21, 24})
+  for (const deploy::BatchNormStorage bn : {deploy::BatchNormStorage::keep, deploy::BatchNormStorage::fold}) {
     model::Config cfg;  // the paper H3.6M configuration; CMU differs in the joint count
     cfg.num_joints = joints;
     model::ResChunk m(cfg, 1);
     core::Bundle state;
     m.save_state(state);
-    const std::vector<unsigned char> blob = deploy::make_blob(cfg, state);
+    const std::vector<unsigned char> blob = deploy::make_blob(cfg, state, bn);
+    const bool folded = bn == deploy::BatchNormStorage::fold;
+    // The shipped models (docs/models/*.rcb) must be at most 20 MB each; folded blobs are what ships.
+    if (folded) {
+      EXPECT_LE(blob.size(), size_t(20'000'000)) << "folded blob over the 20 MB shipping limit";
+    }
     Aligned a(blob);
     rc_info info;
     ASSERT_EQ(rc_blob_info(a.data(), a.bytes, &info), RC_OK);
     EXPECT_EQ(info.nodes, 3 * joints);
     const size_t arena1 = rc_arena_bytes(a.data(), a.bytes, 1), arena128 = rc_arena_bytes(a.data(), a.bytes, 128);
-    const char* name = joints == 21 ? "paper H3.6M" : "paper CMU";
+    const char* name = joints == 21 ? (folded ? "paper H3.6M, BatchNorm folded" : "paper H3.6M, BatchNorm kept")
+                                    : (folded ? "paper CMU, BatchNorm folded" : "paper CMU, BatchNorm kept");
     std::printf("[footprint] %s: blob %zu bytes, arena batch 1 %zu bytes, batch 128 %zu bytes\n", name, blob.size(),
                 arena1, arena128);
     EXPECT_GT(arena1, 0u);

@@ -13,6 +13,7 @@
 
 #include "core/bundle.hpp"
 #include "deploy/blob_writer.hpp"
+#include "infer/reschunk_infer.h"
 #include "model/reschunk.hpp"
 
 namespace rc::infer::testing {
@@ -30,20 +31,33 @@ struct Aligned {
   }
 };
 
-// The model of a bundle loaded from `prefix` state, and its blob.
+// The model of a bundle loaded from `prefix` state, and its blob (BatchNorm kept: version 1,
+// unless `bn` says fold).
 struct BundleModel {
   model::Config cfg;
   model::ResChunk model;
   std::vector<unsigned char> blob;
-  BundleModel(const core::Bundle& b, const std::string& prefix)
+  BundleModel(const core::Bundle& b, const std::string& prefix,
+              deploy::BatchNormStorage bn = deploy::BatchNormStorage::keep)
       : cfg(model::config_from_bundle(b)), model(cfg, 0) {
     model.load_state(b, prefix);
     core::Bundle state;
     state.source = b.source;
     model.save_state(state);
-    blob = deploy::make_blob(cfg, state);
+    blob = deploy::make_blob(cfg, state, bn);
   }
 };
+
+// y = rc_predict(blob, x) with an arena of rc_arena_bytes(); empty if the core refuses.
+inline std::vector<float> core_predict(const std::vector<unsigned char>& bytes, const float* x, int batch) {
+  Aligned blob(bytes);
+  rc_info info{};
+  if (rc_blob_info(blob.data(), blob.bytes, &info) != RC_OK) return {};
+  Aligned arena(rc_arena_bytes(blob.data(), blob.bytes, batch));
+  std::vector<float> y(size_t(batch) * size_t(info.nodes) * size_t(info.t_out));
+  if (rc_predict(blob.data(), blob.bytes, arena.data(), arena.bytes, x, batch, y.data()) != RC_OK) return {};
+  return y;
+}
 
 // [B, T, K] (the reference's eval layout) -> [B, K, T].
 inline core::Tensor from_btk(const core::Tensor& t) {
