@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/quote.hpp"
+#include "eval/metrics.hpp"
 #include "motion/skeleton.hpp"
 #include "train/synthetic_motion.hpp"
 
@@ -113,6 +114,56 @@ motion::Clip join_clips(const motion::Clip& first, const motion::Clip& second) {
   c.root_position.insert(c.root_position.end(), second.root_position.begin(), second.root_position.end());
   c.rotations.insert(c.rotations.end(), second.rotations.begin(), second.rotations.end());
   return c;
+}
+
+HeldOutSplit split_held_out(const motion::Clip& clip, int64_t observed_frames, int64_t future_frames, const std::string& clip_path) {
+  int64_t step = 0;
+  if (std::abs(clip.fps - 50.0) < 1e-6) step = 2;
+  else if (std::abs(clip.fps - 25.0) < 1e-6) step = 1;
+  else fail(core::shown_path(clip_path) + ": frame rate " + std::to_string(clip.fps) + " Hz; the model needs 25 or 50 Hz input");
+  const int64_t held = future_frames * step, need = observed_frames * step - (step - 1);
+  if (clip.frames < held + need)
+    fail(core::shown_path(clip_path) + ": " + std::to_string(clip.frames) + " frames at " + std::to_string(static_cast<int>(clip.fps)) +
+         " Hz; --hold-out keeps the last " + std::to_string(held) + " frames as ground truth and the model observes the " +
+         std::to_string(need) + " frames before them: at least " + std::to_string(held + need) + " frames are needed");
+  const int64_t M = clip.frames - held;
+  const size_t nj = static_cast<size_t>(clip.num_joints());
+  HeldOutSplit s;
+  s.last_observed = M - 1;
+  s.observed_part = clip;
+  s.observed_part.frames = M;
+  s.observed_part.root_position.resize(static_cast<size_t>(M));
+  s.observed_part.rotations.resize(static_cast<size_t>(M) * nj);
+  s.truth = clip;
+  s.truth.fps = 25.0;
+  s.truth.frames = future_frames;
+  s.truth.root_position.clear();
+  s.truth.rotations.clear();
+  for (int64_t k = 0; k < future_frames; ++k) {
+    const int64_t f = M - 1 + step * (k + 1);
+    s.truth.root_position.push_back(clip.root_position[static_cast<size_t>(f)]);
+    for (size_t j = 0; j < nj; ++j) s.truth.rotations.push_back(clip.rotation(f, static_cast<int>(j)));
+  }
+  return s;
+}
+
+std::vector<double> mpjpe_per_frame(const motion::Clip& truth, const motion::Clip& predicted) {
+  RC_ASSERT(truth.skeleton.names == predicted.skeleton.names && truth.frames == predicted.frames, "mpjpe_per_frame: different clips");
+  const int nj = truth.num_joints();
+  auto full_frame = [nj](const motion::Clip& c, int64_t f) {  // root position, then one expmap per joint
+    std::vector<double> v(3 + 3 * static_cast<size_t>(nj));
+    for (int a = 0; a < 3; ++a) v[static_cast<size_t>(a)] = c.root_position[static_cast<size_t>(f)][static_cast<size_t>(a)];
+    for (int j = 0; j < nj; ++j)
+      for (int a = 0; a < 3; ++a) v[static_cast<size_t>(3 + 3 * j + a)] = c.rotation(f, j)[static_cast<size_t>(a)];
+    return v;
+  };
+  std::vector<double> e;
+  for (int64_t f = 0; f < truth.frames; ++f) {
+    const std::vector<double> g = full_frame(truth, f), p = full_frame(predicted, f);
+    e.push_back(eval::mean_joint_distance(eval::positions_root_zeroed(truth.skeleton, g.data()),
+                                          eval::positions_root_zeroed(truth.skeleton, p.data())));
+  }
+  return e;
 }
 
 }  // namespace rc::app

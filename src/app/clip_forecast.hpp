@@ -39,4 +39,21 @@ ClipForecast forecast_clip(eval::Predictor& predictor, const motion::Clip& clip,
 // observed followed by predicted (same skeleton, 25 Hz): what `predict --out X.bvh` writes.
 motion::Clip join_clips(const motion::Clip& first, const motion::Clip& second);
 
+// `predict --hold-out`: the clip's last `future_frames` 25 Hz frames become the ground truth and
+// the part before them the clip the model observes. At 50 Hz the last 2 x future_frames file frames
+// are held out: with M = clip.frames - 2 future_frames, the observed part is frames 0 .. M-1 (its
+// last second ends on frame M-1) and truth frame k is file frame M-1 + 2 (k + 1); at 25 Hz frame
+// M-1 + k + 1. rc::Error naming clip_path if too little is left to observe `observed_frames`.
+struct HeldOutSplit {
+  motion::Clip observed_part;  // the clip without its held-out end (input fps)
+  motion::Clip truth;          // future_frames frames at 25 Hz, every joint
+  int64_t last_observed = 0;   // 0-based file frame of the last observed frame (M - 1)
+};
+HeldOutSplit split_held_out(const motion::Clip& clip, int64_t observed_frames, int64_t future_frames, const std::string& clip_path);
+
+// Mean 3D joint position error (mpjpe, protocols.md 3b / 4: all joints of the clip's skeleton, root
+// position and orientation zeroed, FK on the clip's skeleton) of each predicted frame against the
+// truth frame, in the skeleton's units (mm for the H3.6M and CMU skeletons of expmap text).
+std::vector<double> mpjpe_per_frame(const motion::Clip& truth, const motion::Clip& predicted);
+
 }  // namespace rc::app

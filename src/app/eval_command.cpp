@@ -36,7 +36,7 @@ int cmd_eval(const Args& args) {
   flags.add("data", "data folder: the unpacked root (holding h36m/ and cmu/) or the dataset folder itself");
   flags.add("protocol", "srnn8 or all-windows", "srnn8");
   flags.add("metric", "euler, mpjpe_mm or ref_aa (comma list allowed)", "euler");
-  flags.add("model", "zero-velocity, or a checkpoint FILE[:deterministic|:seed=N] (docs/training.md)", "zero-velocity");
+  flags.add("model", "zero-velocity, a checkpoint FILE[:deterministic|:seed=N], or a weights blob M.rcb run by the inference core (docs/training.md)", "zero-velocity");
   flags.add("actions", "comma list of actions (default: all of the dataset)", "");
   flags.add("batch", "windows per predictor call (0 = the model's preference)", "0");
   flags.add("json", "write the results as JSON to this file", "");

@@ -7,23 +7,31 @@
 // Input: expmap text (.txt, 50 Hz unless --fps), BVH (its Frame Time), CSV (.csv, 50 Hz unless
 // --fps); output: expmap text for .txt, BVH for .bvh (the observed second at 25 Hz, then the
 // predicted second, with the input's skeleton: the transition is visible in a viewer), else CSV;
-// no --out = CSV on stdout. The forecast itself is app/clip_forecast.hpp.
+// no --out = CSV on stdout. The model: a checkpoint (the full model) or a weights blob (.rcb, run
+// by the inference core). --hold-out keeps the clip's last second as ground truth and prints the
+// mpjpe of the prediction against it (and of zero velocity); --figure draws the stick figures.
+// The forecast itself is app/clip_forecast.hpp, the figure app/forecast_figure.hpp.
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "app/clip_forecast.hpp"
+#include "app/forecast_figure.hpp"
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/quote.hpp"
 #include "motion/bvh_writer.hpp"
 #include "motion/clip.hpp"
 #include "motion/dataset.hpp"
 #include "run/checkpoint.hpp"
+#include "eval/blob_predictor.hpp"
 #include "eval/checkpoint_predictor.hpp"
+#include "io/atomic_file.hpp"
 #include "train/synthetic_motion.hpp"
 
 namespace rc::app {
@@ -36,23 +44,113 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
+// The model behind --checkpoint: a weights blob runs on the inference core, anything else is
+// read as a checkpoint (whose reader names what is wrong with a file that is neither).
+struct PredictModel {
+  std::unique_ptr<eval::Predictor> predictor;
+  int joints = 0;
+  int64_t t_in = 0, t_out = 0;
+  std::string note;  // which inference path ran
+  std::string kind;  // "inference core" or "checkpoint", for the figure's title
+};
+
+PredictModel load_predict_model(const std::string& path, bool deterministic) {
+  PredictModel m;
+  if (eval::looks_like_blob(path)) {
+    auto p = std::make_unique<eval::BlobPredictor>(path);
+    m.joints = p->info().joints;
+    m.t_in = p->info().t_in;
+    m.t_out = p->info().t_out;
+    m.note = p->inference_note();
+    m.kind = "inference core";
+    m.predictor = std::move(p);
+    return m;
+  }
+  core::check_input_file(path, "a checkpoint or a weights blob (.rcb)");
+  if (!eval::looks_like_checkpoint(path))
+    fail(core::shown_path(path) + ": neither a checkpoint (reschunk train / import) nor a weights blob (.rcb, reschunk export "
+         "--format blob): its first bytes are not either format's magic");
+  auto p = std::make_unique<eval::CheckpointPredictor>(io::read_checkpoint_file(path),
+                                                       deterministic ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
+  m.joints = p->config().num_joints;
+  m.t_in = p->config().t_in;
+  m.t_out = p->config().t_out;
+  m.note = p->inference_note();
+  m.kind = "checkpoint";
+  m.predictor = std::move(p);
+  return m;
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// The held-out second: the model's and zero velocity's mpjpe at the paper's horizons and over all
+// predicted frames (stdout, one table).
+void print_held_out_errors(const ClipForecast& fc, const motion::Clip& truth, const std::string& units) {
+  motion::Clip zero = fc.predicted;  // zero velocity: every frame = the last observed one
+  zero.rotations.clear();
+  const int nj = truth.num_joints();
+  for (int64_t t = 0; t < zero.frames; ++t)
+    for (int j = 0; j < nj; ++j) zero.rotations.push_back(fc.observed.rotation(fc.observed.frames - 1, j));
+  const std::vector<double> em = mpjpe_per_frame(truth, fc.predicted), ez = mpjpe_per_frame(truth, zero);
+  const std::vector<int> horizons = {1, 3, 7, 9, 13, 24};
+  std::string head = "| mpjpe (" + units + ") |", rule = "| --- |", rm = "| ResChunk |", rz = "| zero-velocity |";
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
+  auto cell = [](std::string& row, const std::string& text, const char* tail) {
+    row += ' ';
+    row += text;
+    row += tail;
+  };
+  for (int k : horizons) {
+    if (k >= static_cast<int>(em.size())) continue;
+    cell(head, std::to_string((k + 1) * 40), " ms |");
+    rule += " ---: |";
+    cell(rm, fixed(em[static_cast<size_t>(k)], 1), " |");
+    cell(rz, fixed(ez[static_cast<size_t>(k)], 1), " |");
+  }
+  cell(head, "mean of " + std::to_string(em.size()), " frames |");
+  rule += " ---: |";
+  cell(rm, fixed(mean(em), 1), " |");
+  cell(rz, fixed(mean(ez), 1), " |");
+  std::cout << "held-out second: mpjpe = mean over all " << nj << " joints of the 3D joint position error, root position and "
+            << "orientation zeroed (the field's mpjpe_mm for these skeletons, docs/evaluation.md)\n";
+  std::cout << head << "\n" << rule << "\n" << rm << "\n" << rz << "\n";
+  const size_t last = em.size() - 1;
+  std::cout << "predict held_out mpjpe_" << (units == "mm" ? "mm" : "units") << "_" << (last + 1) * 40 << "=" << fixed(em[last], 2)
+            << " zero_velocity=" << fixed(ez[last], 2) << " mean_model=" << fixed(mean(em), 2) << " mean_zero_velocity=" << fixed(mean(ez), 2)
+            << "\n";
+}
+
 }  // namespace
 
 int cmd_predict(const Args& args) {
   Flags flags("reschunk predict");
-  flags.add("checkpoint", "a checkpoint from reschunk train or reschunk import");
+  flags.add("checkpoint", "the model: a checkpoint from reschunk train / import, or a weights blob (.rcb, reschunk export --format blob; "
+                          "run by the inference core)");
   flags.add("input", "the observed clip: expmap text (.txt), BVH (.bvh) or CSV (.csv)");
-  flags.add("out", "output file: .bvh = BVH (observed + predicted second), .txt = expmap text, anything else CSV (default: CSV on stdout)", "");
+  flags.add("out", "output file: .bvh = BVH (observed + predicted second), .txt = expmap text, anything else CSV (default: CSV on stdout, "
+                   "none with --hold-out)", "");
   flags.add("fps", "frame rate of a .txt / .csv input (25 or 50; BVH files carry their own)", "50");
+  flags.add_bool("hold-out", "keep the clip's last second as ground truth: observe the second before it, predict, and print the "
+                             "mpjpe of the prediction and of zero velocity against the held-out second");
+  flags.add("figure", "also write a figure (.svg, or .html): the last observed frames, then prediction vs ground truth "
+                      "(--hold-out) or vs the last observed pose at 80 ... 1000 ms", "");
   flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores)");
-  flags.add_bool("deterministic", "skip the encoder / Gumbel noise / grouping (same pred_1, faster)");
+  flags.add_bool("deterministic", "checkpoint: skip the encoder / Gumbel noise / grouping (same pred_1, faster); a blob always runs "
+                                  "the trunk only");
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string ckpt_path = flags.str("checkpoint"), in_path = flags.str("input");
-  eval::CheckpointPredictor model(io::read_checkpoint_file(ckpt_path),
-                                   flags.flag("deterministic") ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
-  const model::Config& mc = model.config();
-  const ModelSkeleton target = model_skeleton(mc.num_joints, ckpt_path);
+  PredictModel model = load_predict_model(ckpt_path, flags.flag("deterministic"));
+  const ModelSkeleton target = model_skeleton(model.joints, ckpt_path);
 
   std::string note;
   motion::Clip clip = motion::load_clip(in_path, motion::ClipFormat::Auto, &note);
@@ -60,18 +158,43 @@ int cmd_predict(const Args& args) {
   const std::string ext = std::filesystem::path(in_path).extension().string();
   if (ext != ".bvh") clip.fps = flags.number("fps");
   require_skeleton(clip, target, in_path, ckpt_path);
-  const ClipForecast fc = forecast_clip(model, clip, target, mc.t_in, mc.t_out, in_path);
+  const bool hold_out = flags.flag("hold-out");
+  HeldOutSplit split;
+  if (hold_out) split = split_held_out(clip, model.t_in, model.t_out, in_path);
+  const motion::Clip& observed_clip = hold_out ? split.observed_part : clip;
+  const ClipForecast fc = forecast_clip(*model.predictor, observed_clip, target, model.t_in, model.t_out, in_path);
   const motion::Clip& out = fc.predicted;
-  const std::string out_path = flags.str("out");
-  std::cerr << "predict: observed the last second of " << core::shown_path(in_path) << " (" << clip.frames << " frames at " << clip.fps
-            << " Hz), predicted " << mc.t_out << " frames at 25 Hz; " << model.inference_note() << "\n";
+  const std::string out_path = flags.str("out"), figure_path = flags.str("figure");
+  const int64_t step = std::abs(clip.fps - 50.0) < 1e-6 ? 2 : 1;
+  const int64_t last = observed_clip.frames - 1, first = last - (model.t_in - 1) * step;
+  std::cerr << "predict: observed " << (hold_out ? "the second before the held-out last second" : "the last second") << " of "
+            << core::shown_path(in_path) << " (" << clip.frames << " frames at " << clip.fps << " Hz; frames " << first << "-" << last
+            << ", 0-based, " << (step == 2 ? "every second frame" : "every frame") << "), predicted " << model.t_out
+            << " frames at 25 Hz; " << model.note << "\n";
+  if (hold_out) {
+    std::cerr << "predict: ground truth = frames " << last + step << "-" << last + step * model.t_out << " of " << core::shown_path(in_path)
+              << " (held out, every " << (step == 2 ? "second frame" : "frame") << ")\n";
+    const bool field_skeleton = (clip.skeleton.names == motion::cmu_skeleton().names && clip.skeleton.offsets == motion::cmu_skeleton().offsets) ||
+                                (clip.skeleton.names == motion::h36m_skeleton().names && clip.skeleton.offsets == motion::h36m_skeleton().offsets);
+    print_held_out_errors(fc, split.truth, field_skeleton ? "mm" : "skeleton units");
+  }
+  if (!figure_path.empty()) {
+    const std::string file = std::filesystem::path(in_path).filename().string();
+    const std::string model_file = std::filesystem::path(ckpt_path).filename().string();
+    const std::string title = file + (hold_out ? ": the held-out second after frame " + std::to_string(last) + ", ground truth vs "
+                                               : ": the second after the clip, predicted by ") +
+                              model_file + " (" + model.kind + ")";
+    io::write_file_atomic(figure_path, forecast_figure(fc, hold_out ? &split.truth : nullptr, title,
+                                                       lower_extension(figure_path) == ".html"));
+    std::cerr << "wrote " << core::shown_path(figure_path) << " (figure)\n";
+  }
   if (out_path.empty()) {
-    std::cout << motion::format_csv_motion(motion::clip_to_csv(out));
+    if (!hold_out) std::cout << motion::format_csv_motion(motion::clip_to_csv(out));
   } else if (lower_extension(out_path) == ".bvh") {
     const motion::Clip both = join_clips(fc.observed, fc.predicted);
     motion::write_bvh(out_path, motion::bvh_from_clip(both, out_path));
     std::cerr << "wrote " << core::shown_path(out_path) << " (BVH, 25 Hz, " << both.frames << " frames): frames 1-" << fc.observed.frames
-              << " are the observed last second of " << in_path << ", frame " << fc.observed.frames + 1 << " (t = "
+              << (hold_out ? " are the observed second (before the held-out one) of " : " are the observed last second of ") << in_path << ", frame " << fc.observed.frames + 1 << " (t = "
               << static_cast<double>(fc.observed.frames) / 25.0 << " s; 1-based, as viewers count) is the first predicted frame\n";
   } else if (lower_extension(out_path) == ".txt") {
     motion::write_expmap_text(out_path, motion::clip_to_expmap(out));

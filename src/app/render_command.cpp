@@ -112,7 +112,7 @@ int cmd_render(const Args& args) {
   flags.add("data", "data folder: the unpacked root (holding h36m/ and cmu/) or the dataset folder itself");
   flags.add("action", "action name", "walking");
   flags.add("sequence", "srnn8 test sequence 0..7 (draw order)", "0");
-  flags.add("model", "zero-velocity, or a checkpoint FILE[:deterministic|:seed=N] (docs/training.md); default zero-velocity, "
+  flags.add("model", "zero-velocity, a checkpoint FILE[:deterministic|:seed=N] or a weights blob M.rcb (docs/training.md); default zero-velocity, "
             "or none with --bvh", "");
   flags.add("every-ms", "spacing of the shown frames (multiple of 40)", "160");
   flags.add("observed", "observed frames shown before the prediction", "3");

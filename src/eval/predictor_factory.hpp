@@ -1,5 +1,6 @@
 // Turns the --model argument of `reschunk eval` / `reschunk render` into a Predictor.
-// Known: "zero-velocity" and trained checkpoints (eval/checkpoint_predictor.hpp); a spec that no
+// Known: "zero-velocity", trained checkpoints (eval/checkpoint_predictor.hpp) and weights blobs
+// run by the inference core (eval/blob_predictor.hpp); a spec that no
 // branch recognises is an rc::Error "unknown model". New kinds of model are one more branch.
 #pragma once
 

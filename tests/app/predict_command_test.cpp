@@ -159,6 +159,82 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   EXPECT_NE(r.output.find("needs at least 49 frames"), std::string::npos) << r.output;
 }
 
+// A weights blob as --checkpoint runs the inference core and predicts what the checkpoint
+// predicts (to float32 rounding: the exact rule, 20 x err + 1e-6 x max, is held on the golden
+// bundles in tests/eval/blob_predictor_test.cpp); --hold-out predicts from the clip without its
+// last second (the same numbers as predicting from that shorter clip) and scores against it;
+// --figure draws it; files that are neither format are refused by name.
+TEST(PredictCommand, BlobRunsTheInferenceCoreAndHoldOutScoresTheLastSecond) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  run::RunConfig cfg = run::default_run_config("h36m");
+  cfg.model.hidden = 8;
+  cfg.model.encoder_hidden = 8;
+  cfg.model.encoder_mlp_hidden = 8;
+  model::ResChunk m(cfg.model, 5);
+  core::Bundle f;
+  run::put_model(f, cfg, m, run::kKindModel);
+  const std::string ckpt = dir.file("m.ckpt"), blob = dir.file("m.rcb");
+  io::write_checkpoint_file(ckpt, f);
+  CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string clip = dir.write("clip.txt", expmap_clip(120, 99));  // 120 frames at 50 Hz
+  const std::string head = dir.write("head.txt", expmap_clip(70, 99));   // its first 70 frames
+
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", clip, "--out", dir.file("blob.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("inference core (rc_predict, src/infer) on weights blob version"), std::string::npos) << r.output;
+  r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", clip, "--out", dir.file("ckpt.csv"), "--deterministic"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const motion::CsvTable a = motion::read_csv_motion(dir.file("blob.csv")), b = motion::read_csv_motion(dir.file("ckpt.csv"));
+  ASSERT_EQ(a.data.size(), b.data.size());
+  double worst = 0, largest = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) {
+    worst = std::max(worst, std::fabs(a.data[i] - b.data[i]));
+    largest = std::max(largest, std::fabs(b.data[i]));
+  }
+  EXPECT_LE(worst, 1e-5 * largest) << "blob vs checkpoint";
+
+  // --hold-out: frames 70..119 are the truth, the model observes frames 21, 23, ..., 69.
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", clip, "--hold-out", "--out", dir.file("held.csv"), "--figure",
+                         dir.file("held.svg")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("frames 21-69"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ground truth = frames 71-119"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| mpjpe (mm) | 80 ms | 160 ms | 320 ms | 400 ms | 560 ms | 1000 ms | mean of 25 frames |"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("| zero-velocity |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("predict held_out mpjpe_mm_1000="), std::string::npos) << r.output;
+  EXPECT_NE(read_all(dir.file("held.svg")).find("ground truth (held out)"), std::string::npos);
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", head, "--out", dir.file("head.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_all(dir.file("held.csv")), read_all(dir.file("head.csv")));
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", head, "--figure", dir.file("head.svg"), "--out", dir.file("x.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(read_all(dir.file("head.svg")).find("last observed frame (no ground truth after the clip)"), std::string::npos);
+
+  // Too short to hold a second out; neither format; a CMU blob for an H3.6M clip.
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", head, "--hold-out"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("head.txt: 70 frames at 50 Hz; --hold-out keeps the last 50 frames as ground truth"), std::string::npos) << r.output;
+  const std::string junk = dir.write("junk.rcb", "RCBL");
+  r = run_reschunk(dir, {"predict", "--checkpoint", junk, "--input", clip});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("junk.rcb: neither a checkpoint"), std::string::npos) << r.output;
+  std::string bytes = read_all(blob);
+  bytes[bytes.size() - 20] = static_cast<char>(bytes[bytes.size() - 20] ^ 1);
+  const std::string corrupt = dir.write("corrupt.rcb", bytes);
+  r = run_reschunk(dir, {"predict", "--checkpoint", corrupt, "--input", clip});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("corrupt.rcb: the weights blob fails validation"), std::string::npos) << r.output;
+  const std::string shipped = source_dir() + "/docs/models/cmu.rcb";
+  if (std::filesystem::exists(shipped)) {
+    r = run_reschunk(dir, {"predict", "--checkpoint", shipped, "--input", clip});
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("is not the CMU skeleton"), std::string::npos) << r.output;
+  }
+}
+
 TEST(ExportImportCommands, OracleBundleRoundTrip) {
   RC_REQUIRE_BINARY();
   const std::string bundle = shared_dir() + "/oracle/bundles/tiny.tns";

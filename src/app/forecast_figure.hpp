@@ -1,0 +1,19 @@
+// The figure of `reschunk predict --figure`: the last observed frames of a clip, then the second
+// after it at the paper's horizons (80, 160, 320, 400, 560, 1000 ms), prediction (red) against the
+// held-out ground truth (green) when there is one (`--hold-out`), else against the last observed
+// pose (zero velocity: there is no ground truth after the end of a clip). Stick figures by FK on
+// the clip's skeleton, root translation dropped, root orientation kept (as `reschunk render`).
+#pragma once
+
+#include <string>
+
+#include "app/clip_forecast.hpp"
+#include "motion/clip.hpp"
+
+namespace rc::app {
+
+// truth: 25 Hz frames after the observed second (at least 25), or null. SVG document text, or an
+// HTML page with the SVG inline when `html`.
+std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, bool html);
+
+}  // namespace rc::app
