@@ -3,7 +3,10 @@
 #
 #   make              library + build/reschunk
 #   make test         everything above + build/reschunk_tests, then runs the whole suite
-#   make demo         build, then run the built-in demo job
+#   make demo         build, then the main job: the shipped CMU model (docs/models/cmu.rcb) predicts
+#                     the held-out second of the shipped clip (docs/examples/cmu_walking.txt), prints
+#                     its mpjpe and writes build/demo/cmu_walking.svg (no data folder needed)
+#   make demo-train   build, then train a small model on built-in synthetic motion (reschunk demo)
 #   NATIVE=0          portable build (no -march=native)
 #   WERROR=1          warnings are errors (CI)
 #   DEBUG=1           -O0 -g with sanitizers
@@ -114,7 +117,7 @@ ifneq ($(ARCH),)
   GTEST_LIBS    := $(GTEST_LIB)
 endif
 
-.PHONY: all test demo clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke
+.PHONY: all test demo demo-train clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke
 all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
@@ -190,6 +193,11 @@ cross-test cross-build cross-run cross-tools:
 endif
 
 demo: $(APP)
+	@mkdir -p $(BUILD)/demo
+	$(APP) predict --checkpoint docs/models/cmu.rcb --input docs/examples/cmu_walking.txt --hold-out \
+	  --figure $(BUILD)/demo/cmu_walking.svg --out $(BUILD)/demo/cmu_walking_predicted.txt
+
+demo-train: $(APP)
 	$(APP) demo
 
 bench: $(APP)

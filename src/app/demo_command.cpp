@@ -1,4 +1,4 @@
-// `reschunk demo` (and `make demo`): the built-in default job, no files needed. Trains a small
+// `reschunk demo` (and `make demo-train`): the synthetic training demo, no files needed. Trains a small
 // ResChunk on procedurally generated periodic motion (train/synthetic_motion.hpp) for about a
 // minute on two cores, evaluates held-out sequences against zero velocity in mm (FK on the
 // synthetic stick figure), prints the tables and writes OUT/prediction.svg (ground truth vs

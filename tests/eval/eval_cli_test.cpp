@@ -60,4 +60,34 @@ TEST(EvalCliRealData, RenderWritesSvg) {
   EXPECT_NE(doc.find("h36m eating, srnn8 sequence 2"), std::string::npos);
 }
 
+// A weights blob as --model (the shipped CMU model): run by the inference core, the model name
+// says so; refused for a dataset of another joint count before any data is read.
+TEST(EvalCli, BlobModelOfTheWrongDatasetFailsClearly) {
+  RC_REQUIRE_PATH(rc::testing::bin_path());
+  const std::string blob = rc::testing::source_dir() + "/docs/models/cmu.rcb";
+  RC_REQUIRE_PATH(blob);
+  rc::testing::TempDir t;
+  std::string out;
+  EXPECT_EQ(run("eval --dataset h36m --data \"" + t.path() + "\" --model \"" + blob + "\"", t, &out), 2);
+  EXPECT_NE(out.find("has 24 joints but h36m has 21"), std::string::npos) << out;
+  const std::string text = t.write("notes.rcb", "not a model\n");
+  EXPECT_EQ(run("eval --dataset cmu --data \"" + t.path() + "\" --model \"" + text + "\"", t, &out), 2);
+  EXPECT_NE(out.find("neither a checkpoint"), std::string::npos) << out;
+}
+
+TEST(EvalCliRealData, BlobModelEvaluatesAndRenders) {
+  RC_REQUIRE_PATH(rc::testing::bin_path());
+  RC_REQUIRE_PATH(rc::testing::data_dir() + "/cmu");
+  const std::string blob = rc::testing::source_dir() + "/docs/models/cmu.rcb";
+  RC_REQUIRE_PATH(blob);
+  rc::testing::TempDir t;
+  std::string out;
+  ASSERT_EQ(run("eval --dataset cmu --data \"" + rc::testing::data_dir() + "\" --metric mpjpe_mm --model \"" + blob + "\"", t, &out), 0) << out;
+  EXPECT_NE(out.find("inference core (rc_predict"), std::string::npos) << out;
+  EXPECT_NE(out.find("| walking |"), std::string::npos) << out;
+  const std::string svg = t.file("fig.svg");
+  ASSERT_EQ(run("render --dataset cmu --data \"" + rc::testing::data_dir() + "\" --action walking --model \"" + blob + "\" --out \"" + svg + "\"", t, &out), 0) << out;
+  EXPECT_EQ(rc::testing::read_all(svg).rfind("<?xml", 0), 0u);
+}
+
 }  // namespace

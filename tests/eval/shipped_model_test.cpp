@@ -1,0 +1,130 @@
+// Golden regression test of the shipped CMU model docs/models/cmu.rcb on real motion: four
+// windows of the shipped test-split clip docs/examples/cmu_walking.txt (no data folder needed).
+// The expected pred_1 and mpjpe_mm values (shipped_cmu_golden.inc) were computed by the PyTorch
+// oracle from the same checkpoint (data_tools/oracle_shipped_golden.py, run by
+// data_tools/record_shipped_model.sh; provenance in the .inc), not by this code. Tolerance: the
+// oracle's rule, max |actual - golden| <= 20 x err + 1e-6 x max (docs/numerics.md), err being how
+// far float32 rounding alone moves the quantity (oracle float32 vs float64). It holds for any
+// correct float32 evaluation of the model, so it holds for a blob of either format version.
+// A replaced blob needs new numbers: data_tools/record_shipped_model.sh CHECKPOINT.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/motion_cli.hpp"
+#include "eval/blob_predictor.hpp"
+#include "eval/metrics.hpp"
+#include "eval/predictor_factory.hpp"
+#include "motion/clip.hpp"
+#include "motion/dataset.hpp"
+#include "motion/skeleton.hpp"
+#include "support/paths.hpp"
+
+namespace rc::testing::shipped {
+#include "shipped_cmu_golden.inc"
+}  // namespace rc::testing::shipped
+
+namespace rc::testing {
+namespace {
+
+namespace g = shipped;
+
+std::string blob_path() { return source_dir() + "/docs/models/cmu.rcb"; }
+std::string clip_path() { return source_dir() + "/docs/examples/cmu_walking.txt"; }
+const char* kRerecord = " (if docs/models/cmu.rcb was replaced on purpose: data_tools/record_shipped_model.sh CHECKPOINT)";
+
+// The observed windows [kWindows, 72, 25]: clip lines start, start + 2, ..., start + 48 (50 Hz
+// text, every second line = 25 Hz), the 24 modelled joints.
+core::Tensor observed_windows(const motion::Clip& clip) {
+  const std::vector<int>& used = motion::cmu_used_joints();
+  core::Tensor x({g::kWindows, g::kNodes, 25});
+  for (int w = 0; w < g::kWindows; ++w)
+    for (int t = 0; t < 25; ++t)
+      for (size_t j = 0; j < used.size(); ++j)
+        for (int c = 0; c < 3; ++c)
+          x[(int64_t(w) * g::kNodes + int64_t(3 * j) + c) * 25 + t] =
+              static_cast<float>(clip.rotation(g::kStarts[w] + 2 * t, used[j])[size_t(c)]);
+  return x;
+}
+
+// mpjpe_mm of predicted frame k of window w (protocols.md 4: all 38 joints, root zeroed; values
+// the model does not predict taken from the last observed frame, as the evaluator fills them).
+double window_mpjpe(const motion::Clip& clip, const core::Tensor& pred, int w, int k) {
+  const std::vector<int>& used = motion::cmu_used_joints();
+  auto full = [&](int64_t line) {
+    std::vector<double> v(117);
+    for (int c = 0; c < 3; ++c) v[size_t(c)] = clip.root_position[size_t(line)][size_t(c)];
+    for (int j = 0; j < 38; ++j)
+      for (int c = 0; c < 3; ++c) v[size_t(3 + 3 * j + c)] = clip.rotation(line, j)[size_t(c)];
+    return v;
+  };
+  const std::vector<double> gt = full(g::kStarts[w] + 50 + 2 * k);
+  std::vector<double> p = full(g::kStarts[w] + 48);
+  for (size_t j = 0; j < used.size(); ++j)
+    for (int c = 0; c < 3; ++c)
+      p[size_t(3 + 3 * used[j] + c)] = pred[(int64_t(w) * g::kNodes + int64_t(3 * j) + c) * 25 + k];
+  const motion::Skeleton& s = motion::cmu_skeleton();
+  return eval::mean_joint_distance(eval::positions_root_zeroed(s, gt.data()), eval::positions_root_zeroed(s, p.data()));
+}
+
+TEST(ShippedCmuModel, MatchesTheOraclesPredictionAndMpjpeOnTheShippedClip) {
+  RC_REQUIRE_PATH(blob_path());
+  const motion::Clip clip = motion::load_clip(clip_path(), motion::ClipFormat::Auto);
+  ASSERT_EQ(clip.num_joints(), 38);
+  ASSERT_GE(clip.frames, g::kStarts[g::kWindows - 1] + 99);
+  // Through the --model factory, as `reschunk eval --model docs/models/cmu.rcb` loads it.
+  auto model = eval::make_predictor(blob_path(), motion::DatasetId::cmu);
+  ASSERT_NE(model->name().find("inference core"), std::string::npos) << model->name();
+  ASSERT_EQ(model->observed_frames(), 25);
+  const core::Tensor pred = model->predict(observed_windows(clip), 25);
+  ASSERT_EQ(pred.shape(), (core::Shape{g::kWindows, g::kNodes, 25}));
+
+  const double tol_pred = 20.0 * g::kErrPred + 1e-6 * g::kMaxPred;
+  const double tol_mpjpe = 20.0 * g::kErrMpjpe + 1e-6 * g::kMaxMpjpe;
+  double worst_pred = 0.0, worst_mpjpe = 0.0;
+  for (int w = 0; w < g::kWindows; ++w)
+    for (int h = 0; h < g::kHorizons; ++h) {
+      const int k = g::kHorizonFrames[h];
+      for (int n = 0; n < g::kNodes; ++n) {
+        const double a = pred[(int64_t(w) * g::kNodes + n) * 25 + k], e = g::kPred1[w][h][n];
+        worst_pred = std::max(worst_pred, std::fabs(a - e));
+        EXPECT_NEAR(a, e, tol_pred) << "pred_1 window " << w << " (clip line " << g::kStarts[w] << ") frame " << k << " node " << n
+                                    << kRerecord;
+      }
+      const double m = window_mpjpe(clip, pred, w, k);
+      worst_mpjpe = std::max(worst_mpjpe, std::fabs(m - g::kMpjpeMm[w][h]));
+      EXPECT_NEAR(m, g::kMpjpeMm[w][h], tol_mpjpe) << "mpjpe_mm window " << w << " at " << (k + 1) * 40 << " ms" << kRerecord;
+    }
+  std::printf("[shipped] pred_1: max |core - oracle| %.3g (tolerance %.3g); mpjpe_mm: max deviation %.3g mm (tolerance %.3g)\n",
+              worst_pred, tol_pred, worst_mpjpe, tol_mpjpe);
+}
+
+// `reschunk predict --hold-out` on the shipped files (what `make demo` runs) observes the last
+// golden window (clip lines 51 ... 99) and prints its 1000 ms mpjpe with two decimals.
+TEST(ShippedCmuModel, TheDemoCommandPrintsTheOraclesMpjpe) {
+  RC_REQUIRE_PATH(blob_path());
+  RC_REQUIRE_BINARY();
+  ASSERT_EQ(g::kStarts[g::kWindows - 1] + 99, 150) << "the demo window is the clip's last 100 lines";
+  TempDir dir;
+  const CliResult r = run_reschunk(dir, {"predict", "--checkpoint", blob_path(), "--input", clip_path(), "--hold-out", "--figure",
+                                         dir.file("demo.svg")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("inference core (rc_predict"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frames 51-99"), std::string::npos) << r.output;
+  const size_t at = r.output.find("predict held_out mpjpe_mm_1000=");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double printed = std::stod(r.output.substr(at + std::string("predict held_out mpjpe_mm_1000=").size()));
+  // The oracle's rule plus half a unit of the second printed decimal.
+  const double tol = 20.0 * g::kErrMpjpe + 1e-6 * g::kMaxMpjpe + 0.005;
+  EXPECT_NEAR(printed, g::kMpjpeMm[g::kWindows - 1][g::kHorizons - 1], tol) << r.output << kRerecord;
+  const std::string svg = read_all(dir.file("demo.svg"));
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("ground truth (held out)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rc::testing
