@@ -211,9 +211,11 @@ void Trainer::load(const core::Bundle& f) {
   const run::RunConfig stored = run::checkpoint_config(f);
   if (f.text("kind") != run::kKindTraining)
     rc::fail(src + ": a weights-only checkpoint (kind " + core::quote_untrusted(f.text("kind")) + ") cannot be resumed; use it with predict / eval");
-  // Everything that shapes the trajectory must match; run-length options may change.
+  // Everything that shapes the trajectory must match; run-length options may change, and so
+  // may the learning rate: resuming with another --lr is one stage of a step schedule.
   run::RunConfig a = stored, b = cfg_;
   for (run::RunConfig* c : {&a, &b}) {
+    c->train.lr = 0;
     c->train.epochs = 1;
     c->train.max_steps = 0;
     c->train.time_limit_s = 0;
@@ -225,6 +227,7 @@ void Trainer::load(const core::Bundle& f) {
   if (!diff.empty()) rc::fail(src + ": checkpoint was written by a run with another configuration: " + diff);
 
   run::load_model_state(f, *model_);
+  resumed_from_lr_ = stored.train.lr;
 
   const int64_t step = f.i64_scalar("progress/step");
   const int64_t adam_steps = f.i64_scalar("adam/step_count");
@@ -324,7 +327,9 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
   if (fs::exists(best_path) && resumed) s.best_checkpoint = best_path;
   out << "training " << opt.dataset << " (" << opt.protocol << " protocol), " << tr.config().model.summary() << "\n"
       << "  batch " << opt.batch << ", " << tr.steps_per_epoch() << " steps per epoch, up to " << planned << " steps"
-      << (resumed ? ", resumed at step " + std::to_string(first_step) : std::string()) << "\n";
+      << (resumed ? ", resumed at step " + std::to_string(first_step) : std::string()) << ", lr " << opt.lr;
+  if (resumed && tr.resumed_from_lr() != opt.lr) out << " (the checkpoint's run used lr " << tr.resumed_from_lr() << ")";
+  out << "\n";
   out.flush();
 
   std::vector<double> step_seconds;  // this invocation's steps, for the median

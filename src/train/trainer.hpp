@@ -68,6 +68,9 @@ class Trainer {
   int64_t steps_per_epoch() const { return steps_per_epoch_; }
   int64_t epoch() const { return steps_ / steps_per_epoch_; }   // completed epochs
   double elapsed_s() const { return elapsed_s_; }               // training time (steps only), kept across resumes
+  // The learning rate the loaded checkpoint's run used (0 before load()): a resume may change
+  // the learning rate, one stage of a step schedule (docs/training.md "Resume").
+  double resumed_from_lr() const { return resumed_from_lr_; }
   void add_elapsed(double s) { elapsed_s_ += s; }
 
  private:
@@ -89,6 +92,7 @@ class Trainer {
   int64_t steps_ = 0;
   int64_t steps_per_epoch_ = 1;
   double elapsed_s_ = 0;
+  double resumed_from_lr_ = 0;
   EarlyStopping early_;
 };
 

@@ -39,9 +39,15 @@ TEST(TrainCommand, TrainsResumesAndRefuses) {
   for (const auto& row : train::read_log(run + "/log.csv")) train_rows += row.kind == "train";
   EXPECT_EQ(train_rows, 5);
 
-  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--lr", "0.1"});
+  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--seed", "9"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("another configuration"), std::string::npos) << r.output;
+
+  // The learning rate may change on resume: one stage of a step schedule.
+  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "6", "--lr", "1e-4"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed at step 5, lr 0.0001 (the checkpoint's run used lr "), std::string::npos) << r.output;
+  EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 6);
 
   const std::string bad = dir.write("bad.cfg", "dataset = synthetic\nhidden = wide\n");
   r = run_reschunk(dir, {"train", "--config", bad, "--out", dir.file("run2")});

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -81,6 +82,43 @@ TEST(Trainer, ResumeGivesTheIdenticalTrajectory) {
   Trainer fresh(cfg, data);
   EXPECT_NE(first_state_difference(a, fresh.save()), "");
   EXPECT_GT(losses_straight.front(), 0);
+}
+
+// A resume may change the learning rate (one stage of a step schedule). From the same state the
+// first step's Adam update is lr * m_hat / (sqrt(v_hat) + eps) with moments that do not depend on
+// lr (L2 decay is coupled into the gradient), so halving lr must halve every parameter's update.
+TEST(Trainer, ResumeWithAnotherLearningRateScalesTheUpdate) {
+  run::RunConfig cfg = small_config();
+  cfg.train.lr = 1e-2;
+  const TrainData data = load_train_data(cfg, "");
+  std::vector<uint8_t> bytes;
+  {
+    Trainer first(cfg, data);
+    for (int i = 0; i < 2; ++i) first.step();
+    bytes = io::encode_checkpoint(first.save());
+  }
+  const core::Bundle start = io::decode_checkpoint(bytes, "run/last.ckpt");
+  run::RunConfig half = cfg;
+  half.train.lr = 5e-3;
+  Trainer same_lr(cfg, data), half_lr(half, data);
+  same_lr.load(start);
+  half_lr.load(start);
+  EXPECT_EQ(same_lr.resumed_from_lr(), 1e-2);
+  EXPECT_EQ(half_lr.resumed_from_lr(), 1e-2);
+  EXPECT_EQ(same_lr.step().loss, half_lr.step().loss);  // same state, same batch, same noise
+  const core::Bundle a = same_lr.save(), b = half_lr.save();
+  int64_t moved = 0;
+  for (auto& [param, var] : same_lr.model().named_parameters()) {  // parameters, not BatchNorm buffers
+    const std::string name = "model/" + param;
+    const core::Tensor &p0 = start.f32(name), &pa = a.f32(name), &pb = b.f32(name);
+    for (int64_t i = 0; i < p0.numel(); ++i) {
+      const double da = static_cast<double>(pa[i]) - p0[i], db = static_cast<double>(pb[i]) - p0[i];
+      // Each new value is rounded to float once: half an ulp of a value below 4 in magnitude.
+      ASSERT_NEAR(db, 0.5 * da, 1e-6) << name << "[" << i << "]";
+      moved += std::abs(da) > 1e-4;
+    }
+  }
+  EXPECT_GT(moved, 1000);  // the step really moved the parameters
 }
 
 TEST(Trainer, SameNumbersForAnyThreadCount) {
