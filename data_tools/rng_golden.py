@@ -67,6 +67,18 @@ class Xoshiro:
                 return v
 
 
+def counter_bits(key, i):
+    """Element i of a counter stream (docs/rng.md "Counter streams")."""
+    z = (key + (i + 1) * 0x9E3779B97F4A7C15) & M64
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M64
+    return z ^ (z >> 31)
+
+
+def counter_uniform(key, i):
+    return np.float32((counter_bits(key, i) >> 40) * 2.0 ** -24)
+
+
 def main():
     for seed in (0, 42):
         g = Xoshiro(seed)
@@ -79,6 +91,14 @@ def main():
     print("seed 7 gumbel:", ["%.9g" % g.gumbel() for _ in range(4)])
     g = Xoshiro(3)
     print("seed 3 below(10) x10, below(2^40) x2:", [g.below(10) for _ in range(10)], [g.below(1 << 40) for _ in range(2)])
+    print("counter_bits(42, 0..2):", [counter_bits(42, i) for i in range(3)])
+    key = Xoshiro(5).next()  # the key a mask drawn first from Rng(5) gets
+    p = np.float32(0.3)
+    keep = np.float32(1.0) / (np.float32(1.0) - p)
+    print("Rng(5) key %d, dropout p=0.3 mask 0..11:" % key,
+          ["%.9g" % (keep if counter_uniform(key, i) >= p else 0.0) for i in range(12)])
+    print("Rng(5) key, gumbel 0..3:",
+          ["%.9g" % -np.log(np.float32(1e-10) - np.log(counter_uniform(key, i) + np.float32(1e-10))) for i in range(4)])
 
 
 if __name__ == "__main__":

@@ -69,9 +69,10 @@ float Rng::normal() {
 }
 
 // Eq. 6 noise, in float32 as the reference computes -log(eps - log(U + eps)).
-float Rng::gumbel(double eps) {
+float Rng::gumbel(double eps) { return gumbel_of_uniform(uniform(), eps); }
+
+float Rng::gumbel_of_uniform(float u, double eps) {
   const float e = static_cast<float>(eps);
-  const float u = uniform();
   const float inner = std::log(u + e);
   return -std::log(e - inner);
 }

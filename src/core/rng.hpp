@@ -29,6 +29,8 @@ class Rng {
   float gumbel(double eps = 1e-10);
   bool bernoulli(float p);
   uint64_t below(uint64_t n);    // uniform integer in [0, n), by rejection (unbiased)
+  // gumbel()'s transform of one uniform U: -log(eps - log(U + eps)) in float32.
+  static float gumbel_of_uniform(float u, double eps = 1e-10);
 
   std::array<uint64_t, 4> state() const { return s_; }   // for checkpoints
   void set_state(const std::array<uint64_t, 4>& s) { s_ = s; }

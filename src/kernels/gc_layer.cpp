@@ -4,12 +4,16 @@
 
 #include "kernels/activations.hpp"
 #include "kernels/batch_norm.hpp"
+#include "kernels/fast_math.hpp"
 #include "kernels/graph_conv.hpp"
 
 namespace rc::kernels {
+namespace {
+constexpr int64_t kGrain = int64_t(1) << 14;
+}  // namespace
 
 void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
-                      const GcLayerWeights& w, bool training, const float* mask, float* S, float* xhat,
+                      const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
                       float* invstd, float* y, float* result) {
   const int64_t n = batch * nodes * out;
   // Eq. 1: z = att (h W) + bias, written into xhat's buffer and normalised there in place
@@ -17,24 +21,37 @@ void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nod
   // flatBN over the B rows of K*out columns, then tanh in place
   batch_norm_forward(ex, xhat, batch, nodes * out, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, training,
                      w.bn_eps, w.bn_momentum, xhat, y, invstd);
-  tanh_forward(ex, y, y, n);
-  if (mask) dropout_forward(ex, y, mask, result, n);
+  if (!drop) {
+    tanh_forward(ex, y, result, n);
+    return;
+  }
+  // tanh and dropout in one sweep: result = tanh(u) * mask_i, the products of tanh_forward then
+  // dropout_forward with the drawn mask
+  const DropoutKey d = *drop;
+  for_range(ex, n, kGrain, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) result[i] = tanh_f32(y[i]) * dropout_factor(d, i);
+  });
 }
 
 size_t gc_layer_backward_scratch(int64_t batch, int64_t nodes, int64_t out) {
   return size_t(batch * nodes * out) + graph_conv_backward_scratch(batch, nodes, out);
 }
 
-void gc_layer_backward(const Exec& ex, const float* dresult, const float* mask, const float* y, const float* xhat,
+void gc_layer_backward(const Exec& ex, const float* dresult, const DropoutKey* drop, const float* y, const float* xhat,
                        const float* invstd, const float* S, const float* h, int64_t batch, int64_t nodes,
                        int64_t in, int64_t out, const GcLayerWeights& w, bool training, const GcLayerGrads& g,
                        float* scratch) {
   const int64_t n = batch * nodes * out;
   float* du = scratch;  // d tanh input, then (in place) d GraphConv output
-  // dropout then tanh: du = (dresult * mask) (1 - y^2)
-  if (mask) {
-    dropout_backward(ex, dresult, mask, du, false, n);
-    tanh_backward(ex, du, y, du, false, n);
+  // dropout then tanh: du = (dresult * mask_i) (1 - y^2), in one sweep with the mask regenerated
+  if (drop) {
+    const DropoutKey d = *drop;
+    for_range(ex, n, kGrain, [&](int64_t b, int64_t e) {
+      for (int64_t i = b; i < e; ++i) {
+        const float g = dresult[i] * dropout_factor(d, i);
+        du[i] = g * (1.0f - y[i] * y[i]);
+      }
+    });
   } else {
     tanh_backward(ex, dresult, y, du, false, n);
   }

@@ -2,15 +2,19 @@
 //   z = att (h W) + bias            GraphConv, Eq. 1        (graph_conv.hpp)
 //   u = flatBN(z)                   BatchNorm over the K*b (node, feature) columns (batch_norm.hpp)
 //   y = tanh(u)                     (activations.hpp)
-//   out = y * mask                  dropout; mask null = identity (eval, p = 0)
+//   out = y * mask                  dropout; drop null = identity (eval, p = 0); the mask is
+//                                   generated from its key in the sweep that applies it
+//                                   (dropout_mask.hpp), forward and backward, never stored
 // One forward and one backward that call those kernels in order over caller-owned buffers, so a
-// layer keeps only S, xhat, invstd (and y when masked) for its backward and allocates nothing.
+// layer keeps only S and invstd for its backward (nn/gc_block.cpp recomputes xhat and y) and
+// allocates nothing. With dropout, tanh and the mask are one sweep forward and one backward.
 // nn::gc_layer_composite chains the separate ops; the tests require both to agree.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/dropout_mask.hpp"
 #include "kernels/exec.hpp"
 
 namespace rc::kernels {
@@ -25,9 +29,10 @@ struct GcLayerWeights {
 };
 
 // h [B,K,in] -> out [B,K,out]. S and xhat: [B*K*out] each (xhat also holds z on the way);
-// invstd [K*out] or null; y [B*K*out]: tanh output; out may equal y when mask is null.
+// invstd [K*out] or null; y [B*K*out]: the BN output, then (drop null) the tanh output in place;
+// result may equal y (it always may: the dropout sweep is elementwise in place).
 void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
-                      const GcLayerWeights& w, bool training, const float* mask, float* S, float* xhat,
+                      const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
                       float* invstd, float* y, float* result);
 
 // Floats of `scratch` gc_layer_backward needs.
@@ -38,8 +43,9 @@ struct GcLayerGrads {
   float* dweight = nullptr, * datt = nullptr, * dbias = nullptr, * dbn_weight = nullptr, * dbn_bias = nullptr;
 };
 
-// From dresult [B,K,out] and what the forward kept; every non-null gradient is accumulated.
-void gc_layer_backward(const Exec& ex, const float* dresult, const float* mask, const float* y, const float* xhat,
+// From dresult [B,K,out], the tanh output y, xhat, invstd, S, h; every non-null gradient is
+// accumulated. drop: the forward's dropout key (null = none).
+void gc_layer_backward(const Exec& ex, const float* dresult, const DropoutKey* drop, const float* y, const float* xhat,
                        const float* invstd, const float* S, const float* h, int64_t batch, int64_t nodes,
                        int64_t in, int64_t out, const GcLayerWeights& w, bool training, const GcLayerGrads& g,
                        float* scratch);

@@ -6,13 +6,19 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "kernels/dropout_mask.hpp"
 #include "kernels/edge_sampling.hpp"
+#include "nn/exec.hpp"
 
 namespace rc::model {
 
 core::Tensor draw_gumbel(const core::Shape& shape, core::Rng& rng, double eps) {
   core::Tensor g(shape);
-  for (int64_t i = 0; i < g.numel(); ++i) g[i] = rng.gumbel(eps);
+  const uint64_t key = rng.next_u64();
+  float* v = g.data();
+  kernels::for_range(nn::pool_exec(), g.numel(), int64_t(1) << 12, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) v[i] = core::Rng::gumbel_of_uniform(kernels::counter_uniform(key, i), eps);
+  });
   return g;
 }
 

@@ -12,7 +12,9 @@
 
 namespace rc::model {
 
-// Gumbel(0,1) noise of `shape`, one rng.gumbel(eps) per element in row-major order.
+// Gumbel(0,1) noise of `shape`: one key = rng.next_u64(), then element i is
+// Rng::gumbel_of_uniform(u_i, eps) with u_i from the counter stream of that key
+// (kernels/dropout_mask.hpp, docs/rng.md), drawn on the thread pool.
 core::Tensor draw_gumbel(const core::Shape& shape, core::Rng& rng, double eps);
 // logits, noise [B, E, types] -> sample [B, E, types].
 core::Tensor gumbel_softmax(const core::Tensor& logits, const core::Tensor& noise, float tau, bool hard);

@@ -10,13 +10,8 @@
 #include "kernels/activations.hpp"
 #include "kernels/dropout_mask.hpp"
 #include "nn/exec.hpp"
-#include "nn/scratch.hpp"
 
 namespace rc::nn {
-namespace {
-constexpr int64_t kElementGrain = int64_t(1) << 15;  // elements per range of the mask loops
-}  // namespace
-
 ad::Var add(const ad::Var& a, const ad::Var& b) {
   core::check_same_shape(a.shape(), b.shape(), "nn::add");
   core::Tensor y(a.shape());
@@ -69,12 +64,12 @@ bool dropout_active(float p, bool training) {
 
 float dropout_keep_scale(float p) { return 1.0f / (1.0f - p); }
 
-void draw_dropout_mask(float p, core::Rng& rng, float* mask, int64_t n) { kernels::dropout_draw_mask(p, rng, mask, n); }
+kernels::DropoutKey draw_dropout_key(float p, core::Rng& rng) { return kernels::make_dropout_key(rng.next_u64(), p); }
 
 core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng) {
   if (!dropout_active(p, training)) return core::Tensor();
   core::Tensor m(shape);
-  kernels::dropout_draw_mask(p, rng, m.data(), m.numel());
+  kernels::dropout_draw_mask(pool_exec(), draw_dropout_key(p, rng), m.data(), m.numel());
   return m;
 }
 
@@ -96,32 +91,18 @@ ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask) {
 
 ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng) {
   if (!dropout_active(p, training)) return x;  // identity: no copy, no tape entry
-  // Same draws and products as dropout_with_mask(x, dropout_mask(...)); the float mask is a
-  // temporary and the tape keeps one byte per element (the kept scale is one constant).
-  const int64_t n = x.numel();
+  // Same draws and products as dropout_with_mask(x, dropout_mask(...)), the mask generated in the
+  // sweep that applies it; the tape keeps its key and regenerates it for the backward.
+  const kernels::DropoutKey d = draw_dropout_key(p, rng);
   core::Tensor y(x.shape());
+  kernels::dropout_apply(pool_exec(), d, x.value().data(), y.data(), y.numel());
   const bool rec = ad::needs_grad({&x});
-  auto kept = rec ? core::make_recycled_shared<core::RecycledVector<uint8_t>>(size_t(n)) : nullptr;
-  {
-    ScratchLease mask{static_cast<size_t>(n)};
-    kernels::dropout_draw_mask(p, rng, mask.data(), n);
-    kernels::dropout_forward(pool_exec(), x.value().data(), mask.data(), y.data(), n);
-    if (rec)
-      kernels::for_range(pool_exec(), n, kElementGrain, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) (*kept)[size_t(i)] = mask.data()[i] != 0.0f;
-      });
-  }
   ad::Var out = ad::make_result(std::move(y), rec, "nn::dropout");
   if (!rec) return out;
-  ad::record(out, [xn = x.node(), kept, scale = dropout_keep_scale(p)](const ad::Node& o) {
+  ad::record(out, [xn = x.node(), d](const ad::Node& o) {
     if (!ad::wants_grad(xn)) return;
-    const int64_t m = o.value.numel();
-    ScratchLease mask{static_cast<size_t>(m)};
-    kernels::for_range(pool_exec(), m, kElementGrain, [&](int64_t b, int64_t e) {
-      for (int64_t i = b; i < e; ++i) mask.data()[i] = (*kept)[size_t(i)] ? scale : 0.0f;
-    });
     core::Tensor g(o.value.shape());
-    kernels::dropout_backward(pool_exec(), o.grad.data(), mask.data(), g.data(), false, m);
+    kernels::dropout_apply_backward(pool_exec(), d, o.grad.data(), g.data(), false, g.numel());
     ad::give_grad(xn, std::move(g));
   });
   return out;

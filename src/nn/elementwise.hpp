@@ -6,14 +6,16 @@
 
 #include "autodiff/var.hpp"
 #include "core/rng.hpp"
+#include "kernels/dropout_mask.hpp"
 
 namespace rc::nn {
 
 ad::Var add(const ad::Var& a, const ad::Var& b);   // a + b, same shape
 ad::Var elu(const ad::Var& x);                     // x > 0 ? x : exp(x) - 1; d = y > 0 ? 1 : y + 1
 ad::Var tanh(const ad::Var& x);                    // d = 1 - y^2
-// Train and p > 0: x * mask / (1 - p), mask from one rng.uniform() per element in row-major
-// order (kept if u >= p). Otherwise the identity (no draws).
+// Train and p > 0: x * mask_i, mask_i = 1/(1-p) if u_i >= p else 0, u_i from the counter-based
+// stream of one key = rng.next_u64() (kernels/dropout_mask.hpp, docs/rng.md). Otherwise the
+// identity (no draws). The tape keeps the key, not the mask.
 ad::Var dropout(const ad::Var& x, float p, bool training, core::Rng& rng);
 // x * mask for a given scale mask of x's shape (golden tests inject the oracle's masks).
 ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask);
@@ -23,7 +25,7 @@ core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core
 bool dropout_active(float p, bool training);
 // The kept elements' scale 1/(1-p), the same float dropout_draw_mask writes.
 float dropout_keep_scale(float p);
-// The scale mask into caller-owned memory (n floats), same draws as dropout_mask.
-void draw_dropout_mask(float p, core::Rng& rng, float* mask, int64_t n);
+// The key of one mask (one rng.next_u64()), as dropout and dropout_mask draw it; p in (0, 1).
+kernels::DropoutKey draw_dropout_key(float p, core::Rng& rng);
 
 }  // namespace rc::nn

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "kernels/activations.hpp"
 #include "kernels/batch_norm.hpp"
 #include "kernels/gc_layer.hpp"
 #include "kernels/graph_conv.hpp"
@@ -17,37 +18,33 @@
 namespace rc::nn {
 namespace {
 
-constexpr int64_t kElementGrain = int64_t(1) << 15;  // elements per range of the mask loops
-
-// What the fused layer keeps for its backward. Not the BN-normalised pre-activation xhat (one
-// more [B, K, b] tensor per layer): the backward recomputes it from S (recompute_xhat).
+// What the fused layer keeps for its backward: S and invstd. Not the BN-normalised
+// pre-activation xhat nor (with dropout) the tanh output y, one [B, K, b] tensor each per layer:
+// the backward recomputes both from S (recompute_xhat_y), and the dropout mask from its key.
 struct GcSaved {
   core::Tensor S;       // h W          [B, K, b]
   core::Tensor invstd;  // [K*b]
-  core::Tensor y;       // tanh output (only when dropout is active; else the output itself)
-  // Dropout: which elements were kept (1 byte each instead of a float scale mask; the scale
-  // 1/(1-p) is one constant, so the float mask is rebuilt exactly for the backward). Empty =
-  // identity.
-  core::RecycledVector<uint8_t> kept;
-  float keep_scale = 0.0f;
+  bool dropped = false;
+  kernels::DropoutKey drop;  // the mask's key (dropout_mask.hpp), when dropped
 };
 
-// xhat of the forward, again, into `xhat` [B*K*b]: z = att S + bias by the GraphConv kernel, then
+// xhat and the BN output u of the forward, again: z = att S + bias by the GraphConv kernel, then
 // the BatchNorm forward kernel (batch statistics in train mode, the running ones in eval mode),
-// so every value is the forward's bit for bit. Its running-statistic update and output go to
-// `scratch` (2 K*b + B*K*b floats): the layer's own statistics were updated once, in the forward.
-void recompute_xhat(const kernels::GcLayerWeights& w, const float* S, int64_t B, int64_t K, int64_t out,
-                    bool training, float* xhat, float* scratch) {
+// so every value is the forward's bit for bit; with `tanh_u`, u is replaced by y = tanh(u) with
+// the forward's kernel. xhat, u: [B*K*b] each; the running-statistic update goes to `scratch`
+// (2 K*b floats): the layer's own statistics were updated once, in the forward.
+void recompute_xhat_y(const kernels::GcLayerWeights& w, const float* S, int64_t B, int64_t K, int64_t out,
+                      bool training, bool tanh_u, float* xhat, float* u, float* scratch) {
   const int64_t channels = K * out;
   float* rm = scratch;
   float* rv = scratch + channels;
-  float* y_unused = scratch + 2 * channels;
   std::copy(w.running_mean, w.running_mean + channels, rm);
   std::copy(w.running_var, w.running_var + channels, rv);
   const kernels::Exec ex = pool_exec();
   kernels::graph_conv_propagate(ex, S, B, K, out, w.att, w.bias, xhat);
   kernels::batch_norm_forward(ex, xhat, B, channels, w.bn_weight, w.bn_bias, rm, rv, training, w.bn_eps,
-                              w.bn_momentum, xhat, y_unused, nullptr);
+                              w.bn_momentum, xhat, u, nullptr);
+  if (tanh_u) kernels::tanh_forward(ex, u, u, B * channels);
 }
 
 }  // namespace
@@ -79,10 +76,8 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
   const bool dropped = dropout_active(p_drop, training);
   auto saved = rec ? core::make_recycled_shared<GcSaved>() : nullptr;
-  // The float scale mask is a temporary (the tape keeps one byte per element, GcSaved::kept).
-  ScratchLease mask_lease(dropped ? size_t(n) : 0);
-  float* mask = mask_lease.data();
-  if (dropped) draw_dropout_mask(p_drop, rng, mask, n);
+  kernels::DropoutKey drop;
+  if (dropped) drop = draw_dropout_key(p_drop, rng);
   // xhat is a temporary (the backward recomputes it); so is S without a tape (docs/memory.md).
   ScratchLease tmp(rec ? size_t(n) : size_t(2 * n));
   float* xhat = tmp.data();
@@ -92,30 +87,18 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     saved->S = core::Tensor({B, K, out});
     saved->invstd = core::Tensor({K * out});
     S = saved->S.data(), invstd = saved->invstd.data();
+    saved->dropped = dropped;
+    saved->drop = drop;
   }
-  core::Tensor y({B, K, out});
-  core::Tensor result_value = dropped ? core::Tensor({B, K, out}) : core::Tensor();
-  kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? mask : nullptr, S, xhat,
-                            invstd, y.data(), dropped ? result_value.data() : y.data());
+  core::Tensor result_value({B, K, out});
+  kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? &drop : nullptr, S, xhat,
+                            invstd, result_value.data(), result_value.data());
   if (training) ++bn.buffers.num_batches_tracked;
-  if (dropped) {
-    if (rec) {
-      saved->y = std::move(y);
-      saved->kept.resize(size_t(n));
-      uint8_t* kept = saved->kept.data();
-      kernels::for_range(pool_exec(), n, kElementGrain, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) kept[i] = mask[i] != 0.0f;
-      });
-      saved->keep_scale = dropout_keep_scale(p_drop);
-    }
-  } else {
-    result_value = std::move(y);
-  }
   ad::Var result = ad::make_result(std::move(result_value), rec, op);
   if (!rec) return result;
   ad::record(result, [=, hn = h.node(), wn = gc.weight.node(), an = gc.att.node(), bn_ = gc.bias.node(),
                       gn = bn.weight.node(), betan = bn.bias.node()](const ad::Node& o) {
-    const bool masked = !saved->kept.empty();
+    const bool masked = saved->dropped;
     kernels::GcLayerWeights wb = w;
     wb.weight = wn->value.data(), wb.att = an->value.data(), wb.bn_weight = gn->value.data();
     kernels::GcLayerGrads g;
@@ -127,19 +110,14 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     g.dbn_weight = ptr(ad::grad_target(gn));
     g.dbn_bias = ptr(ad::grad_target(betan));
     const size_t bwd_floats = kernels::gc_layer_backward_scratch(B, K, out);
-    ScratchLease scratch(bwd_floats + (masked ? size_t(n) : 0) + size_t(2 * n + 2 * K * out));
-    float* mask_back = masked ? scratch.data() + bwd_floats : nullptr;
-    float* xhat_back = scratch.data() + bwd_floats + (masked ? size_t(n) : 0);
-    recompute_xhat(wb, saved->S.data(), B, K, out, training, xhat_back, xhat_back + n);
-    if (masked) {
-      const float keep = saved->keep_scale;
-      const uint8_t* kept = saved->kept.data();
-      kernels::for_range(pool_exec(), n, kElementGrain, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) mask_back[i] = kept[i] ? keep : 0.0f;
-      });
-    }
-    kernels::gc_layer_backward(pool_exec(), o.grad.data(), mask_back,
-                               masked ? saved->y.data() : o.value.data(), xhat_back, saved->invstd.data(),
+    // xhat, u (the tanh output y when masked; without dropout y is the output itself) and the
+    // running-statistic scratch after the kernel's own scratch
+    ScratchLease scratch(bwd_floats + size_t(2 * n + 2 * K * out));
+    float* xhat_back = scratch.data() + bwd_floats;
+    float* y_back = xhat_back + n;
+    recompute_xhat_y(wb, saved->S.data(), B, K, out, training, masked, xhat_back, y_back, y_back + n);
+    kernels::gc_layer_backward(pool_exec(), o.grad.data(), masked ? &saved->drop : nullptr,
+                               masked ? y_back : o.value.data(), xhat_back, saved->invstd.data(),
                                saved->S.data(), hn->value.data(), B, K, in, out, wb, training, g, scratch.data());
   });
   return result;

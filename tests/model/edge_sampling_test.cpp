@@ -91,5 +91,17 @@ TEST(GumbelSoftmax, DrawnNoiseIsGumbelDistributed) {
   EXPECT_NEAR(mean / 20000, 0.5772, 0.03);  // Euler-Mascheroni constant
 }
 
+// One key from the Rng, then the counter stream (docs/rng.md); values from
+// data_tools/rng_golden.py. Float32 logs: numpy's may differ from the C library's logf by 1 ulp
+// per call, two calls -> 4 ulp relative, as Rng.GoldenGumbel allows.
+TEST(GumbelSoftmax, DrawnNoiseMatchesTheGoldenValuesAndTakesOneDraw) {
+  core::Rng rng(5), replay(5);
+  const core::Tensor g = draw_gumbel({4}, rng, 1e-10);
+  const float expected[] = {-0.760066032f, 1.78967011f, 1.21075308f, 3.18056583f};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(g[i], expected[i], 4.0f * 1.2e-7f * std::fabs(expected[i])) << i;
+  replay.next_u64();
+  EXPECT_EQ(rng.next_u64(), replay.next_u64());
+}
+
 }  // namespace
 }  // namespace rc::model

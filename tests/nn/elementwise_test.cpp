@@ -1,6 +1,8 @@
 // The elementwise layer ops outside the fused layers: add's gradient, and inverted dropout
-// (the model's own, kernels/activations.cpp): mask statistics and scaling, the identity cases,
-// the backward through the same mask, the p range, and that a seed fixes the mask.
+// (the model's own, kernels/dropout_mask.hpp): mask statistics and scaling, golden values of the
+// counter stream (data_tools/rng_golden.py), one Rng draw per mask, the same mask for every
+// thread count, the identity cases, the backward through the same mask, the p range, and that a
+// seed fixes the mask.
 #include "nn/elementwise.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +11,8 @@
 
 #include "autodiff/gradcheck.hpp"
 #include "core/error.hpp"
+#include "core/thread_pool.hpp"
+#include "kernels/dropout_mask.hpp"
 
 namespace rc::nn {
 namespace {
@@ -55,10 +59,48 @@ TEST(Dropout, ForwardScalesKeptValuesAndBackwardUsesTheSameMask) {
   for (int64_t i = 0; i < x0.numel(); ++i) EXPECT_EQ(x.grad()[i], seed[i] * mask[i]) << i;
 }
 
-// dropout keeps one byte per element and rebuilds the scale mask for the backward: values and
+// Values printed by data_tools/rng_golden.py, an independent transcription of docs/rng.md.
+TEST(Dropout, CounterStreamAndMaskMatchTheGoldenValues) {
+  EXPECT_EQ(kernels::counter_bits(42, 0), 13679457532755275413ull);
+  EXPECT_EQ(kernels::counter_bits(42, 1), 2949826092126892291ull);
+  EXPECT_EQ(kernels::counter_bits(42, 2), 5139283748462763858ull);
+  core::Rng rng(5), replay(5);
+  EXPECT_EQ(replay.next_u64(), 5320248114040590185ull);  // the mask's key
+  const core::Tensor m = dropout_mask({12}, 0.3f, true, rng);
+  const float k = 1.42857146f;
+  const float expected[] = {0, k, k, k, 0, k, k, k, 0, k, k, k};
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(m[i], expected[i]) << i;
+  EXPECT_EQ(rng.next_u64(), replay.next_u64());  // a mask consumes exactly one draw
+}
+
+// Each element's draw depends only on (key, index): masks, outputs and gradients are the same
+// bits for every thread count (the tensor is large enough to be split).
+TEST(Dropout, SameMaskAndGradientForEveryThreadCount) {
+  core::Rng data(3);
+  const core::Tensor x0 = ad::uniform_tensor({3, 70001}, data, -1.0f, 1.0f);
+  const core::Tensor seed = ad::uniform_tensor(x0.shape(), data, -1.0f, 1.0f);
+  std::vector<core::Tensor> masks, outs, grads;
+  for (const int threads : {1, 2, 3, 7}) {
+    const core::ScopedThreads scoped(threads);
+    core::Rng rng(21);
+    masks.push_back(dropout_mask(x0.shape(), 0.3f, true, rng));
+    ad::Var x(x0, true);
+    const ad::Var y = dropout(x, 0.3f, true, rng);
+    ad::tape().backward(y, seed);
+    outs.push_back(y.value());
+    grads.push_back(x.grad());
+  }
+  for (size_t r = 1; r < masks.size(); ++r) {
+    EXPECT_EQ(masks[0].values(), masks[r].values()) << r;
+    EXPECT_EQ(outs[0].values(), outs[r].values()) << r;
+    EXPECT_EQ(grads[0].values(), grads[r].values()) << r;
+  }
+}
+
+// dropout keeps only the mask's key and regenerates the mask for the backward: values and
 // gradients must equal the float-mask op fed the same draws, also for a scale (1/0.7) that is
 // not a power of two and for negative upstream gradients.
-TEST(Dropout, ByteMaskEqualsTheFloatMaskOpBitForBit) {
+TEST(Dropout, KeyedMaskEqualsTheFloatMaskOpBitForBit) {
   core::Rng data(2);
   const core::Tensor x0 = ad::uniform_tensor({8, 300}, data, -2.0f, 2.0f);
   const core::Tensor seed = ad::uniform_tensor(x0.shape(), data, -1.0f, 1.0f);
