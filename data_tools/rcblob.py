@@ -4,6 +4,8 @@
     python3 data_tools/rcblob.py model.rcb            # validate, print config and tensor table
     python3 data_tools/rcblob.py model.rcb --tns out.tns   # the tensors under their state-dict names
 
+    python3 data_tools/rcblob.py model.rcb --fold folded.rcb   # version 1 -> version 2 (BatchNorm folded)
+
 Reads versions 1 and 2. A version-2 blob with the "BatchNorm folded" flag (bit 2) holds per layer
 scale and shift instead of the four BatchNorm tensors; they are listed (and written to --tns) as
 MODULE.scale / MODULE.shift, which are not state-dict names.
@@ -12,6 +14,8 @@ Written from the format document alone, as a check that the document is enough t
 exit status 2 with a message on any problem.
 """
 import argparse
+import math
+import os
 import struct
 import sys
 
@@ -96,10 +100,64 @@ def read_blob(data):
     return cfg, tensors
 
 
+def fold_blob(data, cfg, tensors):
+    """The version-2 blob of a version-1 blob: per normalised layer, scale = weight /
+    sqrt(running_var + eps) and shift = bias - running_mean * scale in double, each rounded once
+    to float32 (docs/blob_format.md); layout, offsets and checksum as the format fixes them."""
+    if cfg["batchnorm_folded"]:
+        fail("the blob is already folded")
+    n = cfg["n_chunks"]
+    layers = 6 * n + 8
+    eps = cfg["bn_eps"]
+    f32 = lambda v: struct.unpack("<f", struct.pack("<f", v))[0]
+    out_tensors = []   # (layer, role, d0, d1, values)
+    i = 0
+    for layer in range(layers):
+        roles = 3 if layer == layers - 1 else 7
+        group = tensors[i:i + roles]
+        i += roles
+        for role in range(3):
+            name, shape, vals = group[role]
+            out_tensors.append((layer, role, shape[0], shape[1] if len(shape) > 1 else 1, vals))
+        if roles == 7:
+            w, b, m, v = (group[r][2] for r in range(3, 7))
+            scale, shift = [], []
+            for c in range(len(w)):
+                denom = v[c] + eps
+                if not denom > 0:
+                    fail("running_var + eps <= 0 in layer %d channel %d: cannot fold" % (layer, c))
+                sc = w[c] / math.sqrt(denom)
+                scale.append(f32(sc))
+                shift.append(f32(b[c] - m[c] * sc))
+            out_tensors.append((layer, 3, len(w), 1, scale))
+            out_tensors.append((layer, 4, len(w), 1, shift))
+    a16 = lambda x: (x + 15) // 16 * 16
+    dir_off = a16(80 + 4 * n)
+    data_off = a16(dir_off + 24 * len(out_tensors))
+    offsets, at = [], data_off
+    for _, _, d0, d1, _ in out_tensors:
+        offsets.append(at)
+        at = a16(at + 4 * d0 * d1)
+    total = at + 8
+    blob = bytearray(total)
+    blob[:80 + 4 * n] = data[:80 + 4 * n]
+    struct.pack_into("<I", blob, 8, 2)                                  # version
+    struct.pack_into("<Q", blob, 16, total)
+    struct.pack_into("<I", blob, 48, struct.unpack_from("<I", data, 48)[0] | 4)   # BatchNorm folded
+    struct.pack_into("<I", blob, 52, len(out_tensors))
+    struct.pack_into("<II", blob, 72, dir_off, data_off)
+    for k, ((layer, role, d0, d1, vals), off) in enumerate(zip(out_tensors, offsets)):
+        struct.pack_into("<IIIIQ", blob, dir_off + 24 * k, layer, role, d0, d1, off)
+        struct.pack_into("<%df" % len(vals), blob, off, *vals)
+    struct.pack_into("<Q", blob, total - 8, checksum(bytes(blob[:total - 8])))
+    return bytes(blob)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("blob")
     ap.add_argument("--tns", help="write the tensors to this tns file")
+    ap.add_argument("--fold", help="write the version-2 blob (BatchNorm folded) of a version-1 blob to this file")
     args = ap.parse_args()
     with open(args.blob, "rb") as f:
         data = f.read()
@@ -108,6 +166,13 @@ def main():
     print("tensors:", len(tensors), "values:", sum(len(v) for _, _, v in tensors))
     for name, shape, _ in tensors:
         print("  %-36s %s" % (name, shape))
+    if args.fold:
+        folded = fold_blob(data, cfg, tensors)
+        read_blob(folded)   # the result must read back
+        with open(args.fold + ".tmp", "wb") as f:
+            f.write(folded)
+        os.replace(args.fold + ".tmp", args.fold)
+        print("wrote", args.fold, len(folded), "bytes (version 2, BatchNorm folded)")
     if args.tns:
         with open(args.tns, "w") as f:
             f.write("tns 1\n# from %s by data_tools/rcblob.py\n" % args.blob)
