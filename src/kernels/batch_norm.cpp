@@ -54,7 +54,7 @@ void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t ch
         const int64_t i = r * channels + c0 + c;
         const float xh = float((double(x[i]) - mean[c]) * istd[c]);
         if (xhat) xhat[i] = xh;
-        y[i] = xh * weight[c0 + c] + bias[c0 + c];
+        if (y) y[i] = xh * weight[c0 + c] + bias[c0 + c];
       }
   });
 }

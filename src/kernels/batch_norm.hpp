@@ -14,8 +14,8 @@
 
 namespace rc::kernels {
 
-// Writes y, and (when not null) xhat = (x - mean) * invstd and invstd per channel, both needed by
-// the backward. Train mode updates running_mean / running_var in place.
+// Writes y, xhat = (x - mean) * invstd and invstd per channel (the last two needed by the
+// backward), each when not null. Train mode updates running_mean / running_var in place.
 void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
                         const float* bias, float* running_mean, float* running_var, bool training, double eps,
                         double momentum, float* xhat, float* y, float* invstd);

@@ -1,6 +1,7 @@
 // BatchNorm1d on the tape (see batch_norm.hpp); the math is kernels/batch_norm.cpp.
 #include "nn/batch_norm.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include "kernels/batch_norm.hpp"
 #include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/scratch.hpp"
 
 namespace rc::nn {
 double decimal_of(float f) {
@@ -40,25 +42,44 @@ ad::Var batch_norm(const ad::Var& x, const ad::Var& weight, const ad::Var& bias,
   const int64_t rows = xv.numel() / channels;
   check_batch_norm_state(buf, rows, channels, training);
   const bool rec = ad::needs_grad({&x, &weight, &bias});
-  // xhat and 1/std are kept only for the backward.
-  core::Tensor xhat = rec ? core::Tensor(xv.shape()) : core::Tensor();
-  core::Tensor invstd = rec ? core::Tensor({channels}) : core::Tensor();
   core::Tensor y(xv.shape());
+  const double e = decimal_of(eps);
   kernels::batch_norm_forward(pool_exec(), xv.data(), rows, channels, weight.value().data(), bias.value().data(),
-                              buf.running_mean.data(), buf.running_var.data(), training, decimal_of(eps), momentum,
-                              rec ? xhat.data() : nullptr, y.data(), rec ? invstd.data() : nullptr);
+                              buf.running_mean.data(), buf.running_var.data(), training, e, momentum, nullptr,
+                              y.data(), nullptr);
   if (training) ++buf.num_batches_tracked;
   ad::Var out = ad::make_result(std::move(y), rec, "nn::batch_norm");
   if (!rec) return out;
-  auto saved = core::make_recycled_shared<std::pair<core::Tensor, core::Tensor>>(std::move(xhat), std::move(invstd));
-  ad::record(out, [xn = x.node(), wn = weight.node(), bn = bias.node(), saved, rows, channels,
-                   training](const ad::Node& o) {
+  // Keeps nothing but x (its node holds it anyway) and, for eval mode, the running statistics
+  // the forward read: the backward runs the forward kernel again for xhat and 1/std, the same
+  // values bit for bit, instead of keeping a tensor of x's size (docs/memory.md). Train mode
+  // takes the statistics from x; the recomputation's running-statistic update goes to scratch.
+  core::Tensor eval_mean = training ? core::Tensor() : buf.running_mean;
+  core::Tensor eval_var = training ? core::Tensor() : buf.running_var;
+  auto stats = core::make_recycled_shared<std::pair<core::Tensor, core::Tensor>>(std::move(eval_mean),
+                                                                                  std::move(eval_var));
+  ad::record(out, [xn = x.node(), wn = weight.node(), bn = bias.node(), stats, rows, channels, training, e,
+                   momentum](const ad::Node& o) {
     core::Tensor* dx = ad::grad_target(xn);
     core::Tensor* dw = ad::grad_target(wn);
     core::Tensor* db = ad::grad_target(bn);
-    kernels::batch_norm_backward(pool_exec(), o.grad.data(), saved->first.data(), saved->second.data(),
-                                 wn->value.data(), rows, channels, training, dx ? dx->data() : nullptr, true,
-                                 dw ? dw->data() : nullptr, db ? db->data() : nullptr);
+    ScratchLease scratch(size_t(rows * channels + 3 * channels));
+    float* xhat = scratch.data();
+    float* invstd = xhat + rows * channels;
+    float* rm = invstd + channels;
+    float* rv = rm + channels;
+    if (training) {
+      std::fill(rm, rm + channels, 0.0f);  // not read in train mode; updated into scratch
+      std::fill(rv, rv + channels, 1.0f);
+    } else {
+      std::copy(stats->first.data(), stats->first.data() + channels, rm);
+      std::copy(stats->second.data(), stats->second.data() + channels, rv);
+    }
+    kernels::batch_norm_forward(pool_exec(), xn->value.data(), rows, channels, wn->value.data(), bn->value.data(), rm, rv,
+                                training, e, momentum, xhat, nullptr, invstd);
+    kernels::batch_norm_backward(pool_exec(), o.grad.data(), xhat, invstd, wn->value.data(), rows, channels,
+                                 training, dx ? dx->data() : nullptr, true, dw ? dw->data() : nullptr,
+                                 db ? db->data() : nullptr);
   });
   return out;
 }

@@ -123,6 +123,131 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   return result;
 }
 
+namespace {
+
+// What the fused block keeps for its backward (docs/memory.md): per layer S and invstd and the
+// mask's key. Not z1 = L1(h), the input of L2 (L2's backward needs it for dW2 = z1^T dS2): the
+// backward rebuilds it from S1 while recomputing L1's xhat and y, which L1's backward needs anyway;
+// nor L2's output before the skip.
+struct GcBlockSaved {
+  core::Tensor S1, invstd1, S2, invstd2;
+  bool dropped = false;
+  kernels::DropoutKey drop1, drop2;
+};
+
+kernels::GcLayerWeights layer_weights(const GraphConv& gc, BatchNorm1d& bn) {
+  kernels::GcLayerWeights w;
+  w.weight = gc.weight.value().data(), w.att = gc.att.value().data(), w.bias = gc.bias.value().data();
+  w.bn_weight = bn.weight.value().data(), w.bn_bias = bn.bias.value().data();
+  w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
+  w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
+  return w;
+}
+
+kernels::GcLayerGrads layer_grads(const ad::NodePtr& wn, const ad::NodePtr& an, const ad::NodePtr& bn_,
+                                  const ad::NodePtr& gn, const ad::NodePtr& betan) {
+  auto ptr = [](core::Tensor* t) { return t ? t->data() : nullptr; };
+  kernels::GcLayerGrads g;
+  g.dweight = ptr(ad::grad_target(wn));
+  g.datt = ptr(ad::grad_target(an));
+  g.dbias = ptr(ad::grad_target(bn_));
+  g.dbn_weight = ptr(ad::grad_target(gn));
+  g.dbn_bias = ptr(ad::grad_target(betan));
+  return g;
+}
+
+}  // namespace
+
+ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_drop, core::Rng& rng) {
+  const char* op = "nn::gc_block";
+  const core::Tensor& hv = h.value();
+  detail::check_ndim(hv, 3, op, "h");
+  const int64_t B = hv.dim(0), K = hv.dim(1), F = hv.dim(2);
+  detail::check_dim(blk.gc1.in(), F, op, "gc1 in features");
+  detail::check_dim(blk.gc1.out(), F, op, "gc1 out features (the skip needs in == out)");
+  detail::check_dim(blk.gc2.in(), F, op, "gc2 in features");
+  detail::check_dim(blk.gc2.out(), F, op, "gc2 out features (the skip needs in == out)");
+  detail::check_dim(blk.gc1.att.value().numel(), K * K, op, "gc1 att size (K*K)");
+  detail::check_dim(blk.gc2.att.value().numel(), K * K, op, "gc2 att size (K*K)");
+  detail::check_dim(blk.bn1.channels(), K * F, op, "bn1 channels (K * out)");
+  detail::check_dim(blk.bn2.channels(), K * F, op, "bn2 channels (K * out)");
+  check_batch_norm_state(blk.bn1.buffers, B, K * F, training);
+  check_batch_norm_state(blk.bn2.buffers, B, K * F, training);
+  const bool rec = ad::needs_grad({&h, &blk.gc1.weight, &blk.gc1.att, &blk.gc1.bias, &blk.bn1.weight,
+                                   &blk.bn1.bias, &blk.gc2.weight, &blk.gc2.att, &blk.gc2.bias, &blk.bn2.weight,
+                                   &blk.bn2.bias});
+  const int64_t n = B * K * F;
+  const kernels::GcLayerWeights w1 = layer_weights(blk.gc1, blk.bn1), w2 = layer_weights(blk.gc2, blk.bn2);
+  const bool dropped = dropout_active(p_drop, training);
+  kernels::DropoutKey drop1, drop2;  // drawn in the layers' order, as two gc_layer calls draw them
+  if (dropped) drop1 = draw_dropout_key(p_drop, rng), drop2 = draw_dropout_key(p_drop, rng);
+  auto saved = rec ? core::make_recycled_shared<GcBlockSaved>() : nullptr;
+  // z1, xhat (either layer's) and, without a tape, S are temporaries
+  ScratchLease tmp(rec ? size_t(2 * n) : size_t(3 * n));
+  float* z1 = tmp.data();
+  float* xhat = tmp.data() + n;
+  float* S1 = rec ? nullptr : tmp.data() + 2 * n;
+  float* S2 = S1;
+  float* invstd1 = nullptr, * invstd2 = nullptr;
+  if (rec) {
+    saved->S1 = core::Tensor({B, K, F}), saved->S2 = core::Tensor({B, K, F});
+    saved->invstd1 = core::Tensor({K * F}), saved->invstd2 = core::Tensor({K * F});
+    S1 = saved->S1.data(), S2 = saved->S2.data();
+    invstd1 = saved->invstd1.data(), invstd2 = saved->invstd2.data();
+    saved->dropped = dropped, saved->drop1 = drop1, saved->drop2 = drop2;
+  }
+  core::Tensor out({B, K, F});
+  const kernels::Exec ex = pool_exec();
+  kernels::gc_layer_forward(ex, hv.data(), B, K, F, F, w1, training, dropped ? &drop1 : nullptr, S1, xhat, invstd1,
+                            z1, z1);
+  if (training) ++blk.bn1.buffers.num_batches_tracked;
+  kernels::gc_layer_forward(ex, z1, B, K, F, F, w2, training, dropped ? &drop2 : nullptr, S2, xhat, invstd2,
+                            out.data(), out.data());
+  if (training) ++blk.bn2.buffers.num_batches_tracked;
+  kernels::add_forward(ex, out.data(), hv.data(), out.data(), n);  // z2 + h, as nn::add(z2, h)
+  ad::Var result = ad::make_result(std::move(out), rec, op);
+  if (!rec) return result;
+  ad::record(result, [=, hn = h.node(), w1n = blk.gc1.weight.node(), a1n = blk.gc1.att.node(),
+                      b1n = blk.gc1.bias.node(), g1n = blk.bn1.weight.node(), beta1n = blk.bn1.bias.node(),
+                      w2n = blk.gc2.weight.node(), a2n = blk.gc2.att.node(), b2n = blk.gc2.bias.node(),
+                      g2n = blk.bn2.weight.node(), beta2n = blk.bn2.bias.node()](const ad::Node& o) {
+    // The skip's gradient first, as nn::add's backward runs before the layers' on the composite path
+    if (ad::wants_grad(hn)) hn->accumulate_grad(o.grad);
+    const kernels::Exec bex = pool_exec();
+    kernels::GcLayerWeights v1 = w1, v2 = w2;
+    v1.weight = w1n->value.data(), v1.att = a1n->value.data(), v1.bn_weight = g1n->value.data();
+    v2.weight = w2n->value.data(), v2.att = a2n->value.data(), v2.bn_weight = g2n->value.data();
+    const bool masked = saved->dropped;
+    const size_t bwd_floats = kernels::gc_layer_backward_scratch(B, K, F);
+    ScratchLease scratch(bwd_floats + size_t(6 * n + 2 * K * F));
+    float* xhat1 = scratch.data() + bwd_floats;
+    float* y1 = xhat1 + n;
+    float* zin = y1 + n;  // z1, the input of L2
+    float* xhat2 = zin + n;
+    float* y2 = xhat2 + n;
+    float* dz1 = y2 + n;
+    float* stats = dz1 + n;
+    recompute_xhat_y(v1, saved->S1.data(), B, K, F, training, true, xhat1, y1, stats);
+    if (masked)
+      kernels::dropout_apply(bex, saved->drop1, y1, zin, n);
+    else
+      std::copy(y1, y1 + n, zin);
+    recompute_xhat_y(v2, saved->S2.data(), B, K, F, training, true, xhat2, y2, stats);
+    kernels::for_range(bex, n, int64_t(1) << 14, [&](int64_t b, int64_t e) { std::fill(dz1 + b, dz1 + e, 0.0f); });
+    kernels::GcLayerGrads g2 = layer_grads(w2n, a2n, b2n, g2n, beta2n);
+    g2.dh = dz1;
+    kernels::gc_layer_backward(bex, o.grad.data(), masked ? &saved->drop2 : nullptr, y2, xhat2,
+                               saved->invstd2.data(), saved->S2.data(), zin, B, K, F, F, v2, training, g2,
+                               scratch.data());
+    kernels::GcLayerGrads g1 = layer_grads(w1n, a1n, b1n, g1n, beta1n);
+    core::Tensor* dh = ad::grad_target(hn);
+    g1.dh = dh ? dh->data() : nullptr;
+    kernels::gc_layer_backward(bex, dz1, masked ? &saved->drop1 : nullptr, y1, xhat1, saved->invstd1.data(),
+                               saved->S1.data(), hn->value.data(), B, K, F, F, v1, training, g1, scratch.data());
+  });
+  return result;
+}
+
 GCBlock::GCBlock(int width, int nodes, float bn_eps, double bn_momentum)
     : gc1(width, width, nodes),
       gc2(width, width, nodes),
@@ -135,6 +260,7 @@ void GCBlock::init(core::Rng& rng) {
 }
 
 ad::Var GCBlock::forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path) {
+  if (path == LayerPath::Fused) return gc_block_fused(h, *this, training, p_drop, rng);
   ad::Var z = gc_layer(h, gc1, bn1, training, p_drop, rng, path);
   z = gc_layer(z, gc2, bn2, training, p_drop, rng, path);
   return nn::add(z, h);  // identity skip every two layers

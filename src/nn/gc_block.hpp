@@ -3,7 +3,9 @@
 //              kernel (kernels/gc_layer.hpp: GraphConv + BatchNorm over the K*F (node, feature)
 //              columns + tanh + dropout), keeping 3 saved tensors (4 with dropout); tests check
 //              it against LayerPath::Composite, the chain of the separate ops.
-//   GCBlock:   z = gc_layer(gc1, bn1, h); z = gc_layer(gc2, bn2, z); return z + h  (GC_Block)
+//   GCBlock:   z = gc_layer(gc1, bn1, h); z = gc_layer(gc2, bn2, z); return z + h  (GC_Block);
+//              on the fused path one tape op, gc_block_fused, that keeps neither z between the
+//              layers nor the second layer's output before the skip (docs/memory.md)
 //   GCStack:   three GCBlocks .0 .1 .2 (gc_block_c, and the first part of end_gcn_1)
 //   GCIn:      start_gcn = gc_layer(GraphConv T->F, bn1d)  (PreGCN)
 #pragma once
@@ -40,6 +42,10 @@ struct GCBlock {
   ad::Var forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path);
   void visit(StateVisitor& v, const std::string& prefix);  // gc1, bn1, gc2, bn2
 };
+
+// GCBlock::forward on LayerPath::Fused: the block as one op over the fused layer kernels, the same
+// numbers (values, gradients, running statistics, draws) as the two gc_layer calls and nn::add.
+ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_drop, core::Rng& rng);
 
 struct GCStack {
   std::vector<GCBlock> blocks;  // 3
