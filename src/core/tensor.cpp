@@ -49,6 +49,13 @@ Tensor::Tensor(Shape shape, float fill) : shape_(std::move(shape)), data_(static
   fill_values(data_.data(), numel(), fill);
 }
 
+Tensor Tensor::uninit(Shape shape) {
+  Tensor t;
+  t.shape_ = std::move(shape);
+  t.data_.resize(static_cast<size_t>(shape_numel(t.shape_)));  // ValueAllocator: no value written
+  return t;
+}
+
 Tensor::Tensor(Shape shape, const std::vector<float>& values)
     : shape_(std::move(shape)), data_(values.begin(), values.end()) {
   if (shape_numel(shape_) != static_cast<int64_t>(data_.size())) {

@@ -11,6 +11,8 @@
 
 #include <cstdint>
 
+#include "kernels/exec.hpp"
+
 namespace rc::kernels {
 
 struct AdamHyper {
@@ -18,9 +20,10 @@ struct AdamHyper {
 };
 
 // One step of a parameter p [n] with gradient g, moments m, v; t = this parameter's step (>= 1).
-void adam_step(const AdamHyper& h, int64_t t, float* p, const float* g, float* m, float* v, int64_t n);
+// Every element is updated on its own, so ex may split [0, n) anyhow.
+void adam_step(const Exec& ex, const AdamHyper& h, int64_t t, float* p, const float* g, float* m, float* v, int64_t n);
 
 // torch.nn.utils.clip_grad_value_: every element clamped to [-clip, clip]; NaN stays NaN.
-void clip_by_value(float* g, int64_t n, float clip);
+void clip_by_value(const Exec& ex, float* g, int64_t n, float clip);
 
 }  // namespace rc::kernels

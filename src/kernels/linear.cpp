@@ -1,6 +1,8 @@
 // Linear forward/backward (see linear.hpp): one GEMM over all rows each way.
 #include "kernels/linear.hpp"
 
+#include <algorithm>
+
 #include "kernels/gemm.hpp"
 #include "kernels/reduce.hpp"
 
@@ -16,8 +18,10 @@ void linear_forward(const Exec& ex, const float* x, int64_t rows, int64_t in, in
   g.c = y, g.ldc = out;
   gemm(ex, g);
   if (!bias) return;
-  for (int64_t r = 0; r < rows; ++r)
-    for (int64_t o = 0; o < out; ++o) y[r * out + o] += bias[o];
+  for_range(ex, rows, std::max<int64_t>(1, (int64_t(1) << 14) / std::max<int64_t>(out, 1)), [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int64_t o = 0; o < out; ++o) y[r * out + o] += bias[o];
+  });
 }
 
 void linear_backward(const Exec& ex, const float* dy, const float* x, int64_t rows, int64_t in, int64_t out,

@@ -58,15 +58,17 @@ void edge2node_forward(const Exec& ex, const EdgeList& g, const float* x, int64_
   });
 }
 
-void edge2node_backward(const Exec&, const EdgeList& g, const float* d, int64_t B, int64_t H, float* dx) {
+void edge2node_backward(const Exec& ex, const EdgeList& g, const float* d, int64_t B, int64_t H, float* dx) {
   const int64_t E = g.edges, nj = g.nodes;
   const float denom = float(nj - 1);
-  for (int64_t b = 0; b < B; ++b)
-    for (int64_t k = 0; k < E; ++k) {
-      const float* src = d + (b * nj + g.recv[k]) * H;
-      float* dst = dx + (b * E + k) * H;
-      for (int64_t c = 0; c < H; ++c) dst[c] += src[c] / denom;
-    }
+  for_range(ex, B, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b)
+      for (int64_t k = 0; k < E; ++k) {
+        const float* src = d + (b * nj + g.recv[k]) * H;
+        float* dst = dx + (b * E + k) * H;
+        for (int64_t c = 0; c < H; ++c) dst[c] += src[c] / denom;
+      }
+  });
 }
 
 }  // namespace rc::kernels

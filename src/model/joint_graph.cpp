@@ -49,7 +49,7 @@ ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra) {
     core::check_same_shape(extra.shape(), want, "node2edge (extra edge feature)");
     X = extra.dim(2);
   }
-  core::Tensor out({B, E, 2 * H + X});
+  core::Tensor out = core::Tensor::uninit({B, E, 2 * H + X});  // every row copied whole
   kernels::node2edge_forward(nn::pool_exec(), g.edge_list(), hv.data(), B, H, X ? extra.value().data() : nullptr, X,
                              out.data());
   const bool rec = ad::needs_grad({&h, &extra});
@@ -74,7 +74,7 @@ ad::Var edge2node(const JointGraph& g, const ad::Var& e) {
   if (ev.ndim() != 3 || ev.dim(1) != g.edges())
     rc::fail("edge2node: e must be [B, " + std::to_string(g.edges()) + ", H], got " + core::shape_str(ev.shape()));
   const int64_t B = ev.dim(0), H = ev.dim(2);
-  core::Tensor out({B, g.nj, H});
+  core::Tensor out = core::Tensor::uninit({B, g.nj, H});  // zeroed and summed by the kernel
   kernels::edge2node_forward(nn::pool_exec(), g.edge_list(), ev.data(), B, H, out.data());
   const bool rec = ad::needs_grad({&e});
   ad::Var result = ad::make_result(std::move(out), rec, "model::edge2node");

@@ -42,7 +42,7 @@ ad::Var batch_norm(const ad::Var& x, const ad::Var& weight, const ad::Var& bias,
   const int64_t rows = xv.numel() / channels;
   check_batch_norm_state(buf, rows, channels, training);
   const bool rec = ad::needs_grad({&x, &weight, &bias});
-  core::Tensor y(xv.shape());
+  core::Tensor y = core::Tensor::uninit(xv.shape());  // batch_norm_forward writes every y
   const double e = decimal_of(eps);
   kernels::batch_norm_forward(pool_exec(), xv.data(), rows, channels, weight.value().data(), bias.value().data(),
                               buf.running_mean.data(), buf.running_var.data(), training, e, momentum, nullptr,

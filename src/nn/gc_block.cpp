@@ -84,13 +84,13 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   float* S = tmp.data() + n;
   float* invstd = nullptr;
   if (rec) {
-    saved->S = core::Tensor({B, K, out});
-    saved->invstd = core::Tensor({K * out});
+    saved->S = core::Tensor::uninit({B, K, out});  // these and the output: written whole by the kernels
+    saved->invstd = core::Tensor::uninit({K * out});
     S = saved->S.data(), invstd = saved->invstd.data();
     saved->dropped = dropped;
     saved->drop = drop;
   }
-  core::Tensor result_value({B, K, out});
+  core::Tensor result_value = core::Tensor::uninit({B, K, out});
   kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? &drop : nullptr, S, xhat,
                             invstd, result_value.data(), result_value.data());
   if (training) ++bn.buffers.num_batches_tracked;
@@ -190,13 +190,13 @@ ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_dr
   float* S2 = S1;
   float* invstd1 = nullptr, * invstd2 = nullptr;
   if (rec) {
-    saved->S1 = core::Tensor({B, K, F}), saved->S2 = core::Tensor({B, K, F});
-    saved->invstd1 = core::Tensor({K * F}), saved->invstd2 = core::Tensor({K * F});
+    saved->S1 = core::Tensor::uninit({B, K, F}), saved->S2 = core::Tensor::uninit({B, K, F});  // written whole by the kernels
+    saved->invstd1 = core::Tensor::uninit({K * F}), saved->invstd2 = core::Tensor::uninit({K * F});
     S1 = saved->S1.data(), S2 = saved->S2.data();
     invstd1 = saved->invstd1.data(), invstd2 = saved->invstd2.data();
     saved->dropped = dropped, saved->drop1 = drop1, saved->drop2 = drop2;
   }
-  core::Tensor out({B, K, F});
+  core::Tensor out = core::Tensor::uninit({B, K, F});
   const kernels::Exec ex = pool_exec();
   kernels::gc_layer_forward(ex, hv.data(), B, K, F, F, w1, training, dropped ? &drop1 : nullptr, S1, xhat, invstd1,
                             z1, z1);

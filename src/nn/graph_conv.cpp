@@ -21,9 +21,9 @@ ad::Var graph_conv(const ad::Var& h, const ad::Var& weight, const ad::Var& att, 
   detail::check_dim(att.value().numel(), K * K, op, "att size (K*K)");
   detail::check_dim(bias.value().numel(), out, op, "bias length");
   const bool rec = ad::needs_grad({&h, &weight, &att, &bias});
-  core::Tensor z({B, K, out});
+  core::Tensor z = core::Tensor::uninit({B, K, out});  // z and S: written whole by the GEMMs (beta 0)
   // S = h W is kept for the backward (d att); without a tape it is a temporary.
-  core::Tensor S = rec ? core::Tensor({B, K, out}) : core::Tensor();
+  core::Tensor S = rec ? core::Tensor::uninit({B, K, out}) : core::Tensor();
   ScratchLease tmp(rec ? 0 : size_t(B * K * out));
   kernels::graph_conv_forward(pool_exec(), hv.data(), B, K, in, out, weight.value().data(), att.value().data(),
                               bias.value().data(), rec ? S.data() : tmp.data(), z.data());

@@ -26,7 +26,7 @@ ad::Var linear_impl(const ad::Var& x, const ad::Var& weight, const ad::Var& bias
   const int64_t rows = xv.numel() / in;
   core::Shape shape = xv.shape();
   shape.back() = out;
-  core::Tensor y(shape);
+  core::Tensor y = core::Tensor::uninit(shape);  // written whole by the GEMM (beta 0)
   const float* bp = bias.defined() ? bias.value().data() : nullptr;
   kernels::linear_forward(pool_exec(), xv.data(), rows, in, out, w.data(), bp, y.data());
   // ELU in place: the pre-activation is dead once ELU has read it (its backward needs y only)

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "kernels/adam.hpp"
+#include "nn/exec.hpp"
 
 namespace rc::nn {
 
@@ -42,7 +43,7 @@ void Adam::step() {
     core::check_same_shape(grad.shape(), p.shape(), "Adam::step (gradient vs parameter)");
     core::check_same_shape(exp_avg_[i].shape(), p.shape(), "Adam::step (state vs parameter)");
     const int64_t t = ++param_steps_[i];
-    kernels::adam_step(h, t, p.data(), grad.data(), exp_avg_[i].data(), exp_avg_sq_[i].data(), p.numel());
+    kernels::adam_step(pool_exec(), h, t, p.data(), grad.data(), exp_avg_[i].data(), exp_avg_sq_[i].data(), p.numel());
   }
   ++step_count;
 }
@@ -78,7 +79,7 @@ void clip_grad_value(std::vector<ad::Var>& params, float clip) {
   for (ad::Var& param : params) {
     if (!param.has_grad()) continue;
     core::Tensor& g = param.grad_buffer();
-    kernels::clip_by_value(g.data(), g.numel(), clip);
+    kernels::clip_by_value(pool_exec(), g.data(), g.numel(), clip);
   }
 }
 

@@ -19,7 +19,7 @@ ad::Var pono_gate(const ad::Var& a, const ad::Var& b, float eps) {
   if (K < 2) rc::fail("nn::pono_gate: needs at least 2 nodes for the unbiased variance, got " + std::to_string(K));
   const bool rec = ad::needs_grad({&a, &b});
   const double e = decimal_of(eps);
-  core::Tensor out(a.shape());
+  core::Tensor out = core::Tensor::uninit(a.shape());  // out, da, db: written whole by the kernels
   {
     ScratchLease stats(2 * kernels::pono_forward_scratch(B, F));
     kernels::pono_forward(pool_exec(), a.value().data(), b.value().data(), B, K, F, e, out.data(), nullptr, nullptr,
@@ -31,8 +31,8 @@ ad::Var pono_gate(const ad::Var& a, const ad::Var& b, float eps) {
   // again for the normalised a, sigmoid(b) and 1/std, the same values bit for bit, instead of
   // keeping two [B, K, F] tensors per gate (docs/memory.md).
   ad::record(result, [an = a.node(), bn = b.node(), e, B, K, F](const ad::Node& o) {
-    core::Tensor da = ad::wants_grad(an) ? core::Tensor(an->value.shape()) : core::Tensor();
-    core::Tensor db = ad::wants_grad(bn) ? core::Tensor(bn->value.shape()) : core::Tensor();
+    core::Tensor da = ad::wants_grad(an) ? core::Tensor::uninit(an->value.shape()) : core::Tensor();
+    core::Tensor db = ad::wants_grad(bn) ? core::Tensor::uninit(bn->value.shape()) : core::Tensor();
     const size_t n = size_t(B * K * F);
     ScratchLease fwd(3 * n + size_t(B * F));
     float* out_unused = fwd.data();
