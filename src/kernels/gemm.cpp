@@ -1,8 +1,9 @@
 // GEMM entry points (contract: gemm.hpp): argument validation, the naive reference, and the
 // cache-blocked driver that packs A and B into panels for the micro-kernel (gemm_micro.cpp).
 //
-// Blocking (Goto/BLIS style): C is cut into macro tiles of up to kMC x kNC; the threads take
-// tiles (of all batch items) one at a time and split nothing else. K is cut into fixed blocks of kKC, so
+// Blocking (Goto/BLIS style): C is cut into macro tiles of up to kNC columns and one or more
+// kMC-row blocks; the threads take tiles (of all batch items) one at a time and split nothing
+// else. A tile packs its B panel once per K block for all of its row blocks. K is cut into fixed blocks of kKC, so
 // every C element is  sum over K blocks in ascending order, each block an ascending-p chain
 // from the micro-kernel. Edge tiles are zero-padded to the register block and computed by the
 // same kernel, so an element's arithmetic never depends on where its tile lies, on the tile
@@ -26,6 +27,7 @@ using detail::kGemmNR;
 constexpr int64_t kKC = 256;                 // K block: fixes the summation order (see above)
 constexpr int64_t kMC = 16 * kGemmMR;        // rows of A packed per macro tile (L2)
 constexpr int64_t kNC = 8 * kGemmNR;         // columns of B packed per macro tile
+constexpr int64_t kTileC = int64_t(1) << 18; // most C floats of a tile with several row blocks (1 MiB)
 
 inline float a_at(const GemmArgs& g, int64_t i, int64_t p) {
   return g.trans_a ? g.a[p * g.lda + i] : g.a[i * g.lda + p];
@@ -97,9 +99,12 @@ void scale_only(const GemmArgs& g) {
   }
 }
 
-// One macro tile: rows [i0, i0+mc), columns [j0, j0+nc) of C.
+// One macro tile: rows [i0, i0+rows), columns [j0, j0+nc) of C, in row blocks of at most kMC.
+// For each K block, B's panel is packed once and used by every row block; each C element still
+// sums the K blocks in ascending order, so the row-block count changes no result.
 // `pack` holds kMC*kKC + kNC*kKC floats, 64-byte aligned.
-void compute_tile(const GemmArgs& g, int64_t i0, int64_t mc, int64_t j0, int64_t nc, float* pack) {
+void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc, int64_t j0, int64_t nc,
+                  float* pack) {
   float* apack = pack;
   float* bpack = pack + kMC * kKC;
   alignas(64) float edge[kGemmMR * kGemmNR];
@@ -107,28 +112,31 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t mc, int64_t j0, int64_t
     const int64_t kc = std::min(kKC, g.k - p0);
     const bool first = p0 == 0;
     pack_b(g, p0, kc, j0, nc, bpack);
-    pack_a(g, i0, mc, p0, kc, apack);
-    for (int64_t c = 0; c < nc; c += kGemmNR) {
-      const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
-      const float* bp = bpack + c * kc;
-      for (int64_t r = 0; r < mc; r += kGemmMR) {
-        const int64_t rows = std::min<int64_t>(kGemmMR, mc - r);
-        const float* ap = apack + r * kc;
-        float* cblk = g.c + (i0 + r) * g.ldc + j0 + c;
-        if (rows == kGemmMR && cols == kGemmNR) {
-          detail::gemm_micro_kernel(kc, ap, bp, cblk, g.ldc, g.alpha, g.beta, first);
-          continue;
-        }
-        // Edge block: same kernel on a full-size copy, only the valid part is read and written.
-        const bool reads_c = !first || g.beta != 0.0f;
-        for (int64_t i = 0; i < kGemmMR; ++i) {
-          for (int64_t j = 0; j < kGemmNR; ++j) {
-            edge[i * kGemmNR + j] = (reads_c && i < rows && j < cols) ? cblk[i * g.ldc + j] : 0.0f;
+    for (int64_t ib = i0; ib < i0 + rows_total; ib += mc) {
+      const int64_t mb = std::min(mc, i0 + rows_total - ib);
+      pack_a(g, ib, mb, p0, kc, apack);
+      for (int64_t c = 0; c < nc; c += kGemmNR) {
+        const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
+        const float* bp = bpack + c * kc;
+        for (int64_t r = 0; r < mb; r += kGemmMR) {
+          const int64_t rows = std::min<int64_t>(kGemmMR, mb - r);
+          const float* ap = apack + r * kc;
+          float* cblk = g.c + (ib + r) * g.ldc + j0 + c;
+          if (rows == kGemmMR && cols == kGemmNR) {
+            detail::gemm_micro_kernel(kc, ap, bp, cblk, g.ldc, g.alpha, g.beta, first);
+            continue;
           }
-        }
-        detail::gemm_micro_kernel(kc, ap, bp, edge, kGemmNR, g.alpha, g.beta, first);
-        for (int64_t i = 0; i < rows; ++i) {
-          for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
+          // Edge block: same kernel on a full-size copy, only the valid part is read and written.
+          const bool reads_c = !first || g.beta != 0.0f;
+          for (int64_t i = 0; i < kGemmMR; ++i) {
+            for (int64_t j = 0; j < kGemmNR; ++j) {
+              edge[i * kGemmNR + j] = (reads_c && i < rows && j < cols) ? cblk[i * g.ldc + j] : 0.0f;
+            }
+          }
+          detail::gemm_micro_kernel(kc, ap, bp, edge, kGemmNR, g.alpha, g.beta, first);
+          for (int64_t i = 0; i < rows; ++i) {
+            for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
+          }
         }
       }
     }
@@ -178,7 +186,13 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
   int64_t mc = 0, nc = 0;
   const int64_t per_item_wanted = parallel ? (2 * threads + count - 1) / count : 1;
   choose_tiles(g.m, g.n, per_item_wanted, mc, nc);
-  const int64_t tiles_m = (g.m + mc - 1) / mc, tiles_n = (g.n + nc - 1) / nc;
+  const int64_t blocks_m = (g.m + mc - 1) / mc, tiles_n = (g.n + nc - 1) / nc;
+  // Row blocks per tile: as many as keep at least per_item_wanted tiles and the tile's C within
+  // kTileC floats (B's panel is packed once per tile and K block, see compute_tile).
+  const int64_t by_count = std::max<int64_t>(1, blocks_m * tiles_n / std::max<int64_t>(per_item_wanted, 1));
+  const int64_t by_size = std::max<int64_t>(1, kTileC / (mc * nc));
+  const int64_t tile_rows = mc * std::min({by_count, by_size, blocks_m});
+  const int64_t tiles_m = (g.m + tile_rows - 1) / tile_rows;
   const int64_t per_item = tiles_m * tiles_n;
   auto body = [&](int64_t t0, int64_t t1) {
     float* pack = aligned_pack(ex);
@@ -188,8 +202,8 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
       gi.a = g.a + item * stride_a;
       gi.b = g.b + item * stride_b;
       gi.c = g.c + item * stride_c;
-      const int64_t i0 = (tile / tiles_n) * mc, j0 = (tile % tiles_n) * nc;
-      compute_tile(gi, i0, std::min(mc, g.m - i0), j0, std::min(nc, g.n - j0), pack);
+      const int64_t i0 = (tile / tiles_n) * tile_rows, j0 = (tile % tiles_n) * nc;
+      compute_tile(gi, i0, std::min(tile_rows, g.m - i0), mc, j0, std::min(nc, g.n - j0), pack);
     }
   };
   const int64_t total = count * per_item;

@@ -170,6 +170,14 @@ TEST(Gemm, MatchesNaiveWithAlphaBetaPaddingAndLongK) {
     run_against_naive(Problem(ta, tb, 1, 513, 300, 0, 1.0f, 0.25f, seed++));
     run_against_naive(Problem(ta, tb, 129, 1, 1000, 2, 0.5f, 0.0f, seed++));
   }
+  // One thread: tiles of several row blocks (B packed once per tile and K block), ragged in
+  // every direction, with accumulation across K blocks.
+  set_num_threads(1);
+  for (int t = 0; t < 4; ++t) {
+    const bool ta = (t & 1) != 0, tb = (t & 2) != 0;
+    run_against_naive(Problem(ta, tb, 611, 70, 700, 2, 0.5f, 1.0f, seed++));
+    run_against_naive(Problem(ta, tb, 1300, 300, 90, 0, 1.0f, 0.0f, seed++));
+  }
 }
 
 TEST(Gemm, BetaZeroIgnoresNaNInC) {
