@@ -16,11 +16,12 @@ void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nod
                       const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
                       float* invstd, float* y, float* result) {
   const int64_t n = batch * nodes * out;
-  // Eq. 1: z = att (h W) + bias, written into xhat's buffer and normalised there in place
+  // Eq. 1: z = att (h W) + bias, written into xhat's buffer; xhat itself is not written (every
+  // caller's backward, if any, recomputes it from S)
   graph_conv_forward(ex, h, batch, nodes, in, out, w.weight, w.att, w.bias, S, xhat);
   // flatBN over the B rows of K*out columns, then tanh in place
   batch_norm_forward(ex, xhat, batch, nodes * out, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, training,
-                     w.bn_eps, w.bn_momentum, xhat, y, invstd);
+                     w.bn_eps, w.bn_momentum, nullptr, y, invstd);
   if (!drop) {
     tanh_forward(ex, y, result, n);
     return;

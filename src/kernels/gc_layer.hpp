@@ -28,7 +28,8 @@ struct GcLayerWeights {
   double bn_eps = 1e-5, bn_momentum = 0.1;                // torch's decimals (nn::decimal_of)
 };
 
-// h [B,K,in] -> out [B,K,out]. S and xhat: [B*K*out] each (xhat also holds z on the way);
+// h [B,K,in] -> out [B,K,out]. S: [B*K*out]; xhat: [B*K*out] scratch for z (the normalised
+// values are not written: the backward's callers recompute them from S);
 // invstd [K*out] or null; y [B*K*out]: the BN output, then (drop null) the tanh output in place;
 // result may equal y (it always may: the dropout sweep is elementwise in place).
 void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,

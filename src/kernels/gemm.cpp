@@ -100,8 +100,10 @@ void scale_only(const GemmArgs& g) {
 }
 
 // One macro tile: rows [i0, i0+rows), columns [j0, j0+nc) of C, in row blocks of at most kMC.
-// For each K block, B's panel is packed once and used by every row block; each C element still
-// sums the K blocks in ascending order, so the row-block count changes no result.
+// For each K block, B's panel is packed once and used by every row block -- or, for a
+// non-transposed B, its full-width column panels are read in place (their rows are already
+// contiguous; only a ragged last panel is packed, zero-padded). Each C element still sums the K
+// blocks in ascending order, so neither the row-block count nor packing changes a result.
 // `pack` holds kMC*kKC + kNC*kKC floats, 64-byte aligned.
 void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc, int64_t j0, int64_t nc,
                   float* pack) {
@@ -111,19 +113,23 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
   for (int64_t p0 = 0; p0 < g.k; p0 += kKC) {
     const int64_t kc = std::min(kKC, g.k - p0);
     const bool first = p0 == 0;
-    pack_b(g, p0, kc, j0, nc, bpack);
+    // B read in place: the first `direct` columns of the tile (whole kGemmNR panels)
+    const int64_t direct = g.trans_b ? 0 : nc / kGemmNR * kGemmNR;
+    if (direct < nc) pack_b(g, p0, kc, j0 + direct, nc - direct, bpack + direct * kc);
     for (int64_t ib = i0; ib < i0 + rows_total; ib += mc) {
       const int64_t mb = std::min(mc, i0 + rows_total - ib);
       pack_a(g, ib, mb, p0, kc, apack);
       for (int64_t c = 0; c < nc; c += kGemmNR) {
         const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
-        const float* bp = bpack + c * kc;
+        const bool in_place = c < direct;
+        const float* bp = in_place ? g.b + p0 * g.ldb + j0 + c : bpack + c * kc;
+        const int64_t ldbp = in_place ? g.ldb : kGemmNR;
         for (int64_t r = 0; r < mb; r += kGemmMR) {
           const int64_t rows = std::min<int64_t>(kGemmMR, mb - r);
           const float* ap = apack + r * kc;
           float* cblk = g.c + (ib + r) * g.ldc + j0 + c;
           if (rows == kGemmMR && cols == kGemmNR) {
-            detail::gemm_micro_kernel(kc, ap, bp, cblk, g.ldc, g.alpha, g.beta, first);
+            detail::gemm_micro_kernel(kc, ap, bp, ldbp, cblk, g.ldc, g.alpha, g.beta, first);
             continue;
           }
           // Edge block: same kernel on a full-size copy, only the valid part is read and written.
@@ -133,7 +139,7 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
               edge[i * kGemmNR + j] = (reads_c && i < rows && j < cols) ? cblk[i * g.ldc + j] : 0.0f;
             }
           }
-          detail::gemm_micro_kernel(kc, ap, bp, edge, kGemmNR, g.alpha, g.beta, first);
+          detail::gemm_micro_kernel(kc, ap, bp, ldbp, edge, kGemmNR, g.alpha, g.beta, first);
           for (int64_t i = 0; i < rows; ++i) {
             for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
           }

@@ -20,7 +20,7 @@
 
 namespace rc::kernels::detail {
 
-void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float* __restrict b_panel,
+void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float* __restrict b_panel, int64_t ldb,
                        float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
   constexpr int MR = kGemmMR;
   constexpr int NR = kGemmNR;
@@ -31,7 +31,7 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   // One vector load of the 4 A values per step, used by lane (vmla by scalar): no trips through
   // core registers; a pointer end test, not a 64-bit counter (two instructions on 32-bit ARM).
   const float* const a_end = a_panel + kc * MR;
-  for (const float *ap = a_panel, *bp = b_panel; ap < a_end; ap += MR, bp += NR) {
+  for (const float *ap = a_panel, *bp = b_panel; ap < a_end; ap += MR, bp += ldb) {
     const float32x4_t a = vld1q_f32(ap);
     const float32x2_t a01 = vget_low_f32(a), a23 = vget_high_f32(a);
     const float32x4_t bl = vld1q_f32(bp), bh = vld1q_f32(bp + 4);
@@ -45,7 +45,7 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
 #else
   for (int64_t p = 0; p < kc; ++p) {
     const float* ap = a_panel + p * MR;
-    const float* bp = b_panel + p * NR;
+    const float* bp = b_panel + p * ldb;
     for (int i = 0; i < MR; ++i) {
       const float ai = ap[i];
       for (int j = 0; j < NR; ++j) acc[i][j] += ai * bp[j];

@@ -1,7 +1,7 @@
 // Internal interface between the GEMM driver (gemm.cpp) and its micro-kernel (gemm_micro.cpp).
 //
 // The micro-kernel computes one kMR x kNR block of C from packed panels:
-//   acc[i][j] = sum_{p = 0..kc-1} a_panel[p*kMR + i] * b_panel[p*kNR + j]   (p ascending)
+//   acc[i][j] = sum_{p = 0..kc-1} a_panel[p*kMR + i] * b_panel[p*ldb + j]   (p ascending)
 //   first block of K:  C = alpha*acc (beta == 0)  or  alpha*acc + beta*C
 //   later blocks:      C = C + alpha*acc
 // Register-block sizes follow the vector width the compiler targets (AVX-512: 16 floats per
@@ -28,7 +28,9 @@ inline constexpr int kGemmMR = 4;
 inline constexpr int kGemmNR = 8;
 #endif
 
-void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, float* c, int64_t ldc,
+// b_panel's rows are ldb floats apart: kGemmNR for a packed panel, or B's own row stride when
+// the driver reads a non-transposed B in place (gemm.cpp).
+void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, int64_t ldb, float* c, int64_t ldc,
                        float alpha, float beta, bool first);
 
 }  // namespace rc::kernels::detail
