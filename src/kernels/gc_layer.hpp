@@ -32,7 +32,8 @@ struct GcLayerWeights {
   const float* bn_scale = nullptr, * bn_shift = nullptr;
 };
 
-// h [B,K,in] -> out [B,K,out]. S and xhat: [B*K*out] each (xhat also holds z on the way);
+// h [B,K,in] -> out [B,K,out]. S: [B*K*out]; xhat: [B*K*out] scratch for z (the normalised
+// values are not written: the backward's callers recompute them from S);
 // invstd [K*out] or null; y [B*K*out]: the BN output, then (drop null) the tanh output in place;
 // result may equal y (it always may: the dropout sweep is elementwise in place).
 // With w.bn_scale set (eval only, no invstd written): y = tanh(z * scale + shift).
