@@ -20,7 +20,7 @@ void for_channel_blocks(const Exec& ex, int64_t channels, F&& fn) {
 
 void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
                         const float* bias, float* rm, float* rv, bool training, double eps, double momentum,
-                        float* xhat, float* y, float* invstd) {
+                        float* xhat, float* y, float* invstd, double* stats) {
   for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
     double mean[kBlock], var[kBlock], istd[kBlock];
     const int64_t w = c1 - c0;
@@ -49,8 +49,26 @@ void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t ch
     }
     if (invstd)
       for (int64_t c = 0; c < w; ++c) invstd[c0 + c] = float(istd[c]);
+    if (stats)
+      for (int64_t c = 0; c < w; ++c) stats[c0 + c] = mean[c], stats[channels + c0 + c] = istd[c];
     for (int64_t r = 0; r < rows; ++r)
       for (int64_t c = 0; c < w; ++c) {
+        const int64_t i = r * channels + c0 + c;
+        const float xh = float((double(x[i]) - mean[c]) * istd[c]);
+        if (xhat) xhat[i] = xh;
+        if (y) y[i] = xh * weight[c0 + c] + bias[c0 + c];
+      }
+  });
+}
+
+void batch_norm_normalize(const Exec& ex, const float* x, int64_t rows, int64_t channels, const double* stats,
+                          const float* weight, const float* bias, float* xhat, float* y) {
+  for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
+    const int64_t w = c1 - c0;
+    const double* mean = stats + c0;
+    const double* istd = stats + channels + c0;
+    for (int64_t r = 0; r < rows; ++r)
+      for (int64_t c = 0; c < w; ++c) {  // batch_norm_forward's expressions
         const int64_t i = r * channels + c0 + c;
         const float xh = float((double(x[i]) - mean[c]) * istd[c]);
         if (xhat) xhat[i] = xh;

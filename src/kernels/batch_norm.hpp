@@ -15,10 +15,18 @@
 namespace rc::kernels {
 
 // Writes y, xhat = (x - mean) * invstd and invstd per channel (the last two needed by the
-// backward), each when not null. Train mode updates running_mean / running_var in place.
+// backward), each when not null; `stats` (2*channels doubles, when not null): the mean and
+// 1/sqrt(var + eps) it normalised with, in double. Train mode updates running_mean /
+// running_var in place.
 void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
                         const float* bias, float* running_mean, float* running_var, bool training, double eps,
-                        double momentum, float* xhat, float* y, float* invstd);
+                        double momentum, float* xhat, float* y, float* invstd, double* stats = nullptr);
+
+// xhat and / or y (each when not null) of x with the statistics batch_norm_forward wrote to
+// `stats`: the same values bit for bit, without the statistics passes (a backward that
+// recomputes xhat from the layer's input).
+void batch_norm_normalize(const Exec& ex, const float* x, int64_t rows, int64_t channels, const double* stats,
+                          const float* weight, const float* bias, float* xhat, float* y);
 
 // dx = (or +=, if accumulate) d/dx; dweight += sum dy xhat; dbias += sum dy. Any output may be null.
 //   train: dx = weight invstd (dy - mean(dy) - xhat mean(dy xhat));  eval: dx = weight invstd dy

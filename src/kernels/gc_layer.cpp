@@ -14,14 +14,14 @@ constexpr int64_t kGrain = int64_t(1) << 14;
 
 void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
                       const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
-                      float* invstd, float* y, float* result) {
+                      float* invstd, float* y, float* result, double* bn_stats) {
   const int64_t n = batch * nodes * out;
   // Eq. 1: z = att (h W) + bias, written into xhat's buffer; xhat itself is not written (every
   // caller's backward, if any, recomputes it from S)
   graph_conv_forward(ex, h, batch, nodes, in, out, w.weight, w.att, w.bias, S, xhat);
   // flatBN over the B rows of K*out columns, then tanh in place
   batch_norm_forward(ex, xhat, batch, nodes * out, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, training,
-                     w.bn_eps, w.bn_momentum, nullptr, y, invstd);
+                     w.bn_eps, w.bn_momentum, nullptr, y, invstd, bn_stats);
   if (!drop) {
     tanh_forward(ex, y, result, n);
     return;

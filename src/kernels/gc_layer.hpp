@@ -31,10 +31,11 @@ struct GcLayerWeights {
 // h [B,K,in] -> out [B,K,out]. S: [B*K*out]; xhat: [B*K*out] scratch for z (the normalised
 // values are not written: the backward's callers recompute them from S);
 // invstd [K*out] or null; y [B*K*out]: the BN output, then (drop null) the tanh output in place;
-// result may equal y (it always may: the dropout sweep is elementwise in place).
+// result may equal y (it always may: the dropout sweep is elementwise in place); bn_stats: as
+// batch_norm_forward's `stats` (2*K*out doubles, for a backward's batch_norm_normalize).
 void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
                       const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
-                      float* invstd, float* y, float* result);
+                      float* invstd, float* y, float* result, double* bn_stats = nullptr);
 
 // Floats of `scratch` gc_layer_backward needs.
 size_t gc_layer_backward_scratch(int64_t batch, int64_t nodes, int64_t out);

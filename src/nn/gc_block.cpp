@@ -24,26 +24,21 @@ namespace {
 struct GcSaved {
   core::Tensor S;       // h W          [B, K, b]
   core::Tensor invstd;  // [K*b]
+  core::RecycledVector<double> bn_stats;  // the BatchNorm's mean and 1/std in double [2*K*b]
   bool dropped = false;
   kernels::DropoutKey drop;  // the mask's key (dropout_mask.hpp), when dropped
 };
 
 // xhat and the BN output u of the forward, again: z = att S + bias by the GraphConv kernel, then
-// the BatchNorm forward kernel (batch statistics in train mode, the running ones in eval mode),
-// so every value is the forward's bit for bit; with `tanh_u`, u is replaced by y = tanh(u) with
-// the forward's kernel. xhat, u: [B*K*b] each; the running-statistic update goes to `scratch`
-// (2 K*b floats): the layer's own statistics were updated once, in the forward.
-void recompute_xhat_y(const kernels::GcLayerWeights& w, const float* S, int64_t B, int64_t K, int64_t out,
-                      bool training, bool tanh_u, float* xhat, float* u, float* scratch) {
+// the normalisation with the statistics the forward's BatchNorm kernel used (`stats`, kept:
+// 2 K*b doubles), so every value is the forward's bit for bit; with `tanh_u`, u is replaced by
+// y = tanh(u) with the forward's kernel. xhat, u: [B*K*b] each.
+void recompute_xhat_y(const kernels::GcLayerWeights& w, const float* S, const double* stats, int64_t B, int64_t K,
+                      int64_t out, bool tanh_u, float* xhat, float* u) {
   const int64_t channels = K * out;
-  float* rm = scratch;
-  float* rv = scratch + channels;
-  std::copy(w.running_mean, w.running_mean + channels, rm);
-  std::copy(w.running_var, w.running_var + channels, rv);
   const kernels::Exec ex = pool_exec();
   kernels::graph_conv_propagate(ex, S, B, K, out, w.att, w.bias, xhat);
-  kernels::batch_norm_forward(ex, xhat, B, channels, w.bn_weight, w.bn_bias, rm, rv, training, w.bn_eps,
-                              w.bn_momentum, xhat, u, nullptr);
+  kernels::batch_norm_normalize(ex, xhat, B, channels, stats, w.bn_weight, w.bn_bias, xhat, u);
   if (tanh_u) kernels::tanh_forward(ex, u, u, B * channels);
 }
 
@@ -89,10 +84,11 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     S = saved->S.data(), invstd = saved->invstd.data();
     saved->dropped = dropped;
     saved->drop = drop;
+    saved->bn_stats.resize(size_t(2 * K * out));
   }
   core::Tensor result_value = core::Tensor::uninit({B, K, out});
   kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? &drop : nullptr, S, xhat,
-                            invstd, result_value.data(), result_value.data());
+                            invstd, result_value.data(), result_value.data(), rec ? saved->bn_stats.data() : nullptr);
   if (training) ++bn.buffers.num_batches_tracked;
   ad::Var result = ad::make_result(std::move(result_value), rec, op);
   if (!rec) return result;
@@ -110,12 +106,12 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     g.dbn_weight = ptr(ad::grad_target(gn));
     g.dbn_bias = ptr(ad::grad_target(betan));
     const size_t bwd_floats = kernels::gc_layer_backward_scratch(B, K, out);
-    // xhat, u (the tanh output y when masked; without dropout y is the output itself) and the
-    // running-statistic scratch after the kernel's own scratch
-    ScratchLease scratch(bwd_floats + size_t(2 * n + 2 * K * out));
+    // xhat and u (the tanh output y when masked; without dropout y is the output itself) after
+    // the kernel's own scratch
+    ScratchLease scratch(bwd_floats + size_t(2 * n));
     float* xhat_back = scratch.data() + bwd_floats;
     float* y_back = xhat_back + n;
-    recompute_xhat_y(wb, saved->S.data(), B, K, out, training, masked, xhat_back, y_back, y_back + n);
+    recompute_xhat_y(wb, saved->S.data(), saved->bn_stats.data(), B, K, out, masked, xhat_back, y_back);
     kernels::gc_layer_backward(pool_exec(), o.grad.data(), masked ? &saved->drop : nullptr,
                                masked ? y_back : o.value.data(), xhat_back, saved->invstd.data(),
                                saved->S.data(), hn->value.data(), B, K, in, out, wb, training, g, scratch.data());
@@ -131,6 +127,7 @@ namespace {
 // nor L2's output before the skip.
 struct GcBlockSaved {
   core::Tensor S1, invstd1, S2, invstd2;
+  core::RecycledVector<double> bn_stats1, bn_stats2;  // each BatchNorm's mean and 1/std [2*K*F]
   bool dropped = false;
   kernels::DropoutKey drop1, drop2;
 };
@@ -195,14 +192,15 @@ ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_dr
     S1 = saved->S1.data(), S2 = saved->S2.data();
     invstd1 = saved->invstd1.data(), invstd2 = saved->invstd2.data();
     saved->dropped = dropped, saved->drop1 = drop1, saved->drop2 = drop2;
+    saved->bn_stats1.resize(size_t(2 * K * F)), saved->bn_stats2.resize(size_t(2 * K * F));
   }
   core::Tensor out = core::Tensor::uninit({B, K, F});
   const kernels::Exec ex = pool_exec();
   kernels::gc_layer_forward(ex, hv.data(), B, K, F, F, w1, training, dropped ? &drop1 : nullptr, S1, xhat, invstd1,
-                            z1, z1);
+                            z1, z1, rec ? saved->bn_stats1.data() : nullptr);
   if (training) ++blk.bn1.buffers.num_batches_tracked;
   kernels::gc_layer_forward(ex, z1, B, K, F, F, w2, training, dropped ? &drop2 : nullptr, S2, xhat, invstd2,
-                            out.data(), out.data());
+                            out.data(), out.data(), rec ? saved->bn_stats2.data() : nullptr);
   if (training) ++blk.bn2.buffers.num_batches_tracked;
   kernels::add_forward(ex, out.data(), hv.data(), out.data(), n);  // z2 + h, as nn::add(z2, h)
   ad::Var result = ad::make_result(std::move(out), rec, op);
@@ -219,20 +217,19 @@ ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_dr
     v2.weight = w2n->value.data(), v2.att = a2n->value.data(), v2.bn_weight = g2n->value.data();
     const bool masked = saved->dropped;
     const size_t bwd_floats = kernels::gc_layer_backward_scratch(B, K, F);
-    ScratchLease scratch(bwd_floats + size_t(6 * n + 2 * K * F));
+    ScratchLease scratch(bwd_floats + size_t(6 * n));
     float* xhat1 = scratch.data() + bwd_floats;
     float* y1 = xhat1 + n;
     float* zin = y1 + n;  // z1, the input of L2
     float* xhat2 = zin + n;
     float* y2 = xhat2 + n;
     float* dz1 = y2 + n;
-    float* stats = dz1 + n;
-    recompute_xhat_y(v1, saved->S1.data(), B, K, F, training, true, xhat1, y1, stats);
+    recompute_xhat_y(v1, saved->S1.data(), saved->bn_stats1.data(), B, K, F, true, xhat1, y1);
     if (masked)
       kernels::dropout_apply(bex, saved->drop1, y1, zin, n);
     else
       std::copy(y1, y1 + n, zin);
-    recompute_xhat_y(v2, saved->S2.data(), B, K, F, training, true, xhat2, y2, stats);
+    recompute_xhat_y(v2, saved->S2.data(), saved->bn_stats2.data(), B, K, F, true, xhat2, y2);
     kernels::for_range(bex, n, int64_t(1) << 14, [&](int64_t b, int64_t e) { std::fill(dz1 + b, dz1 + e, 0.0f); });
     kernels::GcLayerGrads g2 = layer_grads(w2n, a2n, b2n, g2n, beta2n);
     g2.dh = dz1;
