@@ -41,7 +41,7 @@ GOLDEN=tests/eval/shipped_cmu_golden.inc
 FIGURE=docs/models/cmu_walking.svg
 DOC=docs/models/README.md
 CKPT_SHA="$(sha256sum "$CKPT" | cut -d' ' -f1)"
-CKPT_STATE="$("$BIN" inspect "$CKPT" | grep -E '^(kind:|step |epochs done:|samples drawn:)' | paste -sd ';' | sed 's/;/; /g')"
+CKPT_STATE="$("$BIN" inspect "$CKPT" | { grep -E '^(kind:|step |epochs done:|samples drawn:)' || true; } | paste -sd ';' | sed 's/;/; /g')"
 
 echo "+ reschunk export (blob)"
 "$BIN" export --checkpoint "$CKPT" --format blob --out "$TMP/cmu.rcb"
