@@ -1,7 +1,12 @@
 // GEMM micro-kernel: one kMR x kNR block of C from packed A and B panels (gemm_micro.hpp).
 //
 // Plain loops over compile-time sizes: at -O3 GCC keeps the kMR*kNR accumulators in vector
-// registers, broadcasts one A value and multiplies it with kNR/width B vectors per step. This
+// registers, broadcasts one A value and multiplies it with kNR/width B vectors per step. Two
+// details of the source decide whether it does (found on AVX2, where the 6x16 block of the
+// earlier loop nest ran at 4 GFLOP/s, 874 instructions with ~300 stack accesses): the rows of a k
+// step are a pack expansion, not a loop GCC may leave rolled, and the update of C tests
+// first/beta once outside its loops, since a test inside the row loop split its store groups
+// (8 + 4 + 2 + 1 + 1 floats) and that split reached back into the accumulators of the k loop. This
 // is the only file built with -ffp-contract=fast, so `acc += a*b` becomes one fused
 // multiply-add per term where the target has FMA (docs/numerics.md). Each accumulator sums its
 // kc products in ascending p, whatever the block's position in C.
@@ -13,12 +18,28 @@
 // or no NEON). The only difference: denormal products/sums become zero on the NEON path.
 #include "kernels/gemm_micro.hpp"
 
+#include <cstddef>
+#include <utility>
+
 #if defined(__ARM_NEON) && !defined(__aarch64__) && !defined(RC_GEMM_PORTABLE)
 #include <arm_neon.h>
 #define RC_GEMM_NEON32 1
 #endif
 
 namespace rc::kernels::detail {
+namespace {
+
+// acc[I][j] += a[I] * b[j] for every row I of the block: one k step.
+template <int MR, int NR, std::size_t... I>
+inline void block_step(float (&acc)[MR][NR], const float* __restrict a, const float* __restrict b,
+                       std::index_sequence<I...>) {
+  auto row = [&](float (&r)[NR], float ai) {
+    for (int j = 0; j < NR; ++j) r[j] += ai * b[j];
+  };
+  (row(acc[I], a[I]), ...);
+}
+
+}  // namespace
 
 void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float* __restrict b_panel, int64_t ldb,
                        float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
@@ -43,24 +64,19 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   vst1q_f32(acc[0], c0l), vst1q_f32(acc[0] + 4, c0h), vst1q_f32(acc[1], c1l), vst1q_f32(acc[1] + 4, c1h);
   vst1q_f32(acc[2], c2l), vst1q_f32(acc[2] + 4, c2h), vst1q_f32(acc[3], c3l), vst1q_f32(acc[3] + 4, c3h);
 #else
-  for (int64_t p = 0; p < kc; ++p) {
-    const float* ap = a_panel + p * MR;
-    const float* bp = b_panel + p * ldb;
-    for (int i = 0; i < MR; ++i) {
-      const float ai = ap[i];
-      for (int j = 0; j < NR; ++j) acc[i][j] += ai * bp[j];
-    }
-  }
+  for (int64_t p = 0; p < kc; ++p)
+    block_step<MR, NR>(acc, a_panel + p * MR, b_panel + p * ldb, std::make_index_sequence<MR>{});
 #endif
-  for (int i = 0; i < MR; ++i) {
-    float* ci = c + i * ldc;
-    if (!first) {
-      for (int j = 0; j < NR; ++j) ci[j] += alpha * acc[i][j];
-    } else if (beta == 0.0f) {   // BLAS: C's old contents (even NaN) are ignored
-      for (int j = 0; j < NR; ++j) ci[j] = alpha * acc[i][j];
-    } else {
-      for (int j = 0; j < NR; ++j) ci[j] = alpha * acc[i][j] + beta * ci[j];
-    }
+  // C update: one loop nest per case (see the top of this file for why the test is outside).
+  if (!first) {
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] += alpha * acc[i][j];
+  } else if (beta == 0.0f) {  // BLAS: C's old contents (even NaN) are ignored
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j];
+  } else {
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j] + beta * c[i * ldc + j];
   }
 }
 

@@ -4,9 +4,12 @@
 //   acc[i][j] = sum_{p = 0..kc-1} a_panel[p*kMR + i] * b_panel[p*ldb + j]   (p ascending)
 //   first block of K:  C = alpha*acc (beta == 0)  or  alpha*acc + beta*C
 //   later blocks:      C = C + alpha*acc
-// Register-block sizes follow the vector width the compiler targets (AVX-512: 16 floats per
-// register, AVX: 8, otherwise 4); they change speed, never which products are summed in which
-// order. Not part of the public API.
+// Register-block sizes follow the vector registers the compiler targets: kGemmNR = two vectors of
+// floats, kGemmMR rows such that the 2 kGemmMR accumulators, the 2 B vectors and the broadcast A
+// value stay in the register file with room left for the compiler's temporaries (measured: a
+// block that fills all 16 registers of AVX2 spilled accumulators on every k step). They change
+// speed, never which products are summed in which order. Not part of the public API. The loop
+// each target gets: data_tools/check_gemm_vectorised.sh; speeds: docs/inference.md "Speed".
 #pragma once
 
 #include <cstdint>
@@ -14,19 +17,22 @@
 namespace rc::kernels::detail {
 
 #if defined(__AVX512F__)
-inline constexpr int kGemmMR = 9;    // 18 zmm accumulators + 2 B vectors + 1 broadcast
-inline constexpr int kGemmNR = 32;
+inline constexpr int kGemmVecFloats = 16;  // zmm; 32 registers
+inline constexpr int kGemmMR = 9;          // 18 zmm accumulators + 2 B vectors + 1 broadcast
 #elif defined(__AVX__)
-inline constexpr int kGemmMR = 6;    // 12 ymm accumulators + 2 B vectors + 1 broadcast
-inline constexpr int kGemmNR = 16;
+inline constexpr int kGemmVecFloats = 8;   // ymm; 16 registers (AVX, AVX2, x86-64-v3)
+// 8 ymm accumulators + 2 B vectors + 1 broadcast = 11 of 16. 6 rows (12 + 3 = 15) left no
+// register to spare and spilled 5 accumulators per k step: 47 instead of 89 GFLOP/s.
+inline constexpr int kGemmMR = 4;
 #else
 // 128-bit vectors (x86-64 SSE2 baseline, aarch64 NEON, armhf -mfpu=neon): 4x8 = 8 accumulators.
 // GCC 12 keeps these in registers (8 multiply + 8 add, or 8 fmla, per k step); 6x8 made it
 // spill and shuffle (1.2 GFLOP/s instead of ~10 on x86-64 baseline). data_tools/
 // check_gemm_vectorised.sh shows the generated loop for each target.
+inline constexpr int kGemmVecFloats = 4;
 inline constexpr int kGemmMR = 4;
-inline constexpr int kGemmNR = 8;
 #endif
+inline constexpr int kGemmNR = 2 * kGemmVecFloats;
 
 // b_panel's rows are ldb floats apart: kGemmNR for a packed panel, or B's own row stride when
 // the driver reads a non-transposed B in place (gemm.cpp).
