@@ -1,8 +1,11 @@
 #!/bin/sh
 # The inference core built without -march (the portable build a port compiles) against
-# -march=native, timed in the same minute on the same blob: compiles the core's files as the
-# Makefile does (-O3, -fno-exceptions -fno-rtti, -ffp-contract=fast for the GEMM micro-kernel
-# only) twice, links each with data_tools/time_core.c, and runs them alternately.
+# -march=native and -march=x86-64-v3 (AVX2, no AVX-512; skipped where the host lacks AVX2), timed
+# in the same minutes on the same blob: compiles the core's files as the Makefile does (-O3,
+# -fno-exceptions -fno-rtti, -ffp-contract=fast for the GEMM micro-kernel only) per build, links
+# each with data_tools/time_core.c, and runs them alternately. Prints time_core's median wall time
+# of REPS calls and the CPU time per call, (user time of 2 REPS calls - of REPS calls) / REPS
+# (/usr/bin/time; the file read and set-up cancel), the steadier figure on a shared machine.
 #   sh data_tools/bench_core_portable.sh MODEL.rcb [REPS]     (blob: reschunk export --format blob)
 set -eu
 cd "$(dirname "$0")/.."
@@ -27,9 +30,17 @@ build() {  # name march-flags
     ${AR:-ar} rcs "$TMP/$1/lib.a" "$TMP/$1"/*.o
     ${CC:-cc} -std=c11 -O2 -Isrc/infer data_tools/time_core.c "$TMP/$1/lib.a" -lm -o "$TMP/$1/time_core"
 }
+BUILDS="native portable"
 build native -march=native
 build portable ""
-for round in 1 2; do
-    printf 'native   (-march=native): '; "$TMP/native/time_core" "$BLOB" "$REPS"
-    printf 'portable (no -march):     '; "$TMP/portable/time_core" "$BLOB" "$REPS"
+if grep -q avx2 /proc/cpuinfo 2>/dev/null; then build v3 -march=x86-64-v3; BUILDS="native v3 portable"; fi
+user_s() { /usr/bin/time -f %U "$@" 2>&1 >/dev/null | tail -1; }
+for round in 1 2 3; do
+    for b in $BUILDS; do
+        case $b in native) label='native   (-march=native):    ';; v3) label='x86-64-v3 (AVX2, no AVX-512):';;
+                   portable) label='portable (no -march):       ';; esac
+        wall=$("$TMP/$b/time_core" "$BLOB" "$REPS")
+        u1=$(user_s "$TMP/$b/time_core" "$BLOB" "$REPS") u2=$(user_s "$TMP/$b/time_core" "$BLOB" $((2 * REPS)))
+        echo "$label $wall; cpu per call $(awk -v a="$u1" -v b="$u2" -v n="$REPS" 'BEGIN { printf "%.2f ms", (b - a) * 1000 / n }')"
+    done
 done
