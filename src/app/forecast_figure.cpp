@@ -8,9 +8,7 @@
 
 namespace rc::app {
 
-namespace {
-
-viz::Pose pose(const motion::Clip& clip, int64_t f) {
+viz::Pose clip_pose(const motion::Clip& clip, int64_t f) {
   const std::vector<double> r = clip.frame_rotations(f);
   return motion::fk_expmap(clip.skeleton, r.data());
 }
@@ -21,8 +19,6 @@ std::string ms_label(int ms) {
   return s;
 }
 
-}  // namespace
-
 std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, bool html) {
   std::vector<viz::FigureColumn> columns;
   for (int back : {8, 4, 0}) {  // -320, -160, 0 ms: the observed frames
@@ -30,16 +26,16 @@ std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, c
     if (f < 0) continue;
     viz::FigureColumn c;
     c.observed = true;
-    c.ground_truth = pose(fc.observed, f);
+    c.ground_truth = clip_pose(fc.observed, f);
     c.label = ms_label(-back * 40);
     columns.push_back(std::move(c));
   }
-  const viz::Pose held = pose(fc.observed, fc.observed.frames - 1);
+  const viz::Pose held = clip_pose(fc.observed, fc.observed.frames - 1);
   for (int k : {1, 3, 7, 9, 13, 24}) {  // the paper's horizons, frame k lying (k + 1) 40 ms ahead
     if (k >= fc.predicted.frames) continue;
     viz::FigureColumn c;
-    c.ground_truth = truth ? pose(*truth, k) : held;
-    c.prediction = pose(fc.predicted, k);
+    c.ground_truth = truth ? clip_pose(*truth, k) : held;
+    c.prediction = clip_pose(fc.predicted, k);
     c.label = ms_label((k + 1) * 40);
     columns.push_back(std::move(c));
   }

@@ -9,11 +9,18 @@
 
 #include "app/clip_forecast.hpp"
 #include "motion/clip.hpp"
+#include "viz/skeleton_figure.hpp"
 
 namespace rc::app {
 
 // truth: 25 Hz frames after the observed second (at least 25), or null. SVG document text, or an
 // HTML page with the SVG inline when `html`.
 std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, bool html);
+
+// Shared by the figures of `predict` and `render`: the pose of clip frame f (FK on the clip's
+// skeleton: root translation dropped, each column is drawn in place; root orientation kept),
+// and a column label such as "-40 ms".
+viz::Pose clip_pose(const motion::Clip& clip, int64_t f);
+std::string ms_label(int ms);
 
 }  // namespace rc::app

@@ -14,6 +14,7 @@
 #include "app/clip_forecast.hpp"
 #include "app/commands.hpp"
 #include "app/flags.hpp"
+#include "app/forecast_figure.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
 #include "core/quote.hpp"
@@ -29,19 +30,6 @@
 namespace rc::app {
 
 namespace {
-
-// Joint positions of clip frame f without the root translation (each column is drawn in place;
-// the walking path would only shrink the figure), root orientation kept.
-viz::Pose clip_pose(const motion::Clip& clip, int64_t f) {
-  const std::vector<double> r = clip.frame_rotations(f);
-  return motion::fk_expmap(clip.skeleton, r.data());
-}
-
-std::string ms_label(int ms) {
-  std::string s = std::to_string(ms);  // appended: GCC 12 warns falsely on "literal" + std::string
-  s += " ms";
-  return s;
-}
 
 std::string render_bvh(const std::string& path, const std::string& model_spec, int every_ms, int observed, bool html) {
   if (every_ms < 40 || every_ms > 1000 || every_ms % 40 != 0)

@@ -38,18 +38,24 @@ std::string expmap_clip(int frames, int values) {
   return s;
 }
 
-TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
-  RC_REQUIRE_BINARY();
-  TempDir dir;
+// A small untrained H3.6M model (width 8) as a weights-only checkpoint DIR/m.ckpt; its path.
+std::string write_small_h36m_checkpoint(TempDir& dir, uint64_t seed) {
   run::RunConfig cfg = run::default_run_config("h36m");
   cfg.model.hidden = 8;
   cfg.model.encoder_hidden = 8;
   cfg.model.encoder_mlp_hidden = 8;
-  model::ResChunk m(cfg.model, 4);
+  model::ResChunk m(cfg.model, seed);
   core::Bundle f;
   run::put_model(f, cfg, m, run::kKindModel);
   const std::string ckpt = dir.file("m.ckpt");
   io::write_checkpoint_file(ckpt, f);
+  return ckpt;
+}
+
+TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string ckpt = write_small_h36m_checkpoint(dir, 4);
   const std::string clip = dir.write("clip.txt", expmap_clip(60, 99));  // 60 frames at 50 Hz
 
   CliResult r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", clip, "--out", dir.file("pred.csv")});
@@ -69,7 +75,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
         x[(static_cast<int64_t>(3 * j) + c) * 25 + t25] = static_cast<float>(clip_value(frame, 3 + 3 * used[j] + c));
       }
   }
-  eval::CheckpointPredictor p(f);
+  eval::CheckpointPredictor p(io::read_checkpoint_file(ckpt));
   const core::Tensor want = p.predict(x, 25);
   for (int t25 = 0; t25 < 25; ++t25)
     for (size_t j = 0; j < used.size(); ++j)
@@ -167,15 +173,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
 TEST(PredictCommand, BlobRunsTheInferenceCoreAndHoldOutScoresTheLastSecond) {
   RC_REQUIRE_BINARY();
   TempDir dir;
-  run::RunConfig cfg = run::default_run_config("h36m");
-  cfg.model.hidden = 8;
-  cfg.model.encoder_hidden = 8;
-  cfg.model.encoder_mlp_hidden = 8;
-  model::ResChunk m(cfg.model, 5);
-  core::Bundle f;
-  run::put_model(f, cfg, m, run::kKindModel);
-  const std::string ckpt = dir.file("m.ckpt"), blob = dir.file("m.rcb");
-  io::write_checkpoint_file(ckpt, f);
+  const std::string ckpt = write_small_h36m_checkpoint(dir, 5), blob = dir.file("m.rcb");
   CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string clip = dir.write("clip.txt", expmap_clip(120, 99));  // 120 frames at 50 Hz
