@@ -82,9 +82,11 @@ TEST(FoldedBlob, WriterFoldsInDoubleAndRoundsOnce) {
       ASSERT_EQ(load_u32(sh + 4 * c), f32_bits(float(t))) << deploy::blob_tensor_name(n, layer, kBnShift, true) << "[" << c << "]";
       ++checked;
     }
-    // The GraphConv tensors are the state's own bits.
+    // The GraphConv tensors are the state's own bits (stored little-endian on every host).
     const core::Tensor& gw = g.state.f32(deploy::blob_tensor_name(n, layer, kWeight));
-    EXPECT_EQ(std::memcmp(a.data() + v.tensor_offset(layer, kWeight), gw.data(), size_t(gw.numel()) * 4), 0);
+    const unsigned char* wb = a.data() + v.tensor_offset(layer, kWeight);
+    for (int64_t i = 0; i < gw.numel(); ++i)
+      ASSERT_EQ(load_u32(wb + 4 * i), f32_bits(gw[i])) << deploy::blob_tensor_name(n, layer, kWeight, true) << "[" << i << "]";
   }
   EXPECT_GT(checked, 0);
   // The trained golden state has running statistics away from the initial (0, 1).
