@@ -18,22 +18,13 @@
 #include "infer/blob_format.hpp"
 #include "io/tns.hpp"
 #include "model/reschunk.hpp"
+#include "support/golden_state.hpp"
 #include "support/paths.hpp"
 
 namespace rc::deploy {
 namespace {
 
-struct Small {
-  core::Bundle bundle = io::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
-  model::Config cfg = model::config_from_bundle(bundle);
-  model::ResChunk m{cfg, 0};
-  core::Bundle state;
-  Small() {
-    m.load_state(bundle, "after.");
-    state.source = "state.tns";
-    m.save_state(state);
-  }
-};
+using Small = rc::testing::GoldenState;  // the golden bundle's trained state
 
 std::string error_of(const model::Config& cfg, const core::Bundle& state) {
   try {

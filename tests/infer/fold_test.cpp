@@ -30,6 +30,7 @@
 #include "motion/dataset.hpp"
 #include "nn/batch_norm.hpp"
 #include "run/checkpoint.hpp"
+#include "support/golden_state.hpp"
 #include "support/paths.hpp"
 
 namespace rc::infer {
@@ -38,17 +39,7 @@ namespace {
 using deploy::BatchNormStorage;
 using testing::Aligned;
 
-struct Golden {
-  core::Bundle bundle = io::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
-  model::Config cfg = model::config_from_bundle(bundle);
-  model::ResChunk m{cfg, 0};
-  core::Bundle state;
-  Golden() {
-    m.load_state(bundle, "after.");
-    state.source = "state.tns";
-    m.save_state(state);
-  }
-};
+using Golden = rc::testing::GoldenState;  // the golden bundle's trained state
 
 uint32_t f32_bits(float f) {
   uint32_t u;
