@@ -72,6 +72,18 @@ TEST(InferCExample, PredictsWhatTheLibraryPredicts) {
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(rc_error_string(RC_ERR_TRUNCATED)), std::string::npos) << text;
   EXPECT_FALSE(std::filesystem::exists(dir.file("y2.f32")));
+
+  // The output is written under a temporary name and renamed: nothing of it is left behind, and
+  // an unwritable destination is an error (status 2) that leaves no file.
+  EXPECT_FALSE(std::filesystem::exists(dir.file("y.f32.partial")));
+  const std::string nowhere = dir.file("missing") + "/y3.f32";
+  const std::string unwritable = "'" + exe + "' '" + dir.file("m.rcb") + "' '" + dir.file("x.f32") + "' '" + nowhere +
+                                 "' " + std::to_string(batch) + " > '" + dir.file("log3.txt") + "' 2>&1";
+  const int st3 = std::system(unwritable.c_str());
+  ASSERT_TRUE(st3 >= 0 && WIFEXITED(st3));
+  EXPECT_EQ(WEXITSTATUS(st3), 2);
+  EXPECT_FALSE(std::filesystem::exists(nowhere));
+  EXPECT_FALSE(std::filesystem::exists(nowhere + ".partial"));
 }
 
 }  // namespace
