@@ -67,14 +67,9 @@ struct Net {
   }
 };
 
-}  // namespace
-
-void predict_pred1(const BlobView& v, const unsigned char* weights, const Plan& plan, float* arena, const float* x,
-                   int batch, float* y) {
-  ArenaScratch scratch{arena + plan.gemm, plan.gemm_floats};
-  kernels::Exec ex;  // serial: run = nullptr
-  ex.thread_scratch = arena_scratch;
-  ex.self = &scratch;
+// One pass of the network over `batch` <= plan.sub_batch samples.
+void predict_pass(const kernels::Exec& ex, const BlobView& v, const unsigned char* weights, const Plan& plan,
+                  float* arena, const float* x, int64_t batch, float* y) {
   const int64_t B = batch, K = v.nodes, F = v.hidden, T = v.t_out, Tin = v.t_in, n = v.n_chunks;
   const Net net{ex, v, weights, B, K, F, arena + plan.prod, arena + plan.xhat};
   float* h = arena + plan.h;
@@ -114,6 +109,22 @@ void predict_pred1(const BlobView& v, const unsigned char* weights, const Plan& 
   const kernels::ResidualMode mode =
       (v.flags & kFlagChunkLevel) ? kernels::ResidualMode::ChunkLevel : kernels::ResidualMode::FrameCumulative;
   kernels::residual_chunks_forward(x, B * K, Tin, T, outs, owner, lengths, mode, y);
+}
+
+}  // namespace
+
+void predict_pred1(const BlobView& v, const unsigned char* weights, const Plan& plan, float* arena, const float* x,
+                   int batch, float* y) {
+  ArenaScratch scratch{arena + plan.gemm, plan.gemm_floats};
+  kernels::Exec ex;  // serial: run = nullptr
+  ex.thread_scratch = arena_scratch;
+  ex.self = &scratch;
+  const int64_t in_floats = int64_t(v.nodes) * v.t_in, out_floats = int64_t(v.nodes) * v.t_out;
+  // Passes of plan.sub_batch samples (plan.hpp: the same numbers as one pass, in cache)
+  for (int64_t s = 0; s < batch; s += plan.sub_batch) {
+    const int64_t b = batch - s < plan.sub_batch ? batch - s : plan.sub_batch;
+    predict_pass(ex, v, weights, plan, arena, x + s * in_floats, b, y + s * out_floats);
+  }
 }
 
 }  // namespace rc::infer

@@ -11,7 +11,8 @@ namespace rc::infer {
 
 bool make_plan(const BlobView& v, int batch, Plan* plan) {
   if (batch < 1) return false;
-  const uint64_t B = uint64_t(batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.n_chunks;
+  const int sub_batch = batch < kSubBatch ? batch : kSubBatch;
+  const uint64_t B = uint64_t(sub_batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.n_chunks;
   const uint64_t wide = F > T ? F : T;
   constexpr uint64_t per_line = kRegionAlign / sizeof(float);
   auto lines = [](uint64_t floats) { return (floats + per_line - 1) / per_line * per_line; };
@@ -26,6 +27,7 @@ bool make_plan(const BlobView& v, int batch, Plan* plan) {
     return size_t(start);
   };
   Plan p;
+  p.sub_batch = sub_batch;
   p.h = take(B * K * F);
   p.z = take(B * K * F);
   p.t1 = take(B * K * F);
@@ -46,7 +48,7 @@ bool make_plan(const BlobView& v, int batch, Plan* plan) {
   }
   const uint64_t bytes = at * sizeof(float) + (kRegionAlign - kArenaAlign);
   // The caller's x [B, K, t_in] must be addressable too.
-  if (B * K * v.t_in * sizeof(float) > std::numeric_limits<size_t>::max()) overflow = true;
+  if (uint64_t(batch) * K * v.t_in * sizeof(float) > std::numeric_limits<size_t>::max()) overflow = true;
   if (overflow || bytes > std::numeric_limits<size_t>::max()) return false;
   p.bytes = size_t(bytes);
   *plan = p;

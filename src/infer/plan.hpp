@@ -1,6 +1,8 @@
 // The workspace plan: where each intermediate of one rc_predict call lives in the caller's
-// arena, for a blob's configuration and a batch size. Sizes grow linearly with the batch;
-// everything is computed in 64 bits and refused if it does not fit in size_t (32-bit targets).
+// arena, for a blob's configuration and a batch size. rc_predict runs the network on at most
+// kSubBatch samples at a time, so the activation regions are sized for min(batch, kSubBatch) and
+// the arena stops growing there; everything is computed in 64 bits and refused if it does not fit
+// in size_t (32-bit targets).
 #pragma once
 
 #include <cstddef>
@@ -13,8 +15,18 @@ namespace rc::infer {
 inline constexpr size_t kArenaAlign = 16;   // what the caller must provide
 inline constexpr size_t kRegionAlign = 64;  // each region starts on a cache line
 
+// Samples per pass of the network. In eval mode each sample's pred_1 depends on that sample alone
+// (BatchNorm from running statistics, PONO per sample), and a GEMM's result does not depend on its
+// row count (kernels/gemm.hpp), so passes of 8 give the numbers of one pass over the whole batch,
+// bit for bit. 8 samples' [8, 63, 256] activations (0.5 MB) stay in L2 where 128 samples' (8 MB)
+// did not: on the paper H3.6M model, one thread, 6.4 ms per sample in passes of 8 or 16,
+// 8.9 ms in one pass of 128 (`reschunk bench infer --engine core --batch N --threads 1`).
+inline constexpr int kSubBatch = 8;
+
 struct Plan {
+  int sub_batch = 0;  // samples per pass: min(batch, kSubBatch); the regions below hold that many
   // Float offsets of the regions from the 64-byte aligned start of the arena.
+  // (B below = sub_batch).
   size_t h = 0, z = 0, t1 = 0, t2 = 0;  // [B, K, F] trunk state, block state, two layer outputs
   size_t xhat = 0;                      // [B, K, F] a GC layer's pre-activation
   size_t prod = 0;                      // [B, K, max(F, T)] the h W product of a GraphConv

@@ -7,7 +7,9 @@
  * (format: docs/blob_format.md); `reschunk inspect M.rcb` prints what it holds.
  *
  * Memory. The blob is only read, in place (it may sit in flash or a read-only mapping). Every
- * intermediate lives in the caller's arena, whose size rc_arena_bytes() gives for a batch size;
+ * intermediate lives in the caller's arena, whose size rc_arena_bytes() gives for a batch size
+ * (it stops growing at batch 8: rc_predict runs the network on 8 samples at a time, with the
+ * numbers of one pass over the whole batch);
  * nothing is kept between calls, so one arena can serve several blobs and the functions are
  * re-entrant (two threads need two arenas). The core never allocates and never aborts.
  *

@@ -13,6 +13,7 @@
 #include "io/tns.hpp"
 #include "infer/blob_format.hpp"
 #include "infer/checksum.hpp"
+#include "infer/plan.hpp"
 #include "infer/reschunk_infer.h"
 #include "infer_test_util.hpp"
 #include "support/paths.hpp"
@@ -63,6 +64,31 @@ TEST(InferApi, ValidBlobPredictsAndReportsItsConfig) {
   EXPECT_EQ(rc_arena_bytes(nullptr, f.blob.bytes, 1), 0u);
 }
 
+// rc_predict runs passes of kSubBatch (8) samples: a batch of 19 (two full passes and a ragged
+// one) gives exactly the 19 single-sample predictions, and the arena stops growing at 8 samples.
+TEST(InferApi, BatchesRunInPassesWithTheNumbersOfSingleSamples) {
+  Fixture f;
+  const int K = 9, T = 8, n = 19;
+  std::vector<float> x(size_t(n) * K * T);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = float(int(i * 7 % 23) - 11) / 16.0f;
+  const size_t arena_n = rc_arena_bytes(f.blob.data(), f.blob.bytes, n);
+  EXPECT_EQ(arena_n, rc_arena_bytes(f.blob.data(), f.blob.bytes, kSubBatch));
+  EXPECT_EQ(arena_n, rc_arena_bytes(f.blob.data(), f.blob.bytes, 128));
+  EXPECT_LT(rc_arena_bytes(f.blob.data(), f.blob.bytes, kSubBatch - 1), arena_n);
+  Aligned arena(arena_n);
+  std::vector<float> y(size_t(n) * K * T, 7.0f);
+  ASSERT_EQ(rc_predict(f.blob.data(), f.blob.bytes, arena.data(), arena.bytes, x.data(), n, y.data()), RC_OK);
+  for (int s = 0; s < n; ++s) {
+    std::vector<float> one(size_t(K) * T, 7.0f);
+    ASSERT_EQ(rc_predict(f.blob.data(), f.blob.bytes, arena.data(), arena.bytes, x.data() + size_t(s) * K * T, 1,
+                         one.data()),
+              RC_OK);
+    for (int i = 0; i < K * T; ++i)
+      ASSERT_EQ(std::bit_cast<uint32_t>(y[size_t(s) * K * T + size_t(i)]), std::bit_cast<uint32_t>(one[size_t(i)]))
+          << "sample " << s << " value " << i;
+  }
+}
+
 TEST(InferApi, BadArgumentsAreErrorCodes) {
   Fixture f;
   rc_info info{};
@@ -77,9 +103,11 @@ TEST(InferApi, BadArgumentsAreErrorCodes) {
   EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), -1, f.y.data()), RC_ERR_BATCH);
   EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena_bytes - 1, f.x.data(), f.batch, f.y.data()),
             RC_ERR_ARENA_SMALL);
-  // A larger batch needs a larger arena than the one given.
-  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), f.arena.bytes, f.x.data(), f.batch * 4, f.y.data()),
-            RC_ERR_ARENA_SMALL);
+  // A larger batch (up to kSubBatch, the samples of one pass) needs a larger arena than one sized for batch 1.
+  ASSERT_GE(f.batch, 2);
+  const size_t arena1 = rc_arena_bytes(b, f.blob.bytes, 1);
+  ASSERT_LT(arena1, f.arena_bytes);
+  EXPECT_EQ(rc_predict(b, f.blob.bytes, f.arena.data(), arena1, f.x.data(), f.batch, f.y.data()), RC_ERR_ARENA_SMALL);
   // Misaligned blob, arena, x, y.
   Aligned shifted(f.blob.bytes + 16);
   std::memcpy(shifted.data() + 4, f.blob.data(), f.blob.bytes);
