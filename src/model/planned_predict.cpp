@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/thread_pool.hpp"
 #include "kernels/activations.hpp"
 #include "kernels/gc_layer.hpp"
 #include "kernels/graph_conv.hpp"
@@ -92,19 +93,11 @@ int64_t PlannedPredict::workspace_floats(int64_t B) const {
   return 4 * n + 2 * w + chunks * m + 2 * 2 * B * L_.hidden + 2;  // stats: 2*B*F doubles (+ alignment)
 }
 
-core::Tensor PlannedPredict::run(const core::Tensor& x) {
-  if (x.ndim() != 3 || x.dim(1) != L_.nodes || x.dim(2) != L_.t_in)
-    rc::fail("ResChunk::predict: x must be [B, " + std::to_string(L_.nodes) + ", " + std::to_string(L_.t_in) +
-             "], got " + core::shape_str(x.shape()));
-  const int64_t B = x.dim(0), K = L_.nodes, F = L_.hidden, T = L_.t_out;
-  if (B < 1) rc::fail("ResChunk::predict: empty batch");
-  const size_t need = size_t(workspace_floats(B));
-  if (workspace_.size() < need) workspace_.assign(need, 0.0f);
-  float* base = workspace_.data();
+// One pass of B samples: x [B, K, t_in] -> pred [B, K, t_out], with the regions at `base`.
+void PlannedPredict::run_pass(const kernels::Exec& ex, const float* x, int64_t B, float* base, float* pred) const {
+  const int64_t K = L_.nodes, F = L_.hidden, T = L_.t_out;
   Regions r = carve(L_, B, base);
-  const kernels::Exec ex = nn::pool_exec();
-
-  gc_layer(ex, L_.start->gcn, L_.start->bn1d, x.data(), B, K, r.h, r);  // start_gcn
+  gc_layer(ex, L_.start->gcn, L_.start->bn1d, x, B, K, r.h, r);  // start_gcn
   const int chunks = int(L_.chunk_lengths.size());
   for (int c = 0; c < chunks; ++c) {
     gc_stack(ex, *L_.chunk_blocks[size_t(c)], r.h, B, K, r);           // gc_block_c(h) -> a
@@ -119,12 +112,40 @@ core::Tensor PlannedPredict::run(const core::Tensor& x) {
     kernels::graph_conv_forward(ex, r.a, B, K, F, T, out.weight.value().data(), out.att.value().data(),
                                 out.bias.value().data(), r.S, r.chunk_out[size_t(c)]);
   }
-  std::vector<int> owner;
-  for (int c = 0; c < chunks; ++c) owner.insert(owner.end(), size_t(L_.chunk_lengths[size_t(c)]), c);
   std::vector<const float*> outs(r.chunk_out.begin(), r.chunk_out.end());
+  kernels::residual_chunks_forward(x, B * K, L_.t_in, T, outs.data(), owner_.data(), L_.chunk_lengths.data(), L_.mode,
+                                   pred);  // Eq. 3
+}
+
+core::Tensor PlannedPredict::run(const core::Tensor& x) {
+  if (x.ndim() != 3 || x.dim(1) != L_.nodes || x.dim(2) != L_.t_in)
+    rc::fail("ResChunk::predict: x must be [B, " + std::to_string(L_.nodes) + ", " + std::to_string(L_.t_in) +
+             "], got " + core::shape_str(x.shape()));
+  const int64_t B = x.dim(0), K = L_.nodes, T = L_.t_out;
+  if (B < 1) rc::fail("ResChunk::predict: empty batch");
+  if (owner_.empty())
+    for (size_t c = 0; c < L_.chunk_lengths.size(); ++c) owner_.insert(owner_.end(), size_t(L_.chunk_lengths[c]), int(c));
+  // Passes of kPassSamples (planned_predict.hpp): the same numbers as one pass over the batch.
+  const int64_t per_pass = std::min<int64_t>(B, kPassSamples), passes = (B + per_pass - 1) / per_pass;
+  const int64_t region = workspace_floats(per_pass);
+  const size_t need = size_t(passes * region);
+  if (workspace_.size() < need) workspace_.assign(need, 0.0f);
   core::Tensor pred({B, K, T});
-  kernels::residual_chunks_forward(x.data(), B * K, L_.t_in, T, outs.data(), owner.data(), L_.chunk_lengths.data(),
-                                   L_.mode, pred.data());  // Eq. 3
+  const kernels::Exec pool = nn::pool_exec();
+  auto pass = [&](const kernels::Exec& ex, int64_t p) {
+    const int64_t first = p * per_pass, count = std::min(per_pass, B - first);
+    run_pass(ex, x.data() + first * K * L_.t_in, count, workspace_.data() + p * region, pred.data() + first * K * T);
+  };
+  if (passes < int64_t(pool.threads)) {  // too few passes to share out: each pass uses the pool
+    for (int64_t p = 0; p < passes; ++p) pass(pool, p);
+    return pred;
+  }
+  // Whole passes per thread, each with its own regions, its kernels serial on that thread.
+  kernels::Exec serial;
+  serial.thread_scratch = pool.thread_scratch;
+  core::parallel_for(passes, 1, [&](int64_t p0, int64_t p1) {
+    for (int64_t p = p0; p < p1; ++p) pass(serial, p);
+  });
   return pred;
 }
 

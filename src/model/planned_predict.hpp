@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/tensor.hpp"
+#include "kernels/exec.hpp"
 #include "kernels/residual_chunks.hpp"
 #include "nn/gc_block.hpp"
 #include "nn/graph_conv.hpp"
@@ -32,17 +33,27 @@ struct TrunkLayers {
   int64_t nodes = 0, t_in = 0, t_out = 0, hidden = 0;
 };
 
+// Samples per pass of the network. In eval mode a sample's pred_1 depends on that sample alone
+// and a GEMM's result does not depend on its row count (kernels/gemm.hpp), so passes give the
+// numbers of one pass over the whole batch, bit for bit. A pass of 8 keeps its activations in L2,
+// and with at least as many passes as threads, each thread runs whole passes (no synchronisation
+// inside one); fewer passes run one after another with every kernel on the pool.
+inline constexpr int64_t kPassSamples = 8;
+
 class PlannedPredict {
  public:
   explicit PlannedPredict(TrunkLayers layers);
-  // x [B, K, t_in] -> pred_1 [B, K, t_out]. The workspace grows only when B does.
+  // x [B, K, t_in] -> pred_1 [B, K, t_out], in passes of kPassSamples. The workspace grows only when B does.
   core::Tensor run(const core::Tensor& x);
-  // Floats of workspace a batch of B needs (besides each thread's GEMM scratch).
+  // Floats of workspace one pass of `batch` samples needs (besides each thread's GEMM scratch).
   int64_t workspace_floats(int64_t batch) const;
 
  private:
+  void run_pass(const kernels::Exec& ex, const float* x, int64_t batch, float* base, float* pred) const;
+
   TrunkLayers L_;
-  std::vector<float> workspace_;
+  std::vector<float> workspace_;  // one region of workspace_floats(pass samples) per pass
+  std::vector<int> owner_;        // chunk of each predicted frame (Eq. 3)
 };
 
 }  // namespace rc::model

@@ -32,7 +32,7 @@ ResChunk trained_model(const Config& c) {
 void expect_same_prediction(const Config& c) {
   ResChunk m = trained_model(c);
   core::Rng rng(3);
-  for (int64_t B : {3, 1, 7, 2}) {
+  for (int64_t B : {3, 1, 7, 2, 19, 8}) {  // 19: passes of 8, 8 and 3 samples (kPassSamples)
     const core::Tensor x = smooth_motion(B, c.nodes(), c.t_in, 30 + uint64_t(B));
     const core::Tensor planned = m.predict(x);
     const core::Tensor reference = m.predict_reference(x, rng);
@@ -60,17 +60,22 @@ TEST(PlannedPredict, EqualsTheReferenceForwardForTrunkAblations) {
   expect_same_prediction(narrow);
 }
 
+// Batch 5 is one pass, with the kernels on the pool; batch 37 is five passes, shared out whole
+// among 2 and 3 threads and run one after another (kernels on the pool) with 7.
 TEST(PlannedPredict, SameNumbersForAnyThreadCount) {
   const Config c = small_config();
   ResChunk m = trained_model(c);
-  const core::Tensor x = smooth_motion(5, c.nodes(), c.t_in, 40);
-  const int saved = core::num_threads();
-  core::set_num_threads(1);
-  const core::Tensor one = m.predict(x);
-  core::set_num_threads(3);
-  const core::Tensor three = m.predict(x);
-  core::set_num_threads(saved);
-  EXPECT_EQ(one.values(), three.values());
+  core::Rng rng(4);
+  for (int64_t B : {5, 37}) {
+    const core::Tensor x = smooth_motion(B, c.nodes(), c.t_in, 40);
+    core::ScopedThreads one_thread(1);
+    const core::Tensor one = m.predict(x);
+    EXPECT_EQ(one.values(), m.predict_reference(x, rng).values()) << "batch " << B;
+    for (int threads : {2, 3, 7}) {
+      core::ScopedThreads scoped(threads);
+      EXPECT_EQ(one.values(), m.predict(x).values()) << "batch " << B << ", " << threads << " threads";
+    }
+  }
 }
 
 }  // namespace
