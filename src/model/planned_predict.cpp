@@ -3,6 +3,7 @@
 #include "model/planned_predict.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -127,24 +128,29 @@ core::Tensor PlannedPredict::run(const core::Tensor& x) {
     for (size_t c = 0; c < L_.chunk_lengths.size(); ++c) owner_.insert(owner_.end(), size_t(L_.chunk_lengths[c]), int(c));
   // Passes of kPassSamples (planned_predict.hpp): the same numbers as one pass over the batch.
   const int64_t per_pass = std::min<int64_t>(B, kPassSamples), passes = (B + per_pass - 1) / per_pass;
+  const kernels::Exec pool = nn::pool_exec();
+  const bool share_out = passes >= int64_t(pool.threads) && pool.threads > 1;
+  const int64_t lanes = share_out ? pool.threads : 1;  // one workspace region per pass in flight
   const int64_t region = workspace_floats(per_pass);
-  const size_t need = size_t(passes * region);
+  const size_t need = size_t(lanes * region);
   if (workspace_.size() < need) workspace_.assign(need, 0.0f);
   core::Tensor pred({B, K, T});
-  const kernels::Exec pool = nn::pool_exec();
-  auto pass = [&](const kernels::Exec& ex, int64_t p) {
+  auto pass = [&](const kernels::Exec& ex, int64_t p, float* base) {
     const int64_t first = p * per_pass, count = std::min(per_pass, B - first);
-    run_pass(ex, x.data() + first * K * L_.t_in, count, workspace_.data() + p * region, pred.data() + first * K * T);
+    run_pass(ex, x.data() + first * K * L_.t_in, count, base, pred.data() + first * K * T);
   };
-  if (passes < int64_t(pool.threads)) {  // too few passes to share out: each pass uses the pool
-    for (int64_t p = 0; p < passes; ++p) pass(pool, p);
+  if (!share_out) {  // too few passes to share out: one after another, each kernel on the pool
+    for (int64_t p = 0; p < passes; ++p) pass(pool, p, workspace_.data());
     return pred;
   }
-  // Whole passes per thread, each with its own regions, its kernels serial on that thread.
+  // One lane per thread with its own region; a lane takes whole passes from a shared counter
+  // (a lane slowed by other work takes fewer) and runs their kernels serially on its thread.
   kernels::Exec serial;
   serial.thread_scratch = pool.thread_scratch;
-  core::parallel_for(passes, 1, [&](int64_t p0, int64_t p1) {
-    for (int64_t p = p0; p < p1; ++p) pass(serial, p);
+  std::atomic<int64_t> next{0};
+  core::parallel_for(lanes, 1, [&](int64_t l0, int64_t l1) {
+    for (int64_t lane = l0; lane < l1; ++lane)
+      for (int64_t p = next.fetch_add(1); p < passes; p = next.fetch_add(1)) pass(serial, p, workspace_.data() + lane * region);
   });
   return pred;
 }

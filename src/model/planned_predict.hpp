@@ -52,7 +52,7 @@ class PlannedPredict {
   void run_pass(const kernels::Exec& ex, const float* x, int64_t batch, float* base, float* pred) const;
 
   TrunkLayers L_;
-  std::vector<float> workspace_;  // one region of workspace_floats(pass samples) per pass
+  std::vector<float> workspace_;  // one region of workspace_floats(pass samples) per thread
   std::vector<int> owner_;        // chunk of each predicted frame (Eq. 3)
 };
 
