@@ -1,5 +1,6 @@
-// The inference path of ResChunk: eval-mode pred_1 computed by the kernels over one workspace
-// that is planned (sized) once per batch size, with no tape and no per-op allocation.
+// The inference path of ResChunk: eval-mode pred_1 computed by the kernels over a planned
+// workspace (one region per thread, sized for a pass of kPassSamples), with no tape and no per-op
+// allocation.
 //
 // pred_1 needs only the trunk (paper Sec. 3.2): start_gcn, for each chunk c its GC block and
 // PONO gate (Eq. 1-2) and the shared decoder, then the residual-chunk assembly (Eq. 3). In eval
