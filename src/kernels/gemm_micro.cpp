@@ -42,9 +42,9 @@ inline void block_step(float (&acc)[MR][NR], const float* __restrict a, const fl
 // The first k step: acc[I][j] = 0 + a[I] * b[j], the value block_step gives on zeroed
 // accumulators (0.0f + x keeps the sign rule of a zero start: +0 + -0 is +0). Used for the 9x32
 // AVX-512 block only: there `acc = {}` became a 1152-byte memset call per block, with the
-// accumulators loaded back from the stack (5-8% of batch-128 inference, whose adjacency products
-// have kc = 63; 10-15% of a training step measured end to end). On the 4x8 blocks (x86-64
-// baseline, aarch64) GCC zeroes registers for `= {}`, and the peeled step made it spill.
+// accumulators loaded back from the stack (5-8% of the samples of a batch-128 inference profile,
+// whose adjacency products have kc = 63; about 2% of a training step). On the 4x8 blocks (x86-64
+// baseline, aarch64) GCC zeroes registers for a zero start, and the peeled step made it spill.
 template <int MR, int NR, std::size_t... I>
 inline void block_first_step(float (&acc)[MR][NR], const float* __restrict a, const float* __restrict b,
                              std::index_sequence<I...>) {
@@ -66,10 +66,6 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   constexpr bool kPeelFirstStep = false;
 #endif
   float acc[MR][NR];
-  if constexpr (!kPeelFirstStep) {
-    for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) acc[i][j] = 0.0f;
-  }
 #if defined(RC_GEMM_NEON32)
   static_assert(MR == 4 && NR == 8, "the NEON loop is written for the 4x8 block");
   float32x4_t c0l = vdupq_n_f32(0.0f), c0h = c0l, c1l = c0l, c1h = c0l, c2l = c0l, c2h = c0l, c3l = c0l, c3h = c0l;
@@ -89,14 +85,12 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   vst1q_f32(acc[2], c2l), vst1q_f32(acc[2] + 4, c2h), vst1q_f32(acc[3], c3l), vst1q_f32(acc[3] + 4, c3h);
 #else
   int64_t p0 = 0;
-  if constexpr (kPeelFirstStep) {
-    if (kc < 1) {  // the driver never asks for this (K == 0 is handled without the kernel)
-      for (int i = 0; i < MR; ++i)
-        for (int j = 0; j < NR; ++j) acc[i][j] = 0.0f;
-    } else {
-      block_first_step<MR, NR>(acc, a_panel, b_panel, std::make_index_sequence<MR>{});
-      p0 = 1;
-    }
+  if (kPeelFirstStep && kc > 0) {  // kc = 0 never comes from the driver (K == 0 skips the kernel)
+    block_first_step<MR, NR>(acc, a_panel, b_panel, std::make_index_sequence<MR>{});
+    p0 = 1;
+  } else {
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) acc[i][j] = 0.0f;
   }
   for (int64_t p = p0; p < kc; ++p)
     block_step<MR, NR>(acc, a_panel + p * MR, b_panel + p * ldb, std::make_index_sequence<MR>{});

@@ -86,7 +86,9 @@ void gc_stack(const kernels::Exec& ex, const nn::GCStack& s, const float* h, int
 
 }  // namespace
 
-PlannedPredict::PlannedPredict(TrunkLayers layers) : L_(std::move(layers)) {}
+PlannedPredict::PlannedPredict(TrunkLayers layers) : L_(std::move(layers)) {
+  for (size_t c = 0; c < L_.chunk_lengths.size(); ++c) owner_.insert(owner_.end(), size_t(L_.chunk_lengths[c]), int(c));
+}
 
 int64_t PlannedPredict::workspace_floats(int64_t B) const {
   const int64_t n = B * L_.nodes * L_.hidden, w = B * L_.nodes * row_width(L_), m = B * L_.nodes * L_.t_out;
@@ -124,8 +126,6 @@ core::Tensor PlannedPredict::run(const core::Tensor& x) {
              "], got " + core::shape_str(x.shape()));
   const int64_t B = x.dim(0), K = L_.nodes, T = L_.t_out;
   if (B < 1) rc::fail("ResChunk::predict: empty batch");
-  if (owner_.empty())
-    for (size_t c = 0; c < L_.chunk_lengths.size(); ++c) owner_.insert(owner_.end(), size_t(L_.chunk_lengths[c]), int(c));
   // Passes of kPassSamples (planned_predict.hpp): the same numbers as one pass over the batch.
   const int64_t per_pass = std::min<int64_t>(B, kPassSamples), passes = (B + per_pass - 1) / per_pass;
   const kernels::Exec pool = nn::pool_exec();
