@@ -116,6 +116,12 @@ def mpjpe(np, clip, start, pred):
     return out
 
 
+def fail(message):
+    """Bad input: one line on stderr naming what was wrong, exit status 2 (as the reschunk program)."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def sha256(path):
     return hashlib.sha256(open(path, "rb").read()).hexdigest()
 
@@ -205,21 +211,32 @@ def main():
     import reschunk_oracle as orc
     import tns
 
+    if not os.path.isfile(args.tns):
+        fail(f"{args.tns}: no such file (expected a state dict written by `reschunk export --checkpoint C --out STATE.tns`)")
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(out_dir):
+        fail(f"--out {args.out}: folder {out_dir} does not exist")
     cfg = read_config(args.tns)
+    required = ["num_joints", "t_in", "t_out", "hidden", "encoder_hidden", "encoder_mlp_hidden",
+                "encoder_mlp_num_layers", "n_chunks"]
+    missing = [key for key in required if key not in cfg]
+    if missing:
+        fail(f"{args.tns}: no `# reschunk-config: {missing[0]} = ...` line (expected a state dict written by "
+                 "`reschunk export --checkpoint C --out STATE.tns`)")
     need = {"residual_mode": "frame_cumulative", "use_pono": "true", "single_scale": "false",
             "one_chunk_global_residual": "false"}
     for key, value in need.items():
         if cfg.get(key, value) != value:
-            sys.exit(f"{args.tns}: {key} = {cfg.get(key)}; the oracle computes the paper model only ({key} = {value})")
+            fail(f"{args.tns}: {key} = {cfg.get(key)}; the oracle computes the paper model only ({key} = {value})")
     num = lambda key: int(cfg[key])
     ocfg = orc.ResChunkConfig(num_joints=num("num_joints"), t_in=num("t_in"), t_out=num("t_out"), gcn_hidden=num("hidden"),
                               encoder_hidden=num("encoder_hidden"), encoder_mlp_hidden=num("encoder_mlp_hidden"),
                               encoder_mlp_num_layers=num("encoder_mlp_num_layers"), n_chunks=num("n_chunks"),
                               pono_eps=float(cfg.get("pono_eps", "1e-5")), cluster_backend="numpy", eval_skip_unused=True)
     if (not args.synthetic and ocfg.num_joints != 24) or ocfg.t_in != 25 or ocfg.t_out != 25:
-        sys.exit(f"{args.tns}: expected a 24-joint CMU model (or --synthetic) with 25 -> 25 frames")
+        fail(f"{args.tns}: expected a 24-joint CMU model (or --synthetic) with 25 -> 25 frames")
     if float(cfg.get("bn_eps", "1e-5")) != 1e-5:
-        sys.exit(f"{args.tns}: bn_eps = {cfg['bn_eps']}; the oracle's BatchNorm uses torch's 1e-5")
+        fail(f"{args.tns}: bn_eps = {cfg['bn_eps']}; the oracle's BatchNorm uses torch's 1e-5")
     sd = {k: torch.as_tensor(v) for k, v in tns.read(args.tns).items()}
     model = orc.ResChunkOracle(ocfg)
     model.load_state_dict(sd, strict=True)
@@ -230,7 +247,7 @@ def main():
         return
     clip = np.loadtxt(args.clip, delimiter=",", dtype=np.float64, ndmin=2)
     if clip.shape[1] != 117 or clip.shape[0] < STARTS[-1] + 99:
-        sys.exit(f"{args.clip}: {clip.shape}, expected 117 values per line and at least {STARTS[-1] + 99} lines")
+        fail(f"{args.clip}: {clip.shape}, expected 117 values per line and at least {STARTS[-1] + 99} lines")
     cols = [3 + 3 * j + c for j in CMU_USED for c in range(3)]
     x = np.stack([clip[s: s + 49: 2][:, cols].T for s in STARTS]).astype(np.float32)  # [B, 72, 25]
     p32, p64 = predict32_64(torch, model, x)
