@@ -140,10 +140,11 @@ $(INFER_LIB): $(INFER_OBJECTS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && $(AR) rcs $@ $^
 
-# The documented C example: C99, the header only, linked with the C driver and -lm alone.
+# The documented C example: C99, the header only, linked with the C driver and -lm alone
+# (plus the sanitizer runtimes the library was built with under DEBUG=1: $(LDFLAGS)).
 $(INFER_EXAMPLE): docs/examples/infer_example.c src/infer/reschunk_infer.h $(INFER_LIB)
 	$(CC) -std=c99 -Wall -Wextra -Wpedantic $(if $(filter 1,$(WERROR)),-Werror,) -O2 $(ARCH_FLAGS) -Isrc/infer \
-	  docs/examples/infer_example.c $(INFER_LIB) -lm -o $@
+	  docs/examples/infer_example.c $(INFER_LIB) $(LDFLAGS) -lm -o $@
 
 $(APP): $(APP_OBJECTS) $(LIB) $(INFER_LIB)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
