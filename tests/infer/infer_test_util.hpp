@@ -24,7 +24,9 @@ struct Aligned {
   size_t bytes = 0;
   Aligned() = default;
   explicit Aligned(size_t n) : words((n + 7) / 8 + 2, 0), bytes(n) {}
-  explicit Aligned(const std::vector<unsigned char>& v) : Aligned(v.size()) { std::memcpy(data(), v.data(), v.size()); }
+  explicit Aligned(const std::vector<unsigned char>& v) : Aligned(v.size()) {
+    if (!v.empty()) std::memcpy(data(), v.data(), v.size());  // memcpy from an empty vector's null data() is UB
+  }
   unsigned char* data() {
     auto p = reinterpret_cast<uintptr_t>(words.data());
     return reinterpret_cast<unsigned char*>(words.data()) + (16 - p % 16) % 16;
