@@ -60,11 +60,6 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
                        float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
   constexpr int MR = kGemmMR;
   constexpr int NR = kGemmNR;
-#if defined(__AVX512F__) && !defined(RC_GEMM_NEON32)
-  constexpr bool kPeelFirstStep = true;
-#else
-  constexpr bool kPeelFirstStep = false;
-#endif
   float acc[MR][NR];
 #if defined(RC_GEMM_NEON32)
   static_assert(MR == 4 && NR == 8, "the NEON loop is written for the 4x8 block");
@@ -84,6 +79,11 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   vst1q_f32(acc[0], c0l), vst1q_f32(acc[0] + 4, c0h), vst1q_f32(acc[1], c1l), vst1q_f32(acc[1] + 4, c1h);
   vst1q_f32(acc[2], c2l), vst1q_f32(acc[2] + 4, c2h), vst1q_f32(acc[3], c3l), vst1q_f32(acc[3] + 4, c3h);
 #else
+#if defined(__AVX512F__)
+  constexpr bool kPeelFirstStep = true;
+#else
+  constexpr bool kPeelFirstStep = false;
+#endif
   int64_t p0 = 0;
   if (kPeelFirstStep && kc > 0) {  // kc = 0 never comes from the driver (K == 0 skips the kernel)
     block_first_step<MR, NR>(acc, a_panel, b_panel, std::make_index_sequence<MR>{});
