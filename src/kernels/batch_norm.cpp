@@ -74,16 +74,17 @@ void batch_norm_folded_forward(const Exec& ex, const float* x, int64_t rows, int
 
 void batch_norm_normalize(const Exec& ex, const float* x, int64_t rows, int64_t channels, const double* stats,
                           const float* weight, const float* bias, float* xhat, float* y) {
-  for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
-    const int64_t w = c1 - c0;
-    const double* mean = stats + c0;
-    const double* istd = stats + channels + c0;
-    for (int64_t r = 0; r < rows; ++r)
-      for (int64_t c = 0; c < w; ++c) {  // batch_norm_forward's expressions
-        const int64_t i = r * channels + c0 + c;
+  // Elementwise once the statistics are known: tasks own whole rows, so each streams contiguous
+  // memory (channel blocks would read 64 values per row at a stride of `channels`).
+  const double* mean = stats;
+  const double* istd = stats + channels;
+  for_range(ex, rows, 1, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int64_t c = 0; c < channels; ++c) {  // batch_norm_forward's expressions
+        const int64_t i = r * channels + c;
         const float xh = float((double(x[i]) - mean[c]) * istd[c]);
         if (xhat) xhat[i] = xh;
-        if (y) y[i] = xh * weight[c0 + c] + bias[c0 + c];
+        if (y) y[i] = xh * weight[c] + bias[c];
       }
   });
 }
