@@ -88,6 +88,12 @@ void pack_b(const GemmArgs& g, int64_t p0, int64_t kc, int64_t j0, int64_t nc, f
   }
 }
 
+// detail::gemm_micro_kernel_rows where it exists (the driver calls it only then).
+inline void rows_kernel(int64_t kc, const float* a, int64_t lda, const float* b, int64_t ldb, float* c, int64_t ldc,
+                        float alpha, float beta, bool first) {
+  if constexpr (detail::kGemmReadsARows) detail::gemm_micro_kernel_rows(kc, a, lda, b, ldb, c, ldc, alpha, beta, first);
+}
+
 // C = beta*C (or 0) when K == 0, with the same formula as the naive loop.
 void scale_only(const GemmArgs& g) {
   for (int64_t i = 0; i < g.m; ++i) {
@@ -102,8 +108,10 @@ void scale_only(const GemmArgs& g) {
 // One macro tile: rows [i0, i0+rows), columns [j0, j0+nc) of C, in row blocks of at most kMC.
 // For each K block, B's panel is packed once and used by every row block -- or, for a
 // non-transposed B, its full-width column panels are read in place (their rows are already
-// contiguous; only a ragged last panel is packed, zero-padded). Each C element still sums the K
-// blocks in ascending order, so neither the row-block count nor packing changes a result.
+// contiguous; only a ragged last panel is packed, zero-padded). Likewise a non-transposed A's
+// whole kGemmMR-row panels are read in place where the micro-kernel can (kGemmReadsARows). Each
+// C element still sums the K blocks in ascending order, so neither the row-block count nor
+// packing changes a result.
 // `pack` holds kMC*kKC + kNC*kKC floats, 64-byte aligned.
 void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc, int64_t j0, int64_t nc,
                   float* pack) {
@@ -118,7 +126,10 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
     if (direct < nc) pack_b(g, p0, kc, j0 + direct, nc - direct, bpack + direct * kc);
     for (int64_t ib = i0; ib < i0 + rows_total; ib += mc) {
       const int64_t mb = std::min(mc, i0 + rows_total - ib);
-      pack_a(g, ib, mb, p0, kc, apack);
+      // A read in place: the whole kGemmMR-row panels of a non-transposed A (rows already hold
+      // consecutive p); only a ragged last panel is packed, zero-padded.
+      const int64_t a_direct = (detail::kGemmReadsARows && !g.trans_a) ? mb / kGemmMR * kGemmMR : 0;
+      if (a_direct < mb) pack_a(g, ib + a_direct, mb - a_direct, p0, kc, apack + a_direct * kc);
       for (int64_t c = 0; c < nc; c += kGemmNR) {
         const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
         const bool in_place = c < direct;
@@ -129,7 +140,11 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
           const float* ap = apack + r * kc;
           float* cblk = g.c + (ib + r) * g.ldc + j0 + c;
           if (rows == kGemmMR && cols == kGemmNR) {
-            detail::gemm_micro_kernel(kc, ap, bp, ldbp, cblk, g.ldc, g.alpha, g.beta, first);
+            if (r < a_direct) {
+              rows_kernel(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, cblk, g.ldc, g.alpha, g.beta, first);
+            } else {
+              detail::gemm_micro_kernel(kc, ap, bp, ldbp, cblk, g.ldc, g.alpha, g.beta, first);
+            }
             continue;
           }
           // Edge block: same kernel on a full-size copy, only the valid part is read and written.
@@ -139,7 +154,11 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
               edge[i * kGemmNR + j] = (reads_c && i < rows && j < cols) ? cblk[i * g.ldc + j] : 0.0f;
             }
           }
-          detail::gemm_micro_kernel(kc, ap, bp, ldbp, edge, kGemmNR, g.alpha, g.beta, first);
+          if (r < a_direct) {
+            rows_kernel(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, edge, kGemmNR, g.alpha, g.beta, first);
+          } else {
+            detail::gemm_micro_kernel(kc, ap, bp, ldbp, edge, kGemmNR, g.alpha, g.beta, first);
+          }
           for (int64_t i = 0; i < rows; ++i) {
             for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
           }

@@ -29,14 +29,14 @@
 namespace rc::kernels::detail {
 namespace {
 
-// acc[I][j] += a[I] * b[j] for every row I of the block: one k step.
-template <int MR, int NR, std::size_t... I>
-inline void block_step(float (&acc)[MR][NR], const float* __restrict a, const float* __restrict b,
-                       std::index_sequence<I...>) {
+// acc[I][j] += a(I) * b[j] for every row I of the block: one k step. `a(I)` is row I's A value
+// of the step (from the packed panel, or from A's own rows, see gemm_micro_kernel_rows).
+template <int MR, int NR, class AValue, std::size_t... I>
+inline void block_step(float (&acc)[MR][NR], AValue a, const float* __restrict b, std::index_sequence<I...>) {
   auto row = [&](float (&r)[NR], float ai) {
     for (int j = 0; j < NR; ++j) r[j] += ai * b[j];
   };
-  (row(acc[I], a[I]), ...);
+  (row(acc[I], a(I)), ...);
 }
 
 // The first k step: acc[I][j] = 0 + a[I] * b[j], the value block_step gives on zeroed
@@ -45,13 +45,49 @@ inline void block_step(float (&acc)[MR][NR], const float* __restrict a, const fl
 // accumulators loaded back from the stack (5-8% of the samples of a batch-128 inference profile,
 // whose adjacency products have kc = 63; about 2% of a training step). On the 4x8 blocks (x86-64
 // baseline, aarch64) GCC zeroes registers for a zero start, and the peeled step made it spill.
-template <int MR, int NR, std::size_t... I>
-inline void block_first_step(float (&acc)[MR][NR], const float* __restrict a, const float* __restrict b,
-                             std::index_sequence<I...>) {
+template <int MR, int NR, class AValue, std::size_t... I>
+inline void block_first_step(float (&acc)[MR][NR], AValue a, const float* __restrict b, std::index_sequence<I...>) {
   auto row = [&](float (&r)[NR], float ai) {
     for (int j = 0; j < NR; ++j) r[j] = 0.0f + ai * b[j];
   };
-  (row(acc[I], a[I]), ...);
+  (row(acc[I], a(I)), ...);
+}
+
+// C update: one loop nest per case (see the top of this file for why the test is outside).
+template <int MR, int NR>
+inline void update_c(const float (&acc)[MR][NR], float* __restrict c, int64_t ldc, float alpha, float beta,
+                     bool first) {
+  if (!first) {
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] += alpha * acc[i][j];
+  } else if (beta == 0.0f) {  // BLAS: C's old contents (even NaN) are ignored
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j];
+  } else {
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j] + beta * c[i * ldc + j];
+  }
+}
+
+// The portable k loop: acc[i][j] = sum_p a_at(p, i) * b[p*ldb + j], p ascending.
+template <int MR, int NR, class AAt>
+inline void k_loop(float (&acc)[MR][NR], int64_t kc, AAt a_at, const float* __restrict b_panel, int64_t ldb) {
+#if defined(__AVX512F__)
+  constexpr bool kPeelFirstStep = true;
+#else
+  constexpr bool kPeelFirstStep = false;
+#endif
+  int64_t p0 = 0;
+  if (kPeelFirstStep && kc > 0) {  // kc = 0 never comes from the driver (K == 0 skips the kernel)
+    block_first_step<MR, NR>(acc, [&](std::size_t i) { return a_at(0, i); }, b_panel, std::make_index_sequence<MR>{});
+    p0 = 1;
+  } else {
+    for (int i = 0; i < MR; ++i)
+      for (int j = 0; j < NR; ++j) acc[i][j] = 0.0f;
+  }
+  for (int64_t p = p0; p < kc; ++p)
+    block_step<MR, NR>(acc, [&](std::size_t i) { return a_at(p, i); }, b_panel + p * ldb,
+                       std::make_index_sequence<MR>{});
 }
 
 }  // namespace
@@ -79,33 +115,20 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
   vst1q_f32(acc[0], c0l), vst1q_f32(acc[0] + 4, c0h), vst1q_f32(acc[1], c1l), vst1q_f32(acc[1] + 4, c1h);
   vst1q_f32(acc[2], c2l), vst1q_f32(acc[2] + 4, c2h), vst1q_f32(acc[3], c3l), vst1q_f32(acc[3] + 4, c3h);
 #else
-#if defined(__AVX512F__)
-  constexpr bool kPeelFirstStep = true;
-#else
-  constexpr bool kPeelFirstStep = false;
+  k_loop<MR, NR>(acc, kc, [&](int64_t p, std::size_t i) { return a_panel[p * MR + int64_t(i)]; }, b_panel, ldb);
 #endif
-  int64_t p0 = 0;
-  if (kPeelFirstStep && kc > 0) {  // kc = 0 never comes from the driver (K == 0 skips the kernel)
-    block_first_step<MR, NR>(acc, a_panel, b_panel, std::make_index_sequence<MR>{});
-    p0 = 1;
-  } else {
-    for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) acc[i][j] = 0.0f;
-  }
-  for (int64_t p = p0; p < kc; ++p)
-    block_step<MR, NR>(acc, a_panel + p * MR, b_panel + p * ldb, std::make_index_sequence<MR>{});
-#endif
-  // C update: one loop nest per case (see the top of this file for why the test is outside).
-  if (!first) {
-    for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) c[i * ldc + j] += alpha * acc[i][j];
-  } else if (beta == 0.0f) {  // BLAS: C's old contents (even NaN) are ignored
-    for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j];
-  } else {
-    for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j] + beta * c[i * ldc + j];
-  }
+  update_c<MR, NR>(acc, c, ldc, alpha, beta, first);
 }
+
+#if defined(__AVX512F__)
+void gemm_micro_kernel_rows(int64_t kc, const float* __restrict a, int64_t lda, const float* __restrict b_panel,
+                            int64_t ldb, float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
+  constexpr int MR = kGemmMR;
+  constexpr int NR = kGemmNR;
+  float acc[MR][NR];
+  k_loop<MR, NR>(acc, kc, [&](int64_t p, std::size_t i) { return a[int64_t(i) * lda + p]; }, b_panel, ldb);
+  update_c<MR, NR>(acc, c, ldc, alpha, beta, first);
+}
+#endif
 
 }  // namespace rc::kernels::detail

@@ -39,4 +39,19 @@ inline constexpr int kGemmNR = 2 * kGemmVecFloats;
 void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, int64_t ldb, float* c, int64_t ldc,
                        float alpha, float beta, bool first);
 
+// The same block with A read in place from kGemmMR rows of a row-major A, lda floats apart:
+//   acc[i][j] = sum_p a[i*lda + p] * b_panel[p*ldb + j]   (the same products in the same order)
+// It saves the driver packing a non-transposed A (the packing was ~8% of a batch-128 prediction).
+// AVX-512 only (kGemmReadsARows): there GCC 12 compiles it to the packed kernel's loop with the
+// nine broadcasts from row addresses (31 instructions per k step, as check_gemm_vectorised.sh
+// shows); for the 8- and 4-float blocks it vectorised the loop over k instead, with shuffles
+// (2583 and 1114 instructions on x86-64-v3 and SSE2), so those targets keep packing A.
+#if defined(__AVX512F__)
+inline constexpr bool kGemmReadsARows = true;
+void gemm_micro_kernel_rows(int64_t kc, const float* a, int64_t lda, const float* b_panel, int64_t ldb, float* c,
+                            int64_t ldc, float alpha, float beta, bool first);
+#else
+inline constexpr bool kGemmReadsARows = false;
+#endif
+
 }  // namespace rc::kernels::detail
