@@ -177,11 +177,23 @@ cross-test: cross-build
 cross-build: cross-tools
 	$(MAKE) ARCH=$(ARCH) $(APP) $(TESTS) $(INFER_EXAMPLE)
 
+# CROSS_SHARDS=N runs the suite as N GoogleTest shards side by side (one qemu process each; for a
+# machine with N idle cores), prints each shard's output when all have ended and fails if any did.
+CROSS_SHARDS ?= 1
 cross-run:
 	for p in reschunk infer_example; do \
 	  printf '#!/bin/sh\nexec $(QEMU) "$$(dirname "$$0")/%s" "$$@"\n' $$p > $(BUILD)/$$p-qemu && chmod +x $(BUILD)/$$p-qemu; done
-	cd $(BUILD) && RESCHUNK_BIN=$(abspath $(BUILD))/reschunk-qemu RESCHUNK_INFER_EXAMPLE=$(abspath $(BUILD))/infer_example-qemu \
-	  RESCHUNK_SOURCE=$(CURDIR) RESCHUNK_TIME_SCALE=$(QEMU_TIME_SCALE) $(QEMU) ./reschunk_tests
+	cd $(BUILD) && export RESCHUNK_BIN=$(abspath $(BUILD))/reschunk-qemu \
+	  RESCHUNK_INFER_EXAMPLE=$(abspath $(BUILD))/infer_example-qemu RESCHUNK_SOURCE=$(CURDIR) \
+	  RESCHUNK_TIME_SCALE=$(QEMU_TIME_SCALE) && \
+	if [ "$(CROSS_SHARDS)" -le 1 ]; then exec $(QEMU) ./reschunk_tests; fi; \
+	pids=""; i=0; while [ $$i -lt $(CROSS_SHARDS) ]; do \
+	  GTEST_TOTAL_SHARDS=$(CROSS_SHARDS) GTEST_SHARD_INDEX=$$i $(QEMU) ./reschunk_tests > shard-$$i.log 2>&1 & \
+	  pids="$$pids $$!"; i=$$((i + 1)); done; \
+	status=0; i=0; for p in $$pids; do \
+	  wait $$p || { status=1; echo "shard $$i of $(CROSS_SHARDS) failed" >&2; }; \
+	  echo "== shard $$i of $(CROSS_SHARDS)"; cat shard-$$i.log; i=$$((i + 1)); done; \
+	exit $$status
 
 # Installs the cross compiler, qemu-user and the GoogleTest sources when missing (Debian names).
 cross-tools:
