@@ -19,6 +19,25 @@ void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nod
   // Eq. 1: z = att (h W) + bias, written into xhat's buffer; xhat itself is not written (every
   // caller's backward, if any, recomputes it from S)
   graph_conv_forward(ex, h, batch, nodes, in, out, w.weight, w.att, w.bias, S, xhat);
+  // Folded BatchNorm without dropout (the inference core): the affine map and tanh in one sweep
+  // over rows, y = tanh(z * scale + shift), the rounding of batch_norm_folded_forward then
+  // tanh_forward (one pass over the layer's output fewer)
+  if (w.bn_scale && !drop) {
+    const int64_t channels = nodes * out;
+    for_range(ex, batch, 1, [&](int64_t r0, int64_t r1) {
+      for (int64_t r = r0; r < r1; ++r) {
+        const float* zr = xhat + r * channels;
+        float* yr = y + r * channels;
+        float* outr = result + r * channels;
+        for (int64_t c = 0; c < channels; ++c) {
+          const float t = tanh_f32(zr[c] * w.bn_scale[c] + w.bn_shift[c]);
+          yr[c] = t;
+          outr[c] = t;
+        }
+      }
+    });
+    return;
+  }
   // flatBN over the B rows of K*out columns (folded: one affine map), then tanh in place
   if (w.bn_scale)
     batch_norm_folded_forward(ex, xhat, batch, nodes * out, w.bn_scale, w.bn_shift, y);
