@@ -91,7 +91,11 @@ void pack_b(const GemmArgs& g, int64_t p0, int64_t kc, int64_t j0, int64_t nc, f
 // detail::gemm_micro_kernel_rows where it exists (the driver calls it only then).
 inline void rows_kernel(int64_t kc, const float* a, int64_t lda, const float* b, int64_t ldb, float* c, int64_t ldc,
                         float alpha, float beta, bool first) {
-  if constexpr (detail::kGemmReadsARows) detail::gemm_micro_kernel_rows(kc, a, lda, b, ldb, c, ldc, alpha, beta, first);
+#if defined(__AVX512F__)  // the condition of kGemmReadsARows (gemm_micro.hpp)
+  detail::gemm_micro_kernel_rows(kc, a, lda, b, ldb, c, ldc, alpha, beta, first);
+#else
+  (void)kc, (void)a, (void)lda, (void)b, (void)ldb, (void)c, (void)ldc, (void)alpha, (void)beta, (void)first;
+#endif
 }
 
 // C = beta*C (or 0) when K == 0, with the same formula as the naive loop.
