@@ -82,7 +82,13 @@ TEST(EvalCliRealData, BlobModelEvaluatesAndRenders) {
   RC_REQUIRE_PATH(blob);
   rc::testing::TempDir t;
   std::string out;
-  ASSERT_EQ(run("eval --dataset cmu --data \"" + rc::testing::data_dir() + "\" --metric mpjpe_mm --model \"" + blob + "\"", t, &out), 0) << out;
+  // One action: the blob path is what is tested, and under qemu (s390x, no vector unit) all
+  // eight took 10 minutes.
+  ASSERT_EQ(run("eval --dataset cmu --data \"" + rc::testing::data_dir() + "\" --actions walking --metric mpjpe_mm --model \"" +
+                    blob + "\"",
+                t, &out),
+            0)
+      << out;
   EXPECT_NE(out.find("inference core (rc_predict"), std::string::npos) << out;
   EXPECT_NE(out.find("| walking |"), std::string::npos) << out;
   const std::string svg = t.file("fig.svg");
