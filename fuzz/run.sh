@@ -12,7 +12,7 @@ build="$1"
 seconds="$2"
 shift 2
 # As many harnesses at once as there are cores (each is one process on one core).
-jobs="$(nproc 2>/dev/null || echo 1)"
+parallel="$(nproc 2>/dev/null || echo 1)"
 
 run_one() {  # target -> BUILD_DIR/fuzz_TARGET.log, and its summary line in BUILD_DIR/fuzz_TARGET.summary
   local t="$1" log="$build/fuzz_$1.log" start rc wall execs cov
@@ -34,7 +34,7 @@ run_one() {  # target -> BUILD_DIR/fuzz_TARGET.log, and its summary line in BUIL
 
 for t in "$@"; do
   rm -f "$build/fuzz_$t.summary"
-  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
+  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n; done
   run_one "$t" &
 done
 wait

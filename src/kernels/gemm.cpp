@@ -88,16 +88,6 @@ void pack_b(const GemmArgs& g, int64_t p0, int64_t kc, int64_t j0, int64_t nc, f
   }
 }
 
-// detail::gemm_micro_kernel_rows where it exists (the driver calls it only then).
-inline void rows_kernel(int64_t kc, const float* a, int64_t lda, const float* b, int64_t ldb, float* c, int64_t ldc,
-                        float alpha, float beta, bool first) {
-#if defined(__AVX512F__)  // the condition of kGemmReadsARows (gemm_micro.hpp)
-  detail::gemm_micro_kernel_rows(kc, a, lda, b, ldb, c, ldc, alpha, beta, first);
-#else
-  (void)kc, (void)a, (void)lda, (void)b, (void)ldb, (void)c, (void)ldc, (void)alpha, (void)beta, (void)first;
-#endif
-}
-
 // C = beta*C (or 0) when K == 0, with the same formula as the naive loop.
 void scale_only(const GemmArgs& g) {
   for (int64_t i = 0; i < g.m; ++i) {
@@ -143,12 +133,19 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
           const int64_t rows = std::min<int64_t>(kGemmMR, mb - r);
           const float* ap = apack + r * kc;
           float* cblk = g.c + (ib + r) * g.ldc + j0 + c;
-          if (rows == kGemmMR && cols == kGemmNR) {
-            if (r < a_direct) {
-              rows_kernel(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, cblk, g.ldc, g.alpha, g.beta, first);
-            } else {
-              detail::gemm_micro_kernel(kc, ap, bp, ldbp, cblk, g.ldc, g.alpha, g.beta, first);
+          // One block into dst (C itself, or the edge copy): A from its rows or from the panel.
+          auto block = [&](float* dst, int64_t ldd) {
+            if constexpr (detail::kGemmReadsARows) {
+              if (r < a_direct) {
+                detail::gemm_micro_kernel_rows(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, dst, ldd, g.alpha,
+                                               g.beta, first);
+                return;
+              }
             }
+            detail::gemm_micro_kernel(kc, ap, bp, ldbp, dst, ldd, g.alpha, g.beta, first);
+          };
+          if (rows == kGemmMR && cols == kGemmNR) {
+            block(cblk, g.ldc);
             continue;
           }
           // Edge block: same kernel on a full-size copy, only the valid part is read and written.
@@ -158,11 +155,7 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
               edge[i * kGemmNR + j] = (reads_c && i < rows && j < cols) ? cblk[i * g.ldc + j] : 0.0f;
             }
           }
-          if (r < a_direct) {
-            rows_kernel(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, edge, kGemmNR, g.alpha, g.beta, first);
-          } else {
-            detail::gemm_micro_kernel(kc, ap, bp, ldbp, edge, kGemmNR, g.alpha, g.beta, first);
-          }
+          block(edge, kGemmNR);
           for (int64_t i = 0; i < rows; ++i) {
             for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
           }

@@ -46,12 +46,13 @@ void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, i
 // nine broadcasts from row addresses (31 instructions per k step, as check_gemm_vectorised.sh
 // shows); for the 8- and 4-float blocks it vectorised the loop over k instead, with shuffles
 // (2583 and 1114 instructions on x86-64-v3 and SSE2), so those targets keep packing A.
+// Declared everywhere, defined only where kGemmReadsARows: callers guard it with `if constexpr`.
 #if defined(__AVX512F__)
 inline constexpr bool kGemmReadsARows = true;
-void gemm_micro_kernel_rows(int64_t kc, const float* a, int64_t lda, const float* b_panel, int64_t ldb, float* c,
-                            int64_t ldc, float alpha, float beta, bool first);
 #else
 inline constexpr bool kGemmReadsARows = false;
 #endif
+void gemm_micro_kernel_rows(int64_t kc, const float* a, int64_t lda, const float* b_panel, int64_t ldb, float* c,
+                            int64_t ldc, float alpha, float beta, bool first);
 
 }  // namespace rc::kernels::detail
