@@ -180,6 +180,9 @@ cross-build: cross-tools
 # CROSS_SHARDS=N runs the suite as N GoogleTest shards side by side (one qemu process each; for a
 # machine with N idle cores), prints each shard's output when all have ended and fails if any did.
 CROSS_SHARDS ?= 1
+ifeq ($(shell echo '$(CROSS_SHARDS)' | grep -xE '[1-9][0-9]?'),)
+  $(error CROSS_SHARDS must be a whole number from 1 to 99, got '$(CROSS_SHARDS)')
+endif
 cross-run:
 	for p in reschunk infer_example; do \
 	  printf '#!/bin/sh\nexec $(QEMU) "$$(dirname "$$0")/%s" "$$@"\n' $$p > $(BUILD)/$$p-qemu && chmod +x $(BUILD)/$$p-qemu; done
