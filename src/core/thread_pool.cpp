@@ -4,11 +4,16 @@
 // into chunks whose boundaries depend only on (n, grain, thread count); which thread runs which
 // chunk is dynamic, which is harmless because callers keep every index's result independent of
 // the cut. Nested calls, calls while another thread holds the pool, and 1-thread pools run inline.
-// Not done here: work stealing, priorities, thread affinity.
+// Waiting is a short spin, then a block: a worker that has just finished a job watches for the
+// next one for up to kSpin before it sleeps on the condition variable, and the caller watches for
+// the workers to finish for as long before it sleeps. A training step makes ~1800 calls, often
+// back to back; a condition-variable wake-up took 36 us on average here, about 2% of a step on
+// each side of every call. Not done here: work stealing, priorities, thread affinity.
 #include "core/thread_pool.hpp"
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <charconv>
 #include <condition_variable>
 #include <exception>
@@ -41,6 +46,20 @@ struct Job {
 
 thread_local bool t_inside_pool = false;
 
+constexpr std::chrono::microseconds kSpin{100};
+
+// Polls done() until it is true or kSpin has passed; says which. Reads the clock every 64 polls.
+template <class Done>
+bool spin_until(Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + kSpin;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (done()) return true;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+  }
+}
+
 // Claims and runs chunks until none are left. Chunk c covers [n*c/chunks, n*(c+1)/chunks).
 void run_chunks(Job& job) {
   for (;;) {
@@ -69,7 +88,7 @@ class Pool {
   ~Pool() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
+      stop_.store(true);
     }
     wake_.notify_all();
     for (auto& w : workers_) w.join();
@@ -93,15 +112,17 @@ class Pool {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       current_ = &job;
-      ++generation_;
+      generation_.fetch_add(1);
     }
     wake_.notify_all();
     t_inside_pool = true;
     run_chunks(job);
     t_inside_pool = false;
+    auto finished = [&] { return job.done.load() == job.chunks && holders_.load() == 0; };
+    spin_until(finished);
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      finished_.wait(lock, [&] { return job.done.load() == job.chunks && holders_ == 0; });
+      finished_.wait(lock, finished);
       current_ = nullptr;
     }
     if (job.error) {
@@ -119,11 +140,12 @@ class Pool {
     uint64_t seen = 0;
     for (;;) {
       Job* job = nullptr;
+      spin_until([&] { return stop_.load() || generation_.load() != seen; });
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
+        wake_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
+        if (stop_.load()) return;
+        seen = generation_.load();
         job = current_;
         if (job) ++holders_;
       }
@@ -141,11 +163,12 @@ class Pool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, finished_;
-  uint64_t generation_ = 0;
-  bool stop_ = false;
+  // Written under mutex_ (the condition variables' protocol); atomic so the spins may read them.
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<bool> stop_{false};
   Job job_;
-  Job* current_ = nullptr;  // &job_ while a run accepts workers
-  int holders_ = 0;         // workers inside the current run
+  Job* current_ = nullptr;          // &job_ while a run accepts workers
+  std::atomic<int> holders_{0};     // workers inside the current run
 };
 
 std::mutex g_pool_mutex;        // guards g_pool replacement

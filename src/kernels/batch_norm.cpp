@@ -78,13 +78,23 @@ void batch_norm_normalize(const Exec& ex, const float* x, int64_t rows, int64_t 
   // memory (channel blocks would read 64 values per row at a stride of `channels`).
   const double* mean = stats;
   const double* istd = stats + channels;
+  // kBlock values at a time through a local array: x may be xhat (in place), and with the
+  // stores in the loop that reads x GCC kept the loop scalar (its overlap test fails in place).
   for_range(ex, rows, 1, [&](int64_t r0, int64_t r1) {
+    float xh[kBlock];
     for (int64_t r = r0; r < r1; ++r)
-      for (int64_t c = 0; c < channels; ++c) {  // batch_norm_forward's expressions
-        const int64_t i = r * channels + c;
-        const float xh = float((double(x[i]) - mean[c]) * istd[c]);
-        if (xhat) xhat[i] = xh;
-        if (y) y[i] = xh * weight[c] + bias[c];
+      for (int64_t c0 = 0; c0 < channels; c0 += kBlock) {
+        const int64_t w = std::min<int64_t>(kBlock, channels - c0);
+        const float* xr = x + r * channels + c0;
+        for (int64_t c = 0; c < w; ++c) xh[c] = float((double(xr[c]) - mean[c0 + c]) * istd[c0 + c]);  // batch_norm_forward's expressions
+        if (xhat) {
+          float* out = xhat + r * channels + c0;
+          for (int64_t c = 0; c < w; ++c) out[c] = xh[c];
+        }
+        if (y) {
+          float* out = y + r * channels + c0;
+          for (int64_t c = 0; c < w; ++c) out[c] = xh[c] * weight[c0 + c] + bias[c0 + c];
+        }
       }
   });
 }

@@ -102,10 +102,10 @@ void scale_only(const GemmArgs& g) {
 // One macro tile: rows [i0, i0+rows), columns [j0, j0+nc) of C, in row blocks of at most kMC.
 // For each K block, B's panel is packed once and used by every row block -- or, for a
 // non-transposed B, its full-width column panels are read in place (their rows are already
-// contiguous; only a ragged last panel is packed, zero-padded). Likewise a non-transposed A's
-// whole kGemmMR-row panels are read in place where the micro-kernel can (kGemmReadsARows). Each
-// C element still sums the K blocks in ascending order, so neither the row-block count nor
-// packing changes a result.
+// contiguous; only a ragged last panel is packed, zero-padded). Likewise A's whole kGemmMR-row
+// panels are read in place where the micro-kernels do that well (kGemmReadsARows). Each C
+// element still sums the K blocks in ascending order, so neither the row-block count nor packing
+// changes a result.
 // `pack` holds kMC*kKC + kNC*kKC floats, 64-byte aligned.
 void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc, int64_t j0, int64_t nc,
                   float* pack) {
@@ -120,9 +120,10 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
     if (direct < nc) pack_b(g, p0, kc, j0 + direct, nc - direct, bpack + direct * kc);
     for (int64_t ib = i0; ib < i0 + rows_total; ib += mc) {
       const int64_t mb = std::min(mc, i0 + rows_total - ib);
-      // A read in place: the whole kGemmMR-row panels of a non-transposed A (rows already hold
-      // consecutive p); only a ragged last panel is packed, zero-padded.
-      const int64_t a_direct = (detail::kGemmReadsARows && !g.trans_a) ? mb / kGemmMR * kGemmMR : 0;
+      // A read in place where the micro-kernels do it well (kGemmReadsARows): the whole
+      // kGemmMR-row panels of a non-transposed A (from its rows) or of a transposed A (a k step's
+      // kGemmMR values are consecutive in A's row p); only a ragged last panel is packed.
+      const int64_t a_direct = detail::kGemmReadsARows ? mb / kGemmMR * kGemmMR : 0;
       if (a_direct < mb) pack_a(g, ib + a_direct, mb - a_direct, p0, kc, apack + a_direct * kc);
       for (int64_t c = 0; c < nc; c += kGemmNR) {
         const int64_t cols = std::min<int64_t>(kGemmNR, nc - c);
@@ -136,6 +137,11 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
           // One block into dst (C itself, or the edge copy): A from its rows or from the panel.
           auto block = [&](float* dst, int64_t ldd) {
             if constexpr (detail::kGemmReadsARows) {
+              if (r < a_direct && g.trans_a) {
+                detail::gemm_micro_kernel_trans_a(kc, g.a + p0 * g.lda + ib + r, g.lda, bp, ldbp, dst, ldd, g.alpha,
+                                                  g.beta, first);
+                return;
+              }
               if (r < a_direct) {
                 detail::gemm_micro_kernel_rows(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, dst, ldd, g.alpha,
                                                g.beta, first);
@@ -168,8 +174,13 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
 // Tile sizes for an m x n product spread over `tiles_wanted` tiles at least. Tile sizes only
 // change speed (see the file comment), so they may depend on the thread count.
 void choose_tiles(int64_t m, int64_t n, int64_t tiles_wanted, int64_t& mc, int64_t& nc) {
-  mc = std::min<int64_t>(kMC, (m + kGemmMR - 1) / kGemmMR * kGemmMR);
-  nc = std::min<int64_t>(kNC, (n + kGemmNR - 1) / kGemmNR * kGemmNR);
+  // Equal blocks: m = 256 gives two row blocks of 135 and 121, not 144 and 112.
+  auto even = [](int64_t len, int64_t most, int64_t step) {
+    const int64_t blocks = (len + most - 1) / most;
+    return std::min(most, ((len + blocks - 1) / blocks + step - 1) / step * step);
+  };
+  mc = even(m, kMC, kGemmMR);
+  nc = even(n, kNC, kGemmNR);
   auto count = [&] { return ((m + mc - 1) / mc) * ((n + nc - 1) / nc); };
   while (count() < tiles_wanted) {
     if (nc > kGemmNR && (nc >= mc || mc <= kGemmMR)) {
@@ -206,7 +217,10 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
   // batch-1 inference, whose GEMMs are 8 MFLOP: 2 threads were slower than 1 at a 4 MFLOP cut-off).
   const bool parallel = threads > 1 && flops >= 2e7;
   int64_t mc = 0, nc = 0;
-  const int64_t per_item_wanted = parallel ? (2 * threads + count - 1) / count : 1;
+  // One tile per thread at least, not more: a product with few tiles has a long K, and each
+  // further cut re-reads or re-packs an operand for all of K (dA = dY H^T, 63 x 32768 x 63, ran at
+  // 115 GFLOP/s on 2 threads as 4 tiles, whose B panels were packed twice, and 150 as 2).
+  const int64_t per_item_wanted = parallel ? (threads + count - 1) / count : 1;
   choose_tiles(g.m, g.n, per_item_wanted, mc, nc);
   const int64_t blocks_m = (g.m + mc - 1) / mc, tiles_n = (g.n + nc - 1) / nc;
   // Row blocks per tile: as many as keep at least per_item_wanted tiles and the tile's C within

@@ -129,6 +129,15 @@ void gemm_micro_kernel_rows(int64_t kc, const float* __restrict a, int64_t lda, 
   k_loop<MR, NR>(acc, kc, [&](int64_t p, std::size_t i) { return a[int64_t(i) * lda + p]; }, b_panel, ldb);
   update_c<MR, NR>(acc, c, ldc, alpha, beta, first);
 }
+
+void gemm_micro_kernel_trans_a(int64_t kc, const float* __restrict a, int64_t lda, const float* __restrict b_panel,
+                               int64_t ldb, float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
+  constexpr int MR = kGemmMR;
+  constexpr int NR = kGemmNR;
+  float acc[MR][NR];
+  k_loop<MR, NR>(acc, kc, [&](int64_t p, std::size_t i) { return a[p * lda + int64_t(i)]; }, b_panel, ldb);
+  update_c<MR, NR>(acc, c, ldc, alpha, beta, first);
+}
 #endif
 
 }  // namespace rc::kernels::detail

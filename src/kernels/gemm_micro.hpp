@@ -55,4 +55,13 @@ inline constexpr bool kGemmReadsARows = false;
 void gemm_micro_kernel_rows(int64_t kc, const float* a, int64_t lda, const float* b_panel, int64_t ldb, float* c,
                             int64_t ldc, float alpha, float beta, bool first);
 
+// The same block from a transposed A read in place, where a k step's kGemmMR values are
+// consecutive in A's row p, lda floats apart:
+//   acc[i][j] = sum_p a[p*lda + i] * b_panel[p*ldb + j]   (the same products in the same order)
+// It saves packing the A of dW = H^T dY (131-138 -> 144-154 GFLOP/s on one thread). Like
+// gemm_micro_kernel_rows: AVX-512 only (a run-time A stride gave the 8-float block a loop with
+// shuffles, 24 instructions for 8 FMAs instead of 19 on x86-64-v3), declared everywhere.
+void gemm_micro_kernel_trans_a(int64_t kc, const float* a, int64_t lda, const float* b_panel, int64_t ldb, float* c,
+                               int64_t ldc, float alpha, float beta, bool first);
+
 }  // namespace rc::kernels::detail
