@@ -9,6 +9,20 @@ namespace rc::kernels {
 namespace {
 constexpr int64_t kBlock = 64;  // channels per task
 
+// One row's values of up to kBlock channels: xhat = float((x - mean) * istd) in double, and
+// y = xhat * weight + bias in float (either output may be null). The values go through a local
+// array because x may be xhat (in place): with the stores in the loop that reads x, GCC's overlap
+// test failed and the loop ran scalar (~5% of a training step, and it did not scale to 2 threads).
+inline void normalize_span(const float* x, const double* mean, const double* istd, const float* weight,
+                           const float* bias, int64_t w, float* xhat, float* y) {
+  float xh[kBlock];
+  for (int64_t c = 0; c < w; ++c) xh[c] = float((double(x[c]) - mean[c]) * istd[c]);
+  if (xhat)
+    for (int64_t c = 0; c < w; ++c) xhat[c] = xh[c];
+  if (y)
+    for (int64_t c = 0; c < w; ++c) y[c] = xh[c] * weight[c] + bias[c];
+}
+
 template <class F>
 void for_channel_blocks(const Exec& ex, int64_t channels, F&& fn) {
   const int64_t blocks = (channels + kBlock - 1) / kBlock;
@@ -51,13 +65,10 @@ void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t ch
       for (int64_t c = 0; c < w; ++c) invstd[c0 + c] = float(istd[c]);
     if (stats)
       for (int64_t c = 0; c < w; ++c) stats[c0 + c] = mean[c], stats[channels + c0 + c] = istd[c];
-    for (int64_t r = 0; r < rows; ++r)
-      for (int64_t c = 0; c < w; ++c) {
-        const int64_t i = r * channels + c0 + c;
-        const float xh = float((double(x[i]) - mean[c]) * istd[c]);
-        if (xhat) xhat[i] = xh;
-        if (y) y[i] = xh * weight[c0 + c] + bias[c0 + c];
-      }
+    for (int64_t r = 0; r < rows; ++r) {
+      const int64_t i = r * channels + c0;
+      normalize_span(x + i, mean, istd, weight + c0, bias + c0, w, xhat ? xhat + i : nullptr, y ? y + i : nullptr);
+    }
   });
 }
 
@@ -78,23 +89,12 @@ void batch_norm_normalize(const Exec& ex, const float* x, int64_t rows, int64_t 
   // memory (channel blocks would read 64 values per row at a stride of `channels`).
   const double* mean = stats;
   const double* istd = stats + channels;
-  // kBlock values at a time through a local array: x may be xhat (in place), and with the
-  // stores in the loop that reads x GCC kept the loop scalar (its overlap test fails in place).
   for_range(ex, rows, 1, [&](int64_t r0, int64_t r1) {
-    float xh[kBlock];
     for (int64_t r = r0; r < r1; ++r)
       for (int64_t c0 = 0; c0 < channels; c0 += kBlock) {
-        const int64_t w = std::min<int64_t>(kBlock, channels - c0);
-        const float* xr = x + r * channels + c0;
-        for (int64_t c = 0; c < w; ++c) xh[c] = float((double(xr[c]) - mean[c0 + c]) * istd[c0 + c]);  // batch_norm_forward's expressions
-        if (xhat) {
-          float* out = xhat + r * channels + c0;
-          for (int64_t c = 0; c < w; ++c) out[c] = xh[c];
-        }
-        if (y) {
-          float* out = y + r * channels + c0;
-          for (int64_t c = 0; c < w; ++c) out[c] = xh[c] * weight[c0 + c] + bias[c0 + c];
-        }
+        const int64_t i = r * channels + c0, w = std::min<int64_t>(kBlock, channels - c0);
+        normalize_span(x + i, mean + c0, istd + c0, weight + c0, bias + c0, w, xhat ? xhat + i : nullptr,
+                       y ? y + i : nullptr);
       }
   });
 }
