@@ -48,15 +48,16 @@ thread_local bool t_inside_pool = false;
 
 constexpr std::chrono::microseconds kSpin{100};
 
-// Polls done() until it is true or kSpin has passed; says which. Reads the clock every 64 polls.
+// Polls done() until it is true or kSpin has passed (the caller then waits on its condition
+// variable with the same predicate). Reads the clock every 64 polls.
 template <class Done>
-bool spin_until(Done done) {
+void spin_until(Done done) {
   const auto deadline = std::chrono::steady_clock::now() + kSpin;
   for (;;) {
     for (int i = 0; i < 64; ++i) {
-      if (done()) return true;
+      if (done()) return;
     }
-    if (std::chrono::steady_clock::now() >= deadline) return false;
+    if (std::chrono::steady_clock::now() >= deadline) return;
   }
 }
 
@@ -140,10 +141,11 @@ class Pool {
     uint64_t seen = 0;
     for (;;) {
       Job* job = nullptr;
-      spin_until([&] { return stop_.load() || generation_.load() != seen; });
+      auto woken = [&] { return stop_.load() || generation_.load() != seen; };
+      spin_until(woken);
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
+        wake_.wait(lock, woken);
         if (stop_.load()) return;
         seen = generation_.load();
         job = current_;

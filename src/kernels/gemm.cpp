@@ -137,14 +137,13 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
           // One block into dst (C itself, or the edge copy): A from its rows or from the panel.
           auto block = [&](float* dst, int64_t ldd) {
             if constexpr (detail::kGemmReadsARows) {
-              if (r < a_direct && g.trans_a) {
-                detail::gemm_micro_kernel_trans_a(kc, g.a + p0 * g.lda + ib + r, g.lda, bp, ldbp, dst, ldd, g.alpha,
-                                                  g.beta, first);
-                return;
-              }
               if (r < a_direct) {
-                detail::gemm_micro_kernel_rows(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, dst, ldd, g.alpha,
-                                               g.beta, first);
+                if (g.trans_a)
+                  detail::gemm_micro_kernel_trans_a(kc, g.a + p0 * g.lda + ib + r, g.lda, bp, ldbp, dst, ldd, g.alpha,
+                                                    g.beta, first);
+                else
+                  detail::gemm_micro_kernel_rows(kc, g.a + (ib + r) * g.lda + p0, g.lda, bp, ldbp, dst, ldd, g.alpha,
+                                                 g.beta, first);
                 return;
               }
             }

@@ -121,22 +121,27 @@ void gemm_micro_kernel(int64_t kc, const float* __restrict a_panel, const float*
 }
 
 #if defined(__AVX512F__)
+namespace {
+// The block with A read in place: a_at(p, i) is row i's A value of k step p.
+template <class AAt>
+inline void in_place_block(int64_t kc, AAt a_at, const float* __restrict b_panel, int64_t ldb, float* __restrict c,
+                           int64_t ldc, float alpha, float beta, bool first) {
+  float acc[kGemmMR][kGemmNR];
+  k_loop<kGemmMR, kGemmNR>(acc, kc, a_at, b_panel, ldb);
+  update_c<kGemmMR, kGemmNR>(acc, c, ldc, alpha, beta, first);
+}
+}  // namespace
+
 void gemm_micro_kernel_rows(int64_t kc, const float* __restrict a, int64_t lda, const float* __restrict b_panel,
                             int64_t ldb, float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
-  constexpr int MR = kGemmMR;
-  constexpr int NR = kGemmNR;
-  float acc[MR][NR];
-  k_loop<MR, NR>(acc, kc, [&](int64_t p, std::size_t i) { return a[int64_t(i) * lda + p]; }, b_panel, ldb);
-  update_c<MR, NR>(acc, c, ldc, alpha, beta, first);
+  in_place_block(kc, [&](int64_t p, std::size_t i) { return a[int64_t(i) * lda + p]; }, b_panel, ldb, c, ldc, alpha,
+                 beta, first);
 }
 
 void gemm_micro_kernel_trans_a(int64_t kc, const float* __restrict a, int64_t lda, const float* __restrict b_panel,
                                int64_t ldb, float* __restrict c, int64_t ldc, float alpha, float beta, bool first) {
-  constexpr int MR = kGemmMR;
-  constexpr int NR = kGemmNR;
-  float acc[MR][NR];
-  k_loop<MR, NR>(acc, kc, [&](int64_t p, std::size_t i) { return a[p * lda + int64_t(i)]; }, b_panel, ldb);
-  update_c<MR, NR>(acc, c, ldc, alpha, beta, first);
+  in_place_block(kc, [&](int64_t p, std::size_t i) { return a[p * lda + int64_t(i)]; }, b_panel, ldb, c, ldc, alpha,
+                 beta, first);
 }
 #endif
 
