@@ -25,6 +25,16 @@ void node2edge_forward(const Exec& ex, const EdgeList& g, const float* h, int64_
 void node2edge_backward(const Exec& ex, const EdgeList& g, const float* dout, int64_t batch, int64_t H, int64_t X,
                         float* dh, float* dextra);
 
+// The same, row by row: rows [r0, r1) of node2edge's output (row r = b E + e, r1 <= B E) into
+// `out` (row r0 first). For ops that gather the concatenated edge input a chunk at a time.
+void node2edge_rows(const Exec& ex, const EdgeList& g, const float* h, int64_t H, const float* extra, int64_t X,
+                    int64_t r0, int64_t r1, float* out);
+// node2edge_backward for rows [r0, r1) of dout, held in `drows` (row r0 first). Each node adds its
+// edges in increasing e, so consecutive calls over ascending ranges give node2edge_backward's
+// sums bit for bit.
+void node2edge_rows_backward(const Exec& ex, const EdgeList& g, const float* drows, int64_t H, int64_t X,
+                             int64_t r0, int64_t r1, float* dh, float* dextra);
+
 // out [B, nj, H] is overwritten.
 void edge2node_forward(const Exec& ex, const EdgeList& g, const float* x, int64_t batch, int64_t H, float* out);
 // dx [B, E, H] += dout[b, recv[e]] / (nj - 1).

@@ -2,6 +2,7 @@
 #include "model/relation_encoder.hpp"
 
 #include "core/error.hpp"
+#include "model/edge_linear.hpp"
 #include "nn/elementwise.hpp"
 
 namespace rc::model {
@@ -38,19 +39,29 @@ void RelationEncoder::init(core::Rng& rng) {
   for (nn::Linear& l : fc_out) l.init_xavier(rng, 0.1f);
 }
 
-RelationEncoder::Result RelationEncoder::forward(const core::Tensor& x, bool training, float p,
-                                                 core::Rng& rng) {
+RelationEncoder::Result RelationEncoder::forward(const core::Tensor& x, bool training, float p, core::Rng& rng,
+                                                 nn::LayerPath path) {
+  const bool fused = path == nn::LayerPath::Fused;
+  // v -> e then mlp: fused, the message and mlp's first Linear + ELU are one op that never keeps
+  // the concatenated edge input (model::node2edge_linear_elu); the same numbers either way.
+  auto edge_mlp = [&](nn::EluMLP& mlp, const ad::Var& h, const ad::Var& extra) {
+    if (!fused) return mlp.forward(node2edge(graph, h, extra), training, p, rng, false);
+    return mlp.after_first_layer(node2edge_linear_elu(graph, h, extra, mlp.l0), training, p, rng);
+  };
   Result r;
   r.node_in = ad::Var(joint_trajectories(x, graph.nj));
-  r.h1 = mlp1.forward(r.node_in, training, p, rng);                          // Eq. 5: f^(0)(r_j)
-  r.e1 = mlp2.forward(node2edge(graph, r.h1, ad::Var()), training, p, rng);  // v -> e
-  r.h2 = mlp3.forward(edge2node(graph, r.e1), training, p, rng);             // e -> v (mean)
-  r.e2 = mlp4.forward(node2edge(graph, r.h2, r.e1), training, p, rng);       // v -> e, NRI skip
+  r.h1 = mlp1.forward(r.node_in, training, p, rng, fused);               // Eq. 5: f^(0)(r_j)
+  r.e1 = edge_mlp(mlp2, r.h1, ad::Var());                                // v -> e
+  r.h2 = mlp3.forward(edge2node(graph, r.e1), training, p, rng, fused);  // e -> v (mean)
+  r.e2 = edge_mlp(mlp4, r.h2, r.e1);                                     // v -> e, NRI skip
   ad::Var z = r.e2;
   for (size_t i = 0; i < fc_out.size(); ++i) {
     const nn::Linear& l = fc_out[i];
-    // hidden layers: Linear + ELU as one op (same numbers as nn::elu(l.forward(z)))
-    z = i + 1 < fc_out.size() ? nn::linear_elu(z, l.weight, l.bias) : l.forward(z);
+    if (i + 1 == fc_out.size()) {
+      z = l.forward(z);
+    } else {  // hidden layers: Linear + ELU, as one op when fused
+      z = fused ? nn::linear_elu(z, l.weight, l.bias) : nn::elu(l.forward(z));
+    }
   }
   r.logits = z;
   return r;

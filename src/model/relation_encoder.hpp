@@ -16,6 +16,7 @@
 #include "model/config.hpp"
 #include "model/joint_graph.hpp"
 #include "nn/elu_mlp.hpp"
+#include "nn/layer_path.hpp"
 #include "nn/linear.hpp"
 #include "nn/state.hpp"
 
@@ -36,7 +37,9 @@ struct RelationEncoder {
 
   explicit RelationEncoder(const Config& cfg);
   void init(core::Rng& rng);    // xavier_normal weights, bias 0.1 (every Linear)
-  Result forward(const core::Tensor& x, bool training, float p_drop, core::Rng& rng);
+  // path: fused ops (default) or their composite twins, the same numbers (nn::LayerPath).
+  Result forward(const core::Tensor& x, bool training, float p_drop, core::Rng& rng,
+                 nn::LayerPath path = nn::LayerPath::Fused);
   void visit(nn::StateVisitor& v, const std::string& prefix);  // "joint_grouping."
 };
 

@@ -223,7 +223,7 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
 
   // ---- Eq. 4-6: relation encoder, Gumbel-softmax sample, relation matrix --------------------
   if (coarse && m.encoder) {
-    RelationEncoder::Result r = m.encoder->forward(x, training, cfg.encoder_dropout, rng);
+    RelationEncoder::Result r = m.encoder->forward(x, training, cfg.encoder_dropout, rng, m.path);
     out.node_in = r.node_in, out.h1 = r.h1, out.e1 = r.e1, out.h2 = r.h2, out.e2 = r.e2, out.logits = r.logits;
     const core::Shape noise_shape = r.logits.shape();
     core::Tensor noise;

@@ -13,13 +13,21 @@ void EluMLP::init(core::Rng& rng) {
   l3.init_xavier(rng, 0.1f);
 }
 
+namespace {
+
+ad::Var linear_then_elu(const Linear& l, const ad::Var& x, bool fused) {
+  return fused ? nn::linear_elu(x, l.weight, l.bias) : nn::elu(l.forward(x));
+}
+
+}  // namespace
+
 ad::Var EluMLP::forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng, bool fused) {
-  auto linear_then_elu = [fused](const Linear& l, const ad::Var& x) {
-    return fused ? nn::linear_elu(x, l.weight, l.bias) : nn::elu(l.forward(x));
-  };
-  ad::Var z = linear_then_elu(l0, u);
-  z = nn::dropout(z, p_drop, training, rng);
-  z = linear_then_elu(l3, z);
+  return after_first_layer(linear_then_elu(l0, u, fused), training, p_drop, rng, fused);
+}
+
+ad::Var EluMLP::after_first_layer(const ad::Var& z0, bool training, float p_drop, core::Rng& rng, bool fused) {
+  ad::Var z = nn::dropout(z0, p_drop, training, rng);
+  z = linear_then_elu(l3, z, fused);
   return bn.forward(z, training);  // rows = every leading index, channels = last axis
 }
 

@@ -23,6 +23,9 @@ struct EluMLP {
   // u [..., in] -> [..., out]. fused: Linear + ELU as one op (nn::linear_elu), else the
   // separate ops it is tested against; same numbers either way.
   ad::Var forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng, bool fused = true);
+  // The rest of forward once z0 = ELU(Linear0(u)) is made (for an op that fuses Linear0 with
+  // what feeds it, model::node2edge_linear_elu): dropout, Linear3 + ELU, BatchNorm.
+  ad::Var after_first_layer(const ad::Var& z0, bool training, float p_drop, core::Rng& rng, bool fused = true);
   void visit(StateVisitor& v, const std::string& prefix);
 };
 

@@ -17,13 +17,10 @@
 #include "core/rng.hpp"
 #include "nn/batch_norm.hpp"
 #include "nn/graph_conv.hpp"
+#include "nn/layer_path.hpp"
 #include "nn/state.hpp"
 
 namespace rc::nn {
-
-// Which implementation a GC layer runs: the fused kernel (kernels/gc_layer.hpp, the default) or
-// the chain of separate ops it is tested against. Same numbers either way.
-enum class LayerPath { Fused, Composite };
 
 // h [B,K,a] -> [B,K,b]. bn has K*b channels (flattened (node, feature) columns).
 ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training, float p_drop,

@@ -3,7 +3,8 @@
 // second step -- zero_grad, train-mode forward with dropout, Gumbel noise and per-sample
 // clustering, backward, clipping, Adam -- finds every block it needs there. Heap calls (malloc
 // family and operator new/delete, on every thread) are counted by support/heap_calls.hpp. Also:
-// recycling changes no number (blocks are reused, never read before they are written).
+// recycling changes no number (blocks are reused, never read before they are written), and the
+// fused ops give the composite path's numbers over whole steps.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -107,6 +108,19 @@ TEST(StepAllocations, RecyclingChangesNoNumber) {
     EXPECT_EQ(std::memcmp(&plain.losses[s], &recycled.losses[s], sizeof(float)), 0) << "loss of step " << s + 1;
   ASSERT_EQ(plain.params.size(), recycled.params.size());
   EXPECT_EQ(std::memcmp(plain.params.data(), recycled.params.data(), sizeof(float) * plain.params.size()), 0);
+}
+
+// Three whole steps (forward with dropout, backward, Adam) on the fused ops (GC blocks, the
+// encoder's node2edge + Linear + ELU) and on their composite twins: the same losses and
+// parameters bit for bit.
+TEST(StepAllocations, FusedAndCompositeStepsAgreeBitForBit) {
+  const StepRun fused = run_steps(3, true, 2, nn::LayerPath::Fused);
+  const StepRun composite = run_steps(3, true, 2, nn::LayerPath::Composite);
+  ASSERT_EQ(fused.losses.size(), composite.losses.size());
+  for (size_t s = 0; s < fused.losses.size(); ++s)
+    EXPECT_EQ(std::memcmp(&fused.losses[s], &composite.losses[s], sizeof(float)), 0) << "loss of step " << s + 1;
+  ASSERT_EQ(fused.params.size(), composite.params.size());
+  EXPECT_EQ(std::memcmp(fused.params.data(), composite.params.data(), sizeof(float) * fused.params.size()), 0);
 }
 
 // The whole Trainer step of `reschunk train` (window sampling included) on synthetic data.
