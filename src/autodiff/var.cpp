@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/thread_pool.hpp"
 
 namespace rc::ad {
 
@@ -17,11 +18,21 @@ namespace {
 thread_local Tape g_tape;
 thread_local bool g_grad_enabled = true;
 
+// dst += src, on the thread pool for large tensors (each element added once: no result depends
+// on the split). Serial, it was ~1% of a 2-thread training step at batch 128.
 void add_into(Tensor& dst, const Tensor& src) {
   float* d = dst.data();
   const float* s = src.data();
   const int64_t n = dst.numel();
-  for (int64_t i = 0; i < n; ++i) d[i] += s[i];
+  auto body = [d, s](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) d[i] += s[i];
+  };
+  constexpr int64_t kGrain = int64_t(1) << 16;
+  if (n < 4 * kGrain) {
+    body(0, n);
+    return;
+  }
+  core::parallel_for(n, kGrain, [&body](int64_t b, int64_t e) { body(b, e); });  // one reference: no heap call
 }
 }  // namespace
 
