@@ -3,7 +3,10 @@
  *   AVX-512: vfmadd on zmm (16 floats, 2 flops each); SSE2: mulps + addps (4 floats, 1 flop each).
  * Build and run (x86-64 with AVX-512):
  *   gcc -std=c99 -O2 -mavx512f data_tools/peak_flops.c -o peak_flops && ./peak_flops
- * Two copies at once (./peak_flops & ./peak_flops) show whether two cores share the units. */
+ * Two copies pinned to different cores show whether the cores share the units:
+ *   taskset -c 0 ./peak_flops & taskset -c 1 ./peak_flops
+ * Unpinned, the scheduler may start both on one core for the whole short run (seen on the
+ * 2-core machine: 108 + 108 GFLOP/s unpinned, 207 + 200 pinned, 201-215 alone). */
 #define _POSIX_C_SOURCE 199309L  /* clock_gettime under -std=c99 */
 #include <immintrin.h>
 #include <stdio.h>

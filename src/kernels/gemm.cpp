@@ -88,15 +88,22 @@ void pack_b(const GemmArgs& g, int64_t p0, int64_t kc, int64_t j0, int64_t nc, f
   }
 }
 
-// C = beta*C (or 0) when K == 0, with the same formula as the naive loop.
+// C = beta*C (or 0) when K == 0, then the bias, with the same formulas as the naive loop.
 void scale_only(const GemmArgs& g) {
   for (int64_t i = 0; i < g.m; ++i) {
     float* c = g.c + i * g.ldc;
     for (int64_t j = 0; j < g.n; ++j) {
       const float s = g.alpha * 0.0f;
       c[j] = g.beta == 0.0f ? s : s + g.beta * c[j];
+      if (g.bias) c[j] += g.bias[j];
     }
   }
+}
+
+// The epilogue: c[i][j] += bias[j] over a finished rows x cols block (its last K block is in).
+void add_bias(float* c, int64_t ldc, int64_t rows, int64_t cols, const float* bias) {
+  for (int64_t i = 0; i < rows; ++i)
+    for (int64_t j = 0; j < cols; ++j) c[i * ldc + j] += bias[j];
 }
 
 // One macro tile: rows [i0, i0+rows), columns [j0, j0+nc) of C, in row blocks of at most kMC.
@@ -115,6 +122,7 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
   for (int64_t p0 = 0; p0 < g.k; p0 += kKC) {
     const int64_t kc = std::min(kKC, g.k - p0);
     const bool first = p0 == 0;
+    const float* bias = p0 + kc == g.k ? g.bias : nullptr;  // added once the sum is complete
     // B read in place: the first `direct` columns of the tile (whole kGemmNR panels)
     const int64_t direct = g.trans_b ? 0 : nc / kGemmNR * kGemmNR;
     if (direct < nc) pack_b(g, p0, kc, j0 + direct, nc - direct, bpack + direct * kc);
@@ -151,6 +159,7 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
           };
           if (rows == kGemmMR && cols == kGemmNR) {
             block(cblk, g.ldc);
+            if (bias) add_bias(cblk, g.ldc, kGemmMR, kGemmNR, bias + j0 + c);
             continue;
           }
           // Edge block: same kernel on a full-size copy, only the valid part is read and written.
@@ -164,6 +173,7 @@ void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc,
           for (int64_t i = 0; i < rows; ++i) {
             for (int64_t j = 0; j < cols; ++j) cblk[i * g.ldc + j] = edge[i * kGemmNR + j];
           }
+          if (bias) add_bias(cblk, g.ldc, rows, cols, bias + j0 + c);
         }
       }
     }
@@ -306,6 +316,7 @@ void gemm_naive(const GemmArgs& g) {
       float* c = g.c + i * g.ldc + j;
       const float s = g.alpha * acc;
       *c = g.beta == 0.0f ? s : s + g.beta * *c;
+      if (g.bias) *c += g.bias[j];
     }
   }
 }

@@ -2,6 +2,8 @@
 //
 //   C[M,N] = alpha * op(A)[M,K] * op(B)[K,N] + beta * C      (row-major, leading dimensions)
 //   op(X) = X or X^T (trans_a / trans_b).
+//   then, with a bias [N]:  C[i][j] += bias[j]   (a layer's bias, added while the tile is in
+//   cache: the same numbers as a separate sweep over C after the product).
 //
 // gemm() is cache-blocked and vectorisable; with a threaded Exec the output tiles are spread
 // over the threads. Each C element is summed over K in one fixed order, so results are
@@ -32,6 +34,7 @@ struct GemmArgs {
   float beta = 0.0f;
   float* c = nullptr;
   int64_t ldc = 0;  // row stride of C (N)
+  const float* bias = nullptr;  // [N] added to every row of C after the product, or null
 };
 
 enum class GemmError { Ok, NegativeDim, NullA, SmallLda, NullB, SmallLdb, NullC, SmallLdc, NegativeCount,

@@ -26,11 +26,8 @@ void graph_conv_propagate(const Exec& ex, const float* S, int64_t batch, int64_t
   a.a = att, a.lda = nodes;
   a.b = S, a.ldb = out;
   a.c = z, a.ldc = out;
+  a.bias = bias;  // + b, added by the GEMM to each finished tile
   gemm_batched(ex, a, batch, 0, nodes * out, nodes * out);
-  for_range(ex, batch * nodes, 256, [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1; ++r)
-      for (int64_t o = 0; o < out; ++o) z[r * out + o] += bias[o];
-  });
 }
 
 size_t graph_conv_backward_scratch(int64_t batch, int64_t nodes, int64_t out) {

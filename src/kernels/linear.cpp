@@ -1,8 +1,6 @@
 // Linear forward/backward (see linear.hpp): one GEMM over all rows each way.
 #include "kernels/linear.hpp"
 
-#include <algorithm>
-
 #include "kernels/gemm.hpp"
 #include "kernels/reduce.hpp"
 
@@ -16,12 +14,8 @@ void linear_forward(const Exec& ex, const float* x, int64_t rows, int64_t in, in
   g.a = x, g.lda = in;
   g.b = weight, g.ldb = in;
   g.c = y, g.ldc = out;
+  g.bias = bias;  // + b (or nothing), added by the GEMM to each finished tile
   gemm(ex, g);
-  if (!bias) return;
-  for_range(ex, rows, std::max<int64_t>(1, (int64_t(1) << 14) / std::max<int64_t>(out, 1)), [&](int64_t r0, int64_t r1) {
-    for (int64_t r = r0; r < r1; ++r)
-      for (int64_t o = 0; o < out; ++o) y[r * out + o] += bias[o];
-  });
 }
 
 void linear_backward(const Exec& ex, const float* dy, const float* x, int64_t rows, int64_t in, int64_t out,

@@ -285,6 +285,73 @@ TEST(Gemm, BatchedMatchesPerItemNaiveAndIsThreadInvariant) {
   }
 }
 
+// The bias epilogue (GemmArgs::bias, a layer's bias added to each finished tile) gives the numbers
+// of the product followed by a separate sweep C[i][j] += bias[j], bit for bit: edge tiles, K over
+// several K blocks, alpha/beta, padded C, every transpose, batched with a shared bias, any thread
+// count; and gemm_naive applies it the same way.
+TEST(Gemm, BiasEpilogueEqualsASweepAfterTheProduct) {
+  ThreadCountGuard guard;
+  std::vector<Problem> problems;
+  problems.emplace_back(false, false, 504, 256, 256, 0, 1.0f, 0.0f, 41);  // H W-like
+  problems.emplace_back(false, true, 130, 77, 600, 3, 0.5f, 1.5f, 42);    // 3 K blocks, edges, padding
+  problems.emplace_back(true, false, 63, 45, 63, 0, 1.0f, 0.0f, 43);
+  problems.emplace_back(true, true, 9, 32, 1, 0, 2.0f, 0.0f, 44);         // one register block
+  for (const Problem& pr : problems) {
+    Rng rng(7);
+    std::vector<float> bias(static_cast<size_t>(pr.n));
+    for (auto& v : bias) v = rng.uniform() * 4.0f - 2.0f;
+    auto sweep = [&](std::vector<float>& c) {
+      for (int64_t i = 0; i < pr.m; ++i)
+        for (int64_t j = 0; j < pr.n; ++j) c[static_cast<size_t>(i * pr.ldc + j)] += bias[static_cast<size_t>(j)];
+    };
+    set_num_threads(1);
+    std::vector<float> expect = pr.c0;
+    gemm(pr.args(expect));
+    sweep(expect);
+    std::vector<float> naive = pr.c0, naive_sweep = pr.c0;
+    GemmArgs gn = pr.args(naive);
+    gn.bias = bias.data();
+    gemm_naive(gn);
+    gemm_naive(pr.args(naive_sweep));
+    sweep(naive_sweep);
+    ASSERT_EQ(0, std::memcmp(naive.data(), naive_sweep.data(), naive.size() * sizeof(float))) << "naive, m=" << pr.m;
+    for (const int t : {1, 2, 3, 7}) {
+      set_num_threads(t);
+      std::vector<float> c = pr.c0;
+      GemmArgs g = pr.args(c);
+      g.bias = bias.data();
+      gemm(g);
+      ASSERT_EQ(0, std::memcmp(c.data(), expect.data(), c.size() * sizeof(float)))
+          << "threads=" << t << " m=" << pr.m << " n=" << pr.n << " k=" << pr.k;
+    }
+  }
+  // batched, one bias shared by every item
+  const int64_t count = 40, m = 63, k = 63, n = 70;
+  Rng rng(45);
+  std::vector<float> a(static_cast<size_t>(m * k)), b(static_cast<size_t>(count * k * n)), bias(static_cast<size_t>(n));
+  for (auto& v : a) v = rng.uniform() - 0.5f;
+  for (auto& v : b) v = rng.uniform() - 0.5f;
+  for (auto& v : bias) v = rng.uniform() - 0.5f;
+  GemmArgs g;
+  g.m = m, g.n = n, g.k = k;
+  g.a = a.data(), g.lda = k;
+  g.b = b.data(), g.ldb = n;
+  g.ldc = n;
+  std::vector<float> expect(static_cast<size_t>(count * m * n));
+  set_num_threads(1);
+  g.c = expect.data();
+  gemm_batched(g, count, 0, k * n, m * n);
+  for (size_t e = 0; e < expect.size(); ++e) expect[e] += bias[e % static_cast<size_t>(n)];
+  g.bias = bias.data();
+  for (const int t : {1, 2, 3}) {
+    set_num_threads(t);
+    std::vector<float> c(expect.size());
+    g.c = c.data();
+    gemm_batched(g, count, 0, k * n, m * n);
+    ASSERT_EQ(0, std::memcmp(c.data(), expect.data(), c.size() * sizeof(float))) << "batched, threads=" << t;
+  }
+}
+
 TEST(Gemm, WideProductEqualsBatchedProductPerColumnBlock) {
   // att[K,K] @ h for a batch of [K,F] matrices laid side by side as one [K, B*F] matrix must give
   // the same values as the batched call (same K order per element).
