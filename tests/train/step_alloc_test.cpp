@@ -100,27 +100,24 @@ TEST(StepAllocations, WithoutRecyclingEveryStepCallsTheHeap) {
 #endif
 }
 
+// Every step's loss and the final parameters, bit for bit.
+void expect_same_numbers(const StepRun& a, const StepRun& b) {
+  ASSERT_EQ(a.losses.size(), b.losses.size());
+  for (size_t s = 0; s < a.losses.size(); ++s)
+    EXPECT_EQ(std::memcmp(&a.losses[s], &b.losses[s], sizeof(float)), 0) << "loss of step " << s + 1;
+  ASSERT_EQ(a.params.size(), b.params.size());
+  EXPECT_EQ(std::memcmp(a.params.data(), b.params.data(), sizeof(float) * a.params.size()), 0);
+}
+
 TEST(StepAllocations, RecyclingChangesNoNumber) {
-  const StepRun plain = run_steps(3, false, 2, nn::LayerPath::Fused);
-  const StepRun recycled = run_steps(3, true, 2, nn::LayerPath::Fused);
-  ASSERT_EQ(plain.losses.size(), recycled.losses.size());
-  for (size_t s = 0; s < plain.losses.size(); ++s)
-    EXPECT_EQ(std::memcmp(&plain.losses[s], &recycled.losses[s], sizeof(float)), 0) << "loss of step " << s + 1;
-  ASSERT_EQ(plain.params.size(), recycled.params.size());
-  EXPECT_EQ(std::memcmp(plain.params.data(), recycled.params.data(), sizeof(float) * plain.params.size()), 0);
+  expect_same_numbers(run_steps(3, false, 2, nn::LayerPath::Fused), run_steps(3, true, 2, nn::LayerPath::Fused));
 }
 
 // Three whole steps (forward with dropout, backward, Adam) on the fused ops (GC blocks, the
 // encoder's node2edge + Linear + ELU) and on their composite twins: the same losses and
 // parameters bit for bit.
 TEST(StepAllocations, FusedAndCompositeStepsAgreeBitForBit) {
-  const StepRun fused = run_steps(3, true, 2, nn::LayerPath::Fused);
-  const StepRun composite = run_steps(3, true, 2, nn::LayerPath::Composite);
-  ASSERT_EQ(fused.losses.size(), composite.losses.size());
-  for (size_t s = 0; s < fused.losses.size(); ++s)
-    EXPECT_EQ(std::memcmp(&fused.losses[s], &composite.losses[s], sizeof(float)), 0) << "loss of step " << s + 1;
-  ASSERT_EQ(fused.params.size(), composite.params.size());
-  EXPECT_EQ(std::memcmp(fused.params.data(), composite.params.data(), sizeof(float) * fused.params.size()), 0);
+  expect_same_numbers(run_steps(3, true, 2, nn::LayerPath::Fused), run_steps(3, true, 2, nn::LayerPath::Composite));
 }
 
 // The whole Trainer step of `reschunk train` (window sampling included) on synthetic data.
