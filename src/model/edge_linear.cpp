@@ -19,19 +19,13 @@ ad::Var node2edge_linear_elu(const JointGraph& g, const ad::Var& h, const ad::Va
   const char* op = "model::node2edge_linear_elu";
   if (chunk_rows <= 0 || chunk_rows % 256 != 0)
     rc::fail(std::string(op) + ": chunk_rows must be a positive multiple of 256, got " + std::to_string(chunk_rows));
+  const int64_t X = node2edge_extra_width(g, h, extra, op);
   const core::Tensor& hv = h.value();
-  if (hv.ndim() != 3 || hv.dim(1) != g.nj)
-    rc::fail(std::string(op) + ": h must be [B, " + std::to_string(g.nj) + ", H], got " + core::shape_str(hv.shape()));
-  const int64_t B = hv.dim(0), H = hv.dim(2), E = g.edges();
-  int64_t X = 0;
-  if (extra.defined()) {
-    core::check_same_shape(extra.shape(), core::Shape{B, E, extra.dim(-1)}, "node2edge_linear_elu (extra edge feature)");
-    X = extra.dim(2);
-  }
+  const int64_t B = hv.dim(0), H = hv.dim(2), E = g.edges(), in = 2 * H + X, rows = B * E;
   const core::Tensor& w = l.weight.value();
-  const int64_t in = 2 * H + X, out = w.dim(0), rows = B * E;
   if (w.ndim() != 2 || w.dim(1) != in)
     rc::fail(std::string(op) + ": weight must be [out, " + std::to_string(in) + "], got " + core::shape_str(w.shape()));
+  const int64_t out = w.dim(0);
   if (l.bias.value().numel() != out)
     rc::fail(std::string(op) + ": bias length is " + std::to_string(l.bias.value().numel()) + ", expected " +
              std::to_string(out));

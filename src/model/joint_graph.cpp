@@ -38,17 +38,22 @@ kernels::EdgeList JointGraph::edge_list() const {
   return e;
 }
 
-ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra) {
+int64_t node2edge_extra_width(const JointGraph& g, const ad::Var& h, const ad::Var& extra, const char* op) {
   const core::Tensor& hv = h.value();
   if (hv.ndim() != 3 || hv.dim(1) != g.nj)
-    rc::fail("node2edge: h must be [B, " + std::to_string(g.nj) + ", H], got " + core::shape_str(hv.shape()));
+    rc::fail(std::string(op) + ": h must be [B, " + std::to_string(g.nj) + ", H], got " + core::shape_str(hv.shape()));
+  if (!extra.defined()) return 0;
+  const core::Shape want{hv.dim(0), g.edges(), extra.dim(-1)};
+  if (extra.shape() != want)  // the message is built only on failure: a step makes no heap call
+    rc::fail(std::string(op) + " (extra edge feature): shape mismatch: " + core::shape_str(extra.shape()) + " vs " +
+             core::shape_str(want));
+  return extra.dim(2);
+}
+
+ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra) {
+  const int64_t X = node2edge_extra_width(g, h, extra, "node2edge");
+  const core::Tensor& hv = h.value();
   const int64_t B = hv.dim(0), H = hv.dim(2), E = g.edges();
-  int64_t X = 0;
-  if (extra.defined()) {
-    const core::Shape want{B, E, extra.dim(-1)};
-    core::check_same_shape(extra.shape(), want, "node2edge (extra edge feature)");
-    X = extra.dim(2);
-  }
   core::Tensor out = core::Tensor::uninit({B, E, 2 * H + X});  // every row copied whole
   kernels::node2edge_forward(nn::pool_exec(), g.edge_list(), hv.data(), B, H, X ? extra.value().data() : nullptr, X,
                              out.data());

@@ -26,6 +26,9 @@ struct JointGraph {
   core::Tensor edge2node_mat() const;     // [nj, E], 1 where recv(e) = j
 };
 
+// Checks node2edge's inputs for `op` (h [B, nj, H], extra [B, E, X] or undefined; rc::Error
+// naming op otherwise) and returns X (0 without extra).
+int64_t node2edge_extra_width(const JointGraph& g, const ad::Var& h, const ad::Var& extra, const char* op);
 // h [B, nj, H] (+ extra [B, E, X], may be undefined) -> [B, E, 2H (+X)]:
 // row e = (h[send(e)], h[recv(e)], extra[e]).
 ad::Var node2edge(const JointGraph& g, const ad::Var& h, const ad::Var& extra);

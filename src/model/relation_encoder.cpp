@@ -3,7 +3,6 @@
 
 #include "core/error.hpp"
 #include "model/edge_linear.hpp"
-#include "nn/elementwise.hpp"
 
 namespace rc::model {
 
@@ -57,11 +56,7 @@ RelationEncoder::Result RelationEncoder::forward(const core::Tensor& x, bool tra
   ad::Var z = r.e2;
   for (size_t i = 0; i < fc_out.size(); ++i) {
     const nn::Linear& l = fc_out[i];
-    if (i + 1 == fc_out.size()) {
-      z = l.forward(z);
-    } else {  // hidden layers: Linear + ELU, as one op when fused
-      z = fused ? nn::linear_elu(z, l.weight, l.bias) : nn::elu(l.forward(z));
-    }
+    z = i + 1 < fc_out.size() ? nn::linear_then_elu(l, z, fused) : l.forward(z);  // hidden layers: + ELU
   }
   r.logits = z;
   return r;

@@ -13,14 +13,6 @@ void EluMLP::init(core::Rng& rng) {
   l3.init_xavier(rng, 0.1f);
 }
 
-namespace {
-
-ad::Var linear_then_elu(const Linear& l, const ad::Var& x, bool fused) {
-  return fused ? nn::linear_elu(x, l.weight, l.bias) : nn::elu(l.forward(x));
-}
-
-}  // namespace
-
 ad::Var EluMLP::forward(const ad::Var& u, bool training, float p_drop, core::Rng& rng, bool fused) {
   return after_first_layer(linear_then_elu(l0, u, fused), training, p_drop, rng, fused);
 }

@@ -5,6 +5,7 @@
 
 #include "kernels/activations.hpp"
 #include "kernels/linear.hpp"
+#include "nn/elementwise.hpp"
 #include "nn/exec.hpp"
 #include "nn/op_util.hpp"
 #include "nn/scratch.hpp"
@@ -58,6 +59,10 @@ ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) { r
 
 ad::Var linear_elu(const ad::Var& x, const ad::Var& weight, const ad::Var& bias) {
   return linear_impl(x, weight, bias, true);
+}
+
+ad::Var linear_then_elu(const Linear& l, const ad::Var& x, bool fused) {
+  return fused ? linear_elu(x, l.weight, l.bias) : elu(l.forward(x));
 }
 
 Linear::Linear(int in, int out)

@@ -18,6 +18,11 @@ ad::Var linear(const ad::Var& x, const ad::Var& weight, const ad::Var& bias);
 // backward (the ELU derivative is formed from the output).
 ad::Var linear_elu(const ad::Var& x, const ad::Var& weight, const ad::Var& bias);
 
+struct Linear;
+// ELU(l(x)): fused, nn::linear_elu; else the separate ops it is tested against (nn::LayerPath's
+// composite twin). Same numbers either way.
+ad::Var linear_then_elu(const Linear& l, const ad::Var& x, bool fused);
+
 struct Linear {
   ad::Var weight, bias;  // [out, in], [out]
   Linear() = default;
