@@ -14,6 +14,8 @@
 #                     cross-build library, program and tests with Debian's cross compilers into
 #                     build-ARCH/ and run the whole suite under qemu-user (docs/cross_build.md);
 #                     cross-build / cross-run do the two halves, cross-tools installs the tools
+#   make npz-check    numpy reads the .npz that export / crosscheck write, equal to their tns
+#                     (data_tools/check_npz.py; needs python3-numpy, not part of make test)
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan) in build/fuzz/ (docs/fuzzing.md)
 #   make fuzz-smoke   each harness FUZZ_SECONDS (default 30) from its corpus in fuzz/corpus/
 BUILD   ?= build
@@ -117,7 +119,7 @@ ifneq ($(ARCH),)
   GTEST_LIBS    := $(GTEST_LIB)
 endif
 
-.PHONY: all test demo demo-train clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke
+.PHONY: all test demo demo-train npz-check clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke
 all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
@@ -215,6 +217,11 @@ demo: $(APP)
 
 demo-train: $(APP)
 	$(APP) demo
+
+# The Python with numpy (Debian's python3-numpy), e.g. PYTHON=/usr/bin/python3.
+PYTHON ?= python3
+npz-check: $(APP)
+	$(PYTHON) data_tools/check_npz.py --bin $(APP)
 
 bench: $(APP)
 	$(APP) bench gemm

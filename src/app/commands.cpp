@@ -14,8 +14,8 @@ const std::vector<Command>& commands() {
       {"crosscheck", "recompute an oracle crosscheck bundle and compare (one line per quantity)", cmd_crosscheck},
       {"demo", "built-in demo: train on synthetic motion for a minute, evaluate against zero velocity", cmd_demo},
       {"predict", "predict the second after a clip (expmap text, BVH, CSV) with a checkpoint", cmd_predict},
-      {"export", "write a checkpoint's weights as a tns state dict (reference names)", cmd_export},
-      {"import", "make a checkpoint from a tns state dict (e.g. written from PyTorch)", cmd_import},
+      {"export", "write a checkpoint's weights as a tns or npz state dict (reference names)", cmd_export},
+      {"import", "make a checkpoint from a tns or npz state dict (e.g. written from PyTorch)", cmd_import},
       {"train", "train ResChunk (H3.6M, CMU or built-in synthetic motion); resumable", cmd_train},
   };
   return table;

@@ -1,14 +1,15 @@
-// `reschunk crosscheck BUNDLE.tns [--out RESULT.tns] [--threads N] [--composite]`
+// `reschunk crosscheck BUNDLE.tns [--out RESULT.tns|RESULT.npz] [--threads N] [--composite]`
 //
 // Loads an oracle crosscheck bundle, recomputes every expected quantity it holds with this
 // implementation (src/crosscheck/crosscheck.hpp), prints one line per quantity (name, max abs error,
 // tolerance, ok/FAIL, worst entry) and a summary line, optionally writes the results under the
 // bundle's names (for the oracle's compare_bundle.py, in the shared oracle folder, not in this
-// repository), and exits 1 if anything failed.
+// repository; .npz: for numpy.load, docs/npz.md), and exits 1 if anything failed.
 #include <cstdio>
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
+#include "io/npz.hpp"
 #include "io/tns.hpp"
 #include "crosscheck/crosscheck.hpp"
 #include "nn/gc_block.hpp"
@@ -18,7 +19,7 @@ namespace rc::app {
 int cmd_crosscheck(const Args& args) {
   Flags f("crosscheck");
   f.add_positional("bundle", "oracle crosscheck bundle (.tns)");
-  f.add("out", "write the computed quantities here (tns, bundle names)");
+  f.add("out", "write the computed quantities here under the bundle's names: tns, or an .npz for numpy.load");
   f.add("threads", "worker threads (default: RESCHUNK_THREADS or all cores)");
   f.add_bool("composite", "run the GC layers as separate ops instead of the fused kernel");
   if (!f.parse(args)) return 0;
@@ -28,7 +29,9 @@ int cmd_crosscheck(const Args& args) {
   core::Bundle results = crosscheck::compute_bundle_results(expected, path);
   if (f.has("out")) {
     results.comments.push_back("reschunk crosscheck results for " + f.str("bundle"));
-    io::write_tns(f.str("out"), results);
+    const std::string out = f.str("out");
+    if (out.size() > 4 && out.compare(out.size() - 4, 4, ".npz") == 0) io::write_npz(out, results);
+    else io::write_tns(out, results);
   }
   const crosscheck::CrosscheckReport rep = crosscheck::compare_bundle_results(expected, results);
   for (const crosscheck::CrosscheckLine& l : rep.lines)

@@ -1,11 +1,14 @@
 // `reschunk export` / `reschunk import`: checkpoint <-> tns state dict with the reference
 // (PyTorch) names (run/tns_exchange.hpp, docs/checkpoint_format.md "Exchange with PyTorch").
 //   reschunk export --checkpoint run/best.ckpt --out best.tns
+//   reschunk export --checkpoint run/best.ckpt --format npz --out best.npz       (numpy.load; docs/npz.md)
 //   reschunk export --checkpoint run/best.ckpt --format blob --out best.rcb      (docs/blob_format.md)
 //   reschunk export --checkpoint run/best.ckpt --format c-array --out model.c    (same bytes, for flash)
 //   ... --batchnorm keep: BatchNorm as the model holds it (version-1 blob, bit-identical to the
 //   model's prediction) instead of the default fold (version 2: scale/shift, 25% fewer bytes)
 //   reschunk import --tns state_dict.tns --config model.cfg --out model.ckpt [--prefix after.]
+//   reschunk import --npz state_dict.npz --config model.cfg --out model.ckpt   (an .npz has no comments:
+//     the configuration comes from --config or the archive's config.* arrays)
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,6 +20,7 @@
 #include "core/quote.hpp"
 #include "deploy/blob_writer.hpp"
 #include "io/atomic_file.hpp"
+#include "io/npz.hpp"
 #include "io/tns.hpp"
 #include "run/checkpoint.hpp"
 #include "run/tns_exchange.hpp"
@@ -27,20 +31,21 @@ int cmd_export(const Args& args) {
   Flags flags("reschunk export");
   flags.add("checkpoint", "a checkpoint (training or model)");
   flags.add("out", "file to write");
-  flags.add("format", "tns (state dict under the reference names), blob (weights blob for the inference core) "
-                      "or c-array (the blob's bytes as C source)", "tns");
+  flags.add("format", "tns (state dict under the reference names), npz (the same state dict as float32 / int64 arrays "
+                      "for numpy.load; no configuration), blob (weights blob for the inference core) or c-array (the blob's "
+                      "bytes as C source)", "tns");
   flags.add("symbol", "c-array: name of the array", "reschunk_model");
   flags.add("batchnorm", "blob, c-array: fold (BatchNorm as scale and shift, version-2 blob: smaller and faster, "
                          "equal to the model up to float32 rounding) or keep (weight, bias and running statistics, "
                          "version-1 blob: the model's prediction bit for bit); docs/blob_format.md", "fold");
   if (!flags.parse(args)) return 0;
   const std::string format = flags.str("format");
-  if (format != "tns" && format != "blob" && format != "c-array")
-    fail("reschunk export: --format must be tns, blob or c-array, got " + core::quote_untrusted(format));
+  if (format != "tns" && format != "npz" && format != "blob" && format != "c-array")
+    fail("reschunk export: --format must be tns, npz, blob or c-array, got " + core::quote_untrusted(format));
   const std::string bn = flags.str("batchnorm");
   if (bn != "fold" && bn != "keep") fail("reschunk export: --batchnorm must be fold or keep, got " + core::quote_untrusted(bn));
   const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
-  if (format != "tns") {
+  if (format == "blob" || format == "c-array") {
     const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);
     core::Bundle state;
     state.source = flags.str("checkpoint");
@@ -58,19 +63,24 @@ int cmd_export(const Args& args) {
     return 0;
   }
   const core::Bundle b = run::export_to_bundle(ckpt);
-  io::write_tns(flags.str("out"), b);
-  std::cout << "wrote " << flags.str("out") << ": " << b.names().size() << " state-dict entries\n";
+  if (format == "npz") io::write_npz(flags.str("out"), b);
+  else io::write_tns(flags.str("out"), b);
+  std::cout << "wrote " << flags.str("out") << ": " << b.names().size() << " state-dict entries"
+            << (format == "npz" ? " (the configuration is not stored: import --npz needs --config)" : "") << "\n";
   return 0;
 }
 
 int cmd_import(const Args& args) {
   Flags flags("reschunk import");
-  flags.add("tns", "tns file holding a ResChunk state dict (reference names)");
+  flags.add("tns", "tns file holding a ResChunk state dict (reference names)", "");
+  flags.add("npz", "or an .npz (numpy.savez) holding it, float32 / int64 arrays under the reference names", "");
   flags.add("config", "key = value model configuration (needed unless the tns carries one)", "");
   flags.add("prefix", "name prefix of the state inside the tns (e.g. after. in an oracle bundle)", "");
   flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
-  const core::Bundle b = io::read_tns(flags.str("tns"));
+  const std::string tns = flags.str("tns"), npz = flags.str("npz");
+  if (tns.empty() == npz.empty()) fail("reschunk import: pass one of --tns FILE or --npz FILE");
+  const core::Bundle b = tns.empty() ? io::read_npz(npz) : io::read_tns(tns);
   const core::Bundle f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
   io::write_checkpoint_file(flags.str("out"), f);
   std::cout << "wrote " << flags.str("out") << " (" << run::checkpoint_config(f).model.summary() << ")\n";

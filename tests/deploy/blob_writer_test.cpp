@@ -199,7 +199,7 @@ TEST(BlobCli, ExportBlobCArrayAndInspect) {
   EXPECT_NE(b.output.find("bad.rcb: corrupted blob: checksum mismatch"), std::string::npos) << b.output;
   const auto f = run({"export", "--checkpoint", dir.file("m.ckpt"), "--format", "onnx", "--out", dir.file("x")});
   EXPECT_EQ(f.status, 2);
-  EXPECT_NE(f.output.find("--format must be tns, blob or c-array"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("--format must be tns, npz, blob or c-array"), std::string::npos) << f.output;
 }
 
 }  // namespace

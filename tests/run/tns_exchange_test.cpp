@@ -7,11 +7,15 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "eval/checkpoint_predictor.hpp"
+#include "io/atomic_file.hpp"
+#include "io/npz.hpp"
 #include "io/tns.hpp"
 #include "run/checkpoint.hpp"
+#include "support/bundle_equal.hpp"
 #include "support/paths.hpp"
 
 namespace rc::run {
@@ -79,6 +83,32 @@ TEST(TnsExchange, ExportImportRoundTripIsExact) {
     }
   }
   EXPECT_GT(compared, 100u);
+}
+
+// The same state dict through an .npz (numpy.load's format): the configuration from a config
+// file (an .npz holds no comments), every entry bit for bit.
+TEST(TnsExchange, NpzExportImportRoundTripIsExact) {
+  RC_REQUIRE_PATH(bundle_path("tiny.tns"));
+  const core::Bundle a = import_from_bundle(io::read_tns(bundle_path("tiny.tns")), "", "after.");
+  const core::Bundle exported = io::parse_npz(io::format_npz(export_to_bundle(a)), "exported.npz");
+  const std::string cfg = (std::filesystem::temp_directory_path() / "rc_npz_exchange_test.cfg").string();
+  io::write_file_atomic(cfg, a.text("config"));
+  const core::Bundle back = import_from_bundle(exported, cfg);
+  std::filesystem::remove(cfg);
+  EXPECT_EQ(back.text("config"), a.text("config"));
+  size_t compared = 0;
+  for (const auto& name : a.names()) {
+    if (name.rfind("model/", 0) != 0) continue;
+    ++compared;
+    rc::testing::expect_entry_bits_equal(a, back, name);
+  }
+  EXPECT_GT(compared, 100u);
+  try {
+    import_from_bundle(exported, "");
+    FAIL() << "an .npz without --config was imported";
+  } catch (const rc::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pass --config FILE"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TnsExchange, RefusesStateThatDoesNotFit) {
