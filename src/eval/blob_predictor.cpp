@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
+#include "infer/blob_view.hpp"
 
 namespace rc::eval {
 
@@ -39,10 +40,16 @@ BlobPredictor::BlobPredictor(const std::string& path) : source_(path) {
   unsigned char* dst = aligned_bytes(blob_words_, blob_bytes_);
   std::memcpy(dst, bytes.data(), blob_bytes_);
   const int code = rc_blob_info(blob(), blob_bytes_, &info_);
-  if (code != RC_OK)
-    fail(core::shown_path(path) + ": the weights blob fails validation: " + rc_error_string(code) + " (error " +
+  if (code != RC_OK) {
+    // The same validation once more, for the name of the field that is wrong (if it has one).
+    infer::BlobView view;
+    const char* detail = nullptr;
+    infer::parse_blob(blob(), blob_bytes_, &view, &detail);
+    fail(core::shown_path(path) + ": the weights blob fails validation: " + rc_error_string(code) +
+         (detail ? std::string(": ") + detail : std::string()) + " (error " +
          std::to_string(code) + "; the file says blob version " + std::to_string(version_) + ", this build's format version is " +
          std::to_string(RC_BLOB_VERSION) + "; re-export it with `reschunk export --format blob`)");
+  }
 }
 
 const void* BlobPredictor::blob() const {

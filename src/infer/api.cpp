@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "infer/blob_format.hpp"
 #include "infer/blob_view.hpp"
 #include "infer/forward.hpp"
 #include "infer/plan.hpp"
@@ -28,13 +29,23 @@ constexpr const char* kMessages[RC_ERR_COUNT] = {
     "batch must be >= 1 and small enough for its sizes to fit in size_t",
     "arena too small (see rc_arena_bytes)",
     "x holds a non-finite value (NaN or infinity)",
-    "y overlaps x, the arena or the blob",
+    "x, y, the arena and the blob must not overlap (two of them share a byte)",
 };
 static_assert(sizeof(kMessages) / sizeof(kMessages[0]) == RC_ERR_COUNT, "one message per code");
 
+// Whether [a, a + an) and [b, b + bn) share a byte. Only differences of addresses are formed, so
+// nothing wraps, not even for a range that ends at the top of the address space.
 bool overlaps(const void* a, size_t an, const void* b, size_t bn) {
   const uintptr_t a0 = reinterpret_cast<uintptr_t>(a), b0 = reinterpret_cast<uintptr_t>(b);
-  return a0 < b0 + bn && b0 < a0 + an;
+  return a0 <= b0 ? b0 - a0 < an : a0 - b0 < bn;
+}
+
+// Any two of x, y, the arena and the blob share a byte.
+bool any_overlap(const void* x, size_t x_bytes, const void* y, size_t y_bytes, const void* arena, size_t arena_bytes,
+                 const void* blob, size_t blob_bytes) {
+  return overlaps(x, x_bytes, y, y_bytes) || overlaps(x, x_bytes, arena, arena_bytes) ||
+         overlaps(x, x_bytes, blob, blob_bytes) || overlaps(y, y_bytes, arena, arena_bytes) ||
+         overlaps(y, y_bytes, blob, blob_bytes) || overlaps(arena, arena_bytes, blob, blob_bytes);
 }
 
 }  // namespace
@@ -46,12 +57,17 @@ int rc_blob_info(const void* blob, size_t blob_bytes, rc_info* info) {
   BlobView v;
   const int rc = rc::infer::parse_blob(blob, blob_bytes, &v);
   if (rc != RC_OK) return rc;
-  info->joints = int(v.joints);
-  info->nodes = int(v.nodes);
-  info->t_in = int(v.t_in);
-  info->t_out = int(v.t_out);
-  info->n_chunks = int(v.n_chunks);
-  info->hidden = int(v.hidden);
+  // Each field from its blob bytes (byte assembly, blob_format.hpp), one store each: copying the
+  // view's adjacent fields lets the compiler merge them into one 16-byte load and store, which
+  // faults on a core that checks alignment (Cortex-A with SCTLR.A set, or the MMU off).
+  using rc::infer::load_u32;
+  namespace hdr = rc::infer::hdr;
+  info->joints = int(load_u32(v.base + hdr::joints));
+  info->nodes = int(load_u32(v.base + hdr::nodes));
+  info->t_in = int(load_u32(v.base + hdr::t_in));
+  info->t_out = int(load_u32(v.base + hdr::t_out));
+  info->n_chunks = int(load_u32(v.base + hdr::n_chunks));
+  info->hidden = int(load_u32(v.base + hdr::hidden));
   return RC_OK;
 }
 
@@ -75,9 +91,10 @@ int rc_predict(const void* blob, size_t blob_bytes, void* arena, size_t arena_by
   Plan p;
   if (!rc::infer::make_plan(v, batch, &p)) return RC_ERR_BATCH;
   if (arena_bytes < p.bytes) return RC_ERR_ARENA_SMALL;
+  // make_plan proved batch * nodes * max(t_in, t_out) * 4 fits in size_t: these products do not wrap
   const size_t x_count = size_t(batch) * v.nodes * v.t_in, y_count = size_t(batch) * v.nodes * v.t_out;
-  if (overlaps(y, y_count * sizeof(float), x, x_count * sizeof(float)) || overlaps(y, y_count * sizeof(float), arena, arena_bytes) ||
-      overlaps(y, y_count * sizeof(float), blob, size_t(v.total_bytes)))
+  if (any_overlap(x, x_count * sizeof(float), y, y_count * sizeof(float), arena, arena_bytes, blob,
+                  size_t(v.total_bytes)))
     return RC_ERR_OVERLAP;
   for (size_t i = 0; i < x_count; ++i)
     if (!std::isfinite(x[i])) return RC_ERR_INPUT;

@@ -121,7 +121,10 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
   }
   if (sum != v.t_out) return malformed("the chunk lengths do not sum to t_out");
 
-  // Directory: canonical order, expected shapes, aligned, ascending, inside [data, total - 8).
+  // Directory: canonical order, expected shapes, aligned, ascending, inside [data, end). Every
+  // comparison is written so that nothing can wrap before it: a stored offset may be any 64-bit
+  // value (2^64 - 16 included), and off + bytes is formed only once off <= end and bytes <= end - off.
+  const uint64_t end = total - kTrailerBytes;
   uint64_t next = data;
   const uint32_t layers = layer_count(v.n_chunks);
   for (uint32_t layer = 0; layer < layers; ++layer) {
@@ -136,8 +139,11 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
       const uint64_t off = load_u64(e + 16);
       if (off % kBlobAlign != 0) return malformed("a tensor offset is not a multiple of 16");
       if (off < next) return malformed("tensor offsets overlap or do not ascend");
-      next = off + 4ull * d0 * d1;
-      if (next > total - kTrailerBytes) return malformed("a tensor runs into the checksum or past the blob");
+      // d0, d1 are the configuration's (each < 2^25 within the limits above): no wrap here
+      const uint64_t bytes = 4ull * d0 * d1;
+      if (off > end || bytes > end - off)
+        return malformed("a directory entry's tensor offset (entry bytes 16-23) puts the tensor past the checksum");
+      next = off + bytes;
     }
   }
   v.data_offset = data;

@@ -47,8 +47,10 @@ bool make_plan(const BlobView& v, int batch, Plan* plan) {
     p.weights = take(v.data_bytes / 4);
   }
   const uint64_t bytes = at * sizeof(float) + (kRegionAlign - kArenaAlign);
-  // The caller's x [B, K, t_in] must be addressable too.
-  if (uint64_t(batch) * K * v.t_in * sizeof(float) > std::numeric_limits<size_t>::max()) overflow = true;
+  // The caller's x [B, K, t_in] and y [B, K, t_out] must be addressable too (batch < 2^31 and
+  // K, t_in, t_out < 2^13 each: the products stay below 2^59).
+  const uint64_t frames = v.t_in > T ? v.t_in : T;
+  if (uint64_t(batch) * K * frames * sizeof(float) > std::numeric_limits<size_t>::max()) overflow = true;
   if (overflow || bytes > std::numeric_limits<size_t>::max()) return false;
   p.bytes = size_t(bytes);
   *plan = p;

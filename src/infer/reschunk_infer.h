@@ -19,7 +19,8 @@
  * Shapes, row-major float32, as the model's input and pred_1 (K = nodes = 3 x joints, node
  * k = 3 j + c is angle-axis component c of joint j):
  *   x [batch, nodes, t_in]    the observed frames
- *   y [batch, nodes, t_out]   the predicted frames; y must not overlap x or the arena
+ *   y [batch, nodes, t_out]   the predicted frames
+ * x, y, the arena and the blob must not share a byte (any overlap is RC_ERR_OVERLAP).
  *
  * Checks. Every call validates its arguments and the whole blob (magic, version, byte-order mark,
  * sizes, directory, alignment of every tensor, checksum of every byte) before it computes, and
@@ -68,7 +69,7 @@ enum {
   RC_ERR_BATCH = 9,         /* batch < 1, or so large that sizes overflow */
   RC_ERR_ARENA_SMALL = 10,  /* arena_bytes < rc_arena_bytes(blob, blob_bytes, batch) */
   RC_ERR_INPUT = 11,        /* x holds NaN or infinity */
-  RC_ERR_OVERLAP = 12,      /* y overlaps x, the arena or the blob */
+  RC_ERR_OVERLAP = 12,      /* two of x, y, the arena and the blob share a byte */
   RC_ERR_COUNT = 13
 };
 

@@ -126,6 +126,62 @@ TEST(InferApi, BadArgumentsAreErrorCodes) {
   EXPECT_TRUE(f.y_untouched());
 }
 
+// x, y, the arena and the blob: every pair that shares a byte is refused before anything is
+// written (x inside the arena would be overwritten by the first layer; the arena inside the blob
+// would overwrite weights), each in both orders of addresses, and one shared byte is enough.
+TEST(InferApi, EveryOverlapAmongXYArenaAndBlobIsRefused) {
+  Fixture f;
+  const size_t x_bytes = f.x.values().size() * sizeof(float), y_bytes = f.y.size() * sizeof(float);
+  // One buffer that holds all four side by side; each case moves one of them onto another.
+  Aligned all(f.blob.bytes + f.arena_bytes + x_bytes + y_bytes + 64);
+  unsigned char* blob = all.data();
+  std::memcpy(blob, f.blob.data(), f.blob.bytes);
+  unsigned char* arena = blob + (f.blob.bytes + 15) / 16 * 16;
+  unsigned char* x = arena + (f.arena_bytes + 15) / 16 * 16;
+  unsigned char* y = x + x_bytes;
+  auto run = [&](const unsigned char* xp, unsigned char* yp, unsigned char* ap) {
+    std::memcpy(const_cast<unsigned char*>(xp), f.x.data(), x_bytes);
+    return rc_predict(blob, f.blob.bytes, ap, f.arena_bytes, reinterpret_cast<const float*>(xp), f.batch,
+                      reinterpret_cast<float*>(yp));
+  };
+  ASSERT_EQ(run(x, y, arena), RC_OK);  // side by side, touching: no shared byte
+  const std::vector<float> expected(reinterpret_cast<float*>(y), reinterpret_cast<float*>(y) + f.y.size());
+  // The blob's bytes must survive the cases below for the last check.
+  struct Case {
+    const char* what;
+    unsigned char *x, *y, *arena;
+  };
+  const Case cases[] = {
+      {"x inside the arena", arena + 64, y, arena},
+      {"x's last float on the arena's first", arena - x_bytes + 4, y, arena},
+      {"y inside the arena", x, arena + 64, arena},
+      {"x on y", x, x, arena},
+      {"y's first float on x's last", x, x + x_bytes - 4, arena},
+      {"arena inside the blob", x, y, blob + 16},
+      {"x inside the blob", blob + 16, y, arena},
+      {"y inside the blob", x, blob + 16, arena},
+  };
+  for (const Case& c : cases) {
+    if (c.x >= blob && c.x < blob + f.blob.bytes) {  // x inside the blob: x is the blob's bytes
+      EXPECT_EQ(rc_predict(blob, f.blob.bytes, c.arena, f.arena_bytes, reinterpret_cast<const float*>(c.x), 1,
+                           reinterpret_cast<float*>(c.y)),
+                RC_ERR_OVERLAP)
+          << c.what;
+      continue;
+    }
+    EXPECT_EQ(run(c.x, c.y, c.arena), RC_ERR_OVERLAP) << c.what;
+  }
+  // An arena that ends on the blob's first byte, in a second buffer laid out arena-then-blob.
+  Aligned pair(f.arena_bytes + f.blob.bytes + 32);
+  unsigned char* a2 = pair.data();
+  unsigned char* b2 = a2 + (f.arena_bytes + 15) / 16 * 16;
+  std::memcpy(b2, f.blob.data(), f.blob.bytes);
+  EXPECT_EQ(rc_predict(b2, f.blob.bytes, a2, size_t(b2 - a2) + 1, f.x.data(), f.batch, f.y.data()), RC_ERR_OVERLAP);
+  EXPECT_TRUE(f.y_untouched());
+  ASSERT_EQ(run(x, y, arena), RC_OK);  // nothing above wrote into the blob
+  for (size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(reinterpret_cast<float*>(y)[i], expected[i]) << i;
+}
+
 TEST(InferApi, NonFiniteInputIsRefused) {
   Fixture f;
   for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
