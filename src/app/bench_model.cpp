@@ -2,7 +2,7 @@
 // one inference call of ResChunk in the paper's H3.6M configuration (21 joints, T 25 -> 25,
 // widths 256, 6 chunks, dropout 0.3), on smooth synthetic input (speed does not depend on it).
 //   train: zero_grad, train-mode forward (Gumbel noise drawn, per-sample clustering), backward,
-//          clip_grad_value 0.25, Adam step -- the oracle's PERF.md "train step".
+//          clip_grad_value 0.25, Adam step -- the step docs/model.md "Training step" states.
 //   infer: --engine model (default): ResChunk::predict, the planned trunk-only path;
 //          --engine reference: the full eval-mode forward without a tape (as the authors' code:
 //          encoder, hard sample, clustering and coarse branch included unless --skip-unused).

@@ -51,7 +51,7 @@ struct HeldOutSplit {
 };
 HeldOutSplit split_held_out(const motion::Clip& clip, int64_t observed_frames, int64_t future_frames, const std::string& clip_path);
 
-// Mean 3D joint position error (mpjpe, protocols.md 3b / 4: all joints of the clip's skeleton, root
+// Mean 3D joint position error (mpjpe, docs/protocols.md §3b / 4: all joints of the clip's skeleton, root
 // position and orientation zeroed, FK on the clip's skeleton) of each predicted frame against the
 // truth frame, in the skeleton's units (mm for the H3.6M and CMU skeletons of expmap text).
 std::vector<double> mpjpe_per_frame(const motion::Clip& truth, const motion::Clip& predicted);

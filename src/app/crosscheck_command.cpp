@@ -3,8 +3,8 @@
 // Loads an oracle crosscheck bundle, recomputes every expected quantity it holds with this
 // implementation (src/crosscheck/crosscheck.hpp), prints one line per quantity (name, max abs error,
 // tolerance, ok/FAIL, worst entry) and a summary line, optionally writes the results under the
-// bundle's names (for the oracle's compare_bundle.py, in the shared oracle folder, not in this
-// repository; .npz: for numpy.load, docs/npz.md), and exits 1 if anything failed.
+// bundle's names (for the oracle's compare_bundle.py, docs/model.md "Crosscheck"; .npz: for
+// numpy.load, docs/npz.md), and exits 1 if anything failed.
 #include <cstdio>
 
 #include "app/commands.hpp"

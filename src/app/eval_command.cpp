@@ -1,4 +1,4 @@
-// `reschunk eval`: scores a predictor on a test protocol (docs/evaluation.md, protocols.md) and
+// `reschunk eval`: scores a predictor on a test protocol (docs/evaluation.md, docs/protocols.md) and
 // prints the Markdown table (actions x horizons, average row, skipped actions with the reason)
 // and the wall time; --json writes the section-7 object (a list when several metrics are given).
 //   reschunk eval --dataset h36m --data DIR --protocol srnn8 --metric euler --model zero-velocity

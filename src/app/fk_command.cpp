@@ -1,5 +1,5 @@
 // `reschunk fk --bvh FILE --out positions.csv`: world joint positions of every frame of a BVH
-// file (skeletons.md "BVH skeletons" FK: position channels replace the OFFSET axis, every joint's
+// file (docs/skeletons.md "BVH skeletons" FK: position channels replace the OFFSET axis, every joint's
 // translation used, root translation included, BVH length units), one CSV
 // row per frame and joint (End Sites excluded). The work is rc::motion::write_bvh_positions_csv.
 #include <iostream>

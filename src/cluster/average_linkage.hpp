@@ -1,7 +1,6 @@
 // Average-linkage (UPGMA) agglomerative clustering with euclidean distances, all in float64,
 // and the flat-cluster labelling scikit-learn applies to the tree (Sec. 3.3 "hierarchical
-// agglomerative method"; step 5 of the oracle's SPEC, in the shared oracle folder, not in this
-// repository). ResChunk clusters the rows of the relation matrix.
+// agglomerative method"; docs/model.md step 5). ResChunk clusters the rows of the relation matrix.
 //
 // Tree ids follow scipy: leaves 0..n-1, merge m (0-based, in increasing distance) creates n+m;
 // each merge lists the smaller id first. Exact distance ties go to the smallest (id, id) pair.

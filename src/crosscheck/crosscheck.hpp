@@ -1,5 +1,5 @@
-// Crosscheck of the model against an oracle bundle (the oracle's README, "How to check a port";
-// it and compare_bundle.py are in the shared oracle folder, not in this repository).
+// Crosscheck of the model against an oracle bundle (docs/model.md
+// "Crosscheck" states the rule).
 //
 // compute_bundle_results(): from the bundle's config, initial state, x, y and Gumbel noise,
 // computes every expected quantity under the bundle's names: the train-mode forward with its

@@ -3,8 +3,7 @@
 // Inference noise: by default the reference computation (fresh Gumbel noise from Rng(seed), hard
 // sample, grouping and coarse branch computed and discarded); "deterministic" skips the encoder,
 // the noise, the grouping and the coarse branch (Config::eval_skip_unused). pred_1 does not depend
-// on any of them (the oracle's README "Eval mode", in the shared oracle folder, not in this
-// repository), so both give the same prediction; name() says which path ran. Predictions longer
+// on any of them (docs/model.md "Eval mode"), so both give the same prediction; name() says which path ran. Predictions longer
 // than the model's t_out are refused, not extrapolated.
 #pragma once
 

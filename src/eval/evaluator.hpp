@@ -1,4 +1,4 @@
-// Runs a predictor over a protocol's windows and averages a metric (protocols.md 3-7):
+// Runs a predictor over a protocol's windows and averages a metric (docs/protocols.md §3-7):
 // per window the error at future frames k = 0..24, mean over the windows of an action, the
 // reported horizons picked from it, and the average row = mean over the evaluated actions.
 // What a prediction becomes before it is scored: a full frame that starts as a copy of the last

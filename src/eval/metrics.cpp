@@ -1,4 +1,4 @@
-// Error measures of the evaluation (see metrics.hpp; protocols.md 3a, 3b, 4, 6).
+// Error measures of the evaluation (see metrics.hpp; docs/protocols.md §3a, 3b, 4, 6).
 #include "eval/metrics.hpp"
 
 #include <cmath>

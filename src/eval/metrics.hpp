@@ -1,4 +1,4 @@
-// The three error measures of the evaluation (protocols.md), one frame or window at a time, in
+// The three error measures of the evaluation (docs/protocols.md), one frame or window at a time, in
 // double precision on full frames (99 / 117 values: root position, then one expmap per joint):
 //   euler     Martinez's Euler-angle error (3a): L2 over the Euler channels whose std over the
 //             protocol's mask frames is > 1e-4, root position and orientation zeroed.

@@ -1,4 +1,4 @@
-// Test windows of the srnn8 and all-windows protocols (see protocol.hpp; protocols.md 2-4, 6).
+// Test windows of the srnn8 and all-windows protocols (see protocol.hpp; docs/protocols.md §2-4, 6).
 #include "eval/protocol.hpp"
 
 #include <filesystem>
@@ -11,7 +11,7 @@ namespace rc::eval {
 
 namespace {
 
-constexpr uint32_t kSrnnSeed = 1234567890u;  // protocols.md 2
+constexpr uint32_t kSrnnSeed = 1234567890u;  // docs/protocols.md §2
 
 std::vector<std::string> choose_actions(const motion::DatasetInfo& info, const std::vector<std::string>& wanted) {
   if (wanted.empty()) return info.actions;
@@ -52,7 +52,7 @@ bool read_files(const motion::DatasetInfo& info, const std::string& dir, const s
 }
 
 void add_all_windows(int sequence, int64_t frames, std::vector<EvalWindow>* windows) {
-  // protocols.md 6: the whole-sequence record reads like window 0 (counted twice, as in the code).
+  // docs/protocols.md §6: the whole-sequence record reads like window 0 (counted twice, as in the code).
   auto window_at = [&](int64_t w) {
     EvalWindow win;
     win.sequence = sequence;
@@ -112,14 +112,14 @@ std::vector<int> horizon_ms(Metric m) {
 }
 
 std::vector<int64_t> srnn8_starts_h36m(int64_t frames_sub1, int64_t frames_sub2) {
-  core::NumpyRandomState rng(kSrnnSeed);  // a fresh generator per action (protocols.md 3.2)
+  core::NumpyRandomState rng(kSrnnSeed);  // a fresh generator per action (docs/protocols.md §3.2)
   std::vector<int64_t> s;
   for (int i = 0; i < 8; ++i) s.push_back(rng.randint(16, (i % 2 == 0 ? frames_sub1 : frames_sub2) - 150));
   return s;
 }
 
 std::vector<int64_t> srnn8_starts_cmu(int64_t frames) {
-  core::NumpyRandomState rng(kSrnnSeed);  // a fresh generator per file (protocols.md 4.1)
+  core::NumpyRandomState rng(kSrnnSeed);  // a fresh generator per file (docs/protocols.md §4.1)
   std::vector<int64_t> s;
   for (int i = 0; i < 8; ++i) s.push_back(rng.randint(0, frames - 75));
   return s;

@@ -1,4 +1,4 @@
-// The test windows of the evaluation protocols (spec: protocols.md):
+// The test windows of the evaluation protocols (spec: docs/protocols.md):
 //   srnn8        H3.6M: 8 windows per action from S5 subactions 1 and 2 at 25 Hz, starts drawn with
 //                numpy's RandomState(1234567890) (section 3); CMU: 8 windows from test/{a}/{a}_1.txt
 //                (section 4).
@@ -35,7 +35,7 @@ std::vector<int> horizon_ms(Metric m);
 constexpr int kFramePeriodMs = 40;   // 25 Hz
 constexpr int64_t kFutureFrames = 25;  // every protocol scores future frames k = 0 .. 24
 
-// Start frames (25 Hz indices), in draw order (protocols.md 2-4).
+// Start frames (25 Hz indices), in draw order (docs/protocols.md §2-4).
 std::vector<int64_t> srnn8_starts_h36m(int64_t frames_sub1, int64_t frames_sub2);  // s0 (sub 1), s1 (sub 2), ...
 std::vector<int64_t> srnn8_starts_cmu(int64_t frames);
 

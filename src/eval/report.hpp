@@ -1,5 +1,5 @@
 // Printing evaluation results: a Markdown table (actions x horizons, then the average row, then
-// the skipped actions with their reasons) and the JSON object of protocols.md section 7, written
+// the skipped actions with their reasons) and the JSON object of docs/protocols.md §7, written
 // atomically. Plain text formatting only; the numbers come from evaluator.hpp.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The zero-velocity baseline (Martinez et al. 2017): every future frame equals the last observed
 // frame. The reference point every table of the field starts with; it also checks the evaluator,
-// since its srnn8 H3.6M Euler errors are published (protocols.md 3.5, 6.4).
+// since its srnn8 H3.6M Euler errors are published (docs/protocols.md §3.5, 6.4).
 #pragma once
 
 #include "eval/predictor.hpp"

@@ -1,6 +1,5 @@
-// tns v1 bundles: an ordered list of named f32 / i64 tensors in a text file (format spec:
-// docs/tns.md, identical to the oracle's FORMAT.md in the shared oracle folder, not in this
-// repository). This is how golden values, oracle bundles and model exports enter and leave the
+// tns v1 bundles: an ordered list of named f32 / i64 tensors in a text file (format:
+// docs/tns.md, the oracle's format). This is how golden values, oracle bundles and model exports enter and leave the
 // project; in memory they are a core::Bundle.
 //
 // Reading errors name the file, the line and what was expected. Writing goes to a temporary

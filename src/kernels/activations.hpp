@@ -1,6 +1,6 @@
 // Elementwise layer math, forward and backward side by side:
 //   add      y = a + b                      (GC_Block's identity skip; a residual sum)
-//   tanh     y = tanh(x),  dx = dy (1 - y^2) (GraphConv layers, SPEC (shared oracle folder, not in this repository) "Building blocks")
+//   tanh     y = tanh(x),  dx = dy (1 - y^2) (GraphConv layers, docs/model.md "Building blocks")
 //   elu      y = x > 0 ? x : exp(x) - 1,  dx = dy (y > 0 ? 1 : y + 1)  (encoder MLPs; the
 //            derivative from the output, as torch computes it for the reference's in-place ELU)
 //   dropout  y = x * mask, mask = 0 or 1/(1-p) per element,  dx = dy * mask (inverted dropout)

@@ -1,4 +1,4 @@
-// The optimiser's arithmetic (oracle SPEC (shared oracle folder, not in this repository) "Training step"; paper Sec. 4: Adam, lr 2e-4; the
+// The optimiser's arithmetic (docs/model.md "Training step"; paper Sec. 4: Adam, lr 2e-4; the
 // code's beta2 0.9999, coupled L2 weight decay 5e-4, gradients clipped by value).
 //
 // adam_step is torch 1.13's single-tensor Adam (no amsgrad, no maximize) over one parameter,

@@ -1,5 +1,5 @@
 // torch.nn.BatchNorm1d over rows: x holds N rows of C channels (channel = flat index mod C).
-// The encoder's MLPs use it over [B*nj, H] / [B*E, H]; flatBN (SPEC (shared oracle folder, not in this repository) "flatBN") over [B, K*F]:
+// The encoder's MLPs use it over [B*nj, H] / [B*E, H]; flatBN (docs/model.md "Building blocks") over [B, K*F]:
 // every (node, feature) pair has its own statistics over the batch.
 //   train: mean and biased variance per channel (double sums over rows in order), then
 //          running_mean = (1-m) running_mean + m mean, running_var = (1-m) running_var + m var_unbiased

@@ -1,4 +1,4 @@
-// Edge-type sampling and the relation matrix (paper Eq. 6 and Sec. 3.1; SPEC (shared oracle folder, not in this repository) "Gumbel-softmax").
+// Edge-type sampling and the relation matrix (paper Eq. 6 and Sec. 3.1; docs/model.md step 3).
 //   Eq. 6:  y = softmax((logits + g) / tau) over the edge types, g ~ Gumbel(0, 1) given by the
 //           caller; hard (eval) mode returns the straight-through value onehot - y + y, which is
 //           exactly one-hot.

@@ -1,4 +1,4 @@
-// The fused GCN layer, the trunk's hot path (SPEC (shared oracle folder, not in this repository) "Building blocks"; paper Eq. 1, Sec. 3.2):
+// The fused GCN layer, the trunk's hot path (docs/model.md "Building blocks"; paper Eq. 1, Sec. 3.2):
 //   z = att (h W) + bias            GraphConv, Eq. 1        (graph_conv.hpp)
 //   u = flatBN(z)                   BatchNorm over the K*b (node, feature) columns (batch_norm.hpp);
 //                                   folded (eval only): u = z * scale + shift

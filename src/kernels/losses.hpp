@@ -1,4 +1,4 @@
-// The training objective's terms (paper Eq. 7-8, as the authors' code computes them; SPEC (shared oracle folder, not in this repository) "Loss").
+// The training objective's terms (paper Eq. 7-8, as the authors' code computes them; docs/model.md steps 7 and 10).
 //   Eq. 7 (KL to the edge prior): p = softmax(logits) over types,
 //       kl = (1/B) sum_b (1/E) sum_e sum_k p (log(p + eps) - log prior_k),
 //       prior_0 = no_edge_prior, prior_k = (1 - no_edge_prior) / (types - 1)

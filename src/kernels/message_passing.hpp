@@ -1,5 +1,5 @@
 // The relation encoder's message passing over the fully connected joint graph (paper Eq. 5,
-// NRI-style; SPEC (shared oracle folder, not in this repository) "Relation encoder"). Edge e goes from send[e] to recv[e]; E = nj (nj - 1).
+// NRI-style; docs/model.md step 2). Edge e goes from send[e] to recv[e]; E = nj (nj - 1).
 //   node2edge: out[b, e] = [h[b, send[e]], h[b, recv[e]], extra[b, e]]      [B, E, 2H + X]
 //   edge2node: out[b, j] = sum_{e: recv[e] = j} x[b, e] / (nj - 1)           [B, nj, H]
 //              (edge2node_mat @ x / (nj - 1), summed in increasing e)

@@ -1,4 +1,4 @@
-// PONO gate, paper Eq. 2 as the authors' code computes it (SPEC (shared oracle folder, not in this repository) "PONO gate"):
+// PONO gate, paper Eq. 2 as the authors' code computes it (docs/model.md "Building blocks"):
 //   P(a, b) = (a - mean_k a) / sqrt(var_k a + eps) * sigmoid(b),   a, b [B, K, F]
 // mean and the UNBIASED variance (/(K-1)) over the K nodes, per sample and feature, in double.
 // a is a chunk's GC block output and b its input (the reference's split of cat(block(h), h)).

@@ -1,7 +1,7 @@
 // ResChunk configuration: sizes, constants and the paper-vs-code / ablation switches.
 //
 // Defaults are the authors' code on H3.6M (21 joints, T = 25 -> 25, widths 256, 6 chunks,
-// 2 groups), i.e. the computation the oracle SPEC (shared oracle folder, not in this repository) describes. The enums select where the paper
+// 2 groups), i.e. the computation docs/model.md describes. The enums select where the paper
 // text and the code differ (docs/paper_vs_code.md); the bools below them are the ablations of
 // paper Table 3. This header holds no model code.
 #pragma once

@@ -1,9 +1,9 @@
-// From edge-type logits to the relation matrix (paper Eq. 6 and Sec. 3.3; SPEC (shared oracle folder, not in this repository) steps 3-4).
+// From edge-type logits to the relation matrix (paper Eq. 6 and Sec. 3.3; docs/model.md steps 3-4).
 //   Eq. 6: edges = softmax((logits + g) / tau) over the types, g ~ Gumbel(0, 1);
 //          eval: hard straight-through sample onehot(argmax) - soft + soft (exactly one-hot).
 //   rel[b, i, j] = sigmoid(edges[b, e(i, j), 0]) for i != j, 0 on the diagonal.
 // Values only: the code detaches the relation matrix before clustering, so no gradient ever
-// flows through the sample (SPEC paper-vs-code 10); the encoder learns from the KL term alone.
+// flows through the sample (docs/paper_vs_code.md #10); the encoder learns from the KL term alone.
 #pragma once
 
 #include "core/rng.hpp"

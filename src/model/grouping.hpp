@@ -1,4 +1,4 @@
-// Joint grouping and the coarse scale (paper Sec. 3.3; SPEC (shared oracle folder, not in this repository) steps 5-6).
+// Joint grouping and the coarse scale (paper Sec. 3.3; docs/model.md steps 5-6).
 //   group_joints: per sample, average-linkage clustering (float64, euclidean) of the ROWS of
 //     the relation matrix into n_groups groups (default 2; or cut at a distance threshold),
 //     labelled as scikit-learn does (src/cluster).

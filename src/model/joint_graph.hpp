@@ -1,5 +1,5 @@
-// The complete directed joint graph of the relation encoder (paper Sec. 3.3, Eq. 5; SPEC (shared oracle folder, not in this repository)
-// "Notation"): E = nj (nj - 1) edges i -> j (i != j) enumerated row-major,
+// The complete directed joint graph of the relation encoder (paper Sec. 3.3, Eq. 5; docs/model.md
+// "Map", edge indexing): E = nj (nj - 1) edges i -> j (i != j) enumerated row-major,
 //   e(i, j) = i (nj - 1) + (j < i ? j : j - 1),  send(e) = i, recv(e) = j,
 // and the two message-passing ops on it: node2edge (v -> e: concat of sender and receiver
 // embeddings, optionally followed by an extra edge feature) and edge2node (e -> v: the MEAN of

@@ -1,4 +1,4 @@
-// The training objective (paper Eq. 7-8, as the code computes them; SPEC (shared oracle folder, not in this repository) steps 7 and 10).
+// The training objective (paper Eq. 7-8, as the code computes them; docs/model.md steps 7 and 10).
 //   Eq. 7 (code): kl = mean_b mean_e sum_k p (log(p + kl_eps) - log_prior_k), p = softmax(logits),
 //          log_prior = float32(log([no_edge_prior, (1 - no_edge_prior)/(types-1), ...])).
 //   Eq. 8 (code): nll(A, P) = sum_{b,k,t} (A - P)^2 / (2 variance) / K  (divided by the node

@@ -1,4 +1,4 @@
-// Relation encoder q_phi(z | x_0) (paper Eq. 4-5; SPEC (shared oracle folder, not in this repository) step 2; the reference's JointGrouping):
+// Relation encoder q_phi(z | x_0) (paper Eq. 4-5; docs/model.md step 2; the reference's JointGrouping):
 // an NRI-style GNN on the complete directed joint graph.
 //   r  = per-joint trajectory [B, nj, 3T] (index 3t + c)
 //   h1 = mlp1(r);  e1 = mlp2(node2edge(h1));  h2 = mlp3(edge2node(e1));

@@ -1,5 +1,5 @@
-// ResChunk forward pass, state dict and initialisation (see reschunk.hpp; SPEC (shared oracle folder, not in this repository) "Forward pass").
-// The forward reads top to bottom in the SPEC's operation order, which also fixes the order in
+// ResChunk forward pass, state dict and initialisation (see reschunk.hpp; docs/model.md "Operation order").
+// The forward reads top to bottom in the authors' operation order (docs/model.md), which also fixes the order in
 // which the BatchNorm running statistics are updated (encoder mlp1-4, start_gcn, then per chunk
 // gc_block_c and the shared decoder end_gcn_1, then the coarse block).
 #include "model/reschunk.hpp"

@@ -4,7 +4,7 @@
 // average-linkage grouping -> coarse scale; GCN trunk (Eq. 1) with PONO gates (Eq. 2) and
 // residual chunks (Eq. 3) through one shared decoder; coarse branch; KL (Eq. 7) and loss (Eq. 8).
 // The operation order, BatchNorm update order, parameter names and state-dict order follow the
-// oracle SPEC (shared oracle folder, not in this repository) (docs/model.md, docs/parameters.md). Training loops, data and Adam live elsewhere.
+// authors' code (docs/model.md, docs/parameters.md). Training loops, data and Adam live elsewhere.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +24,7 @@ namespace rc::model {
 
 class ResChunk {
  public:
-  // Initialises with the SPEC's distributions (xavier_normal + bias 0.1 in the encoder,
+  // Initialises with the authors' distributions (xavier_normal + bias 0.1 in the encoder,
   // U(-1/sqrt(out), 1/sqrt(out)) for every GraphConv tensor, BN 1/0/0/1) from Rng(seed).
   ResChunk(const Config& cfg, uint64_t seed);
   ~ResChunk();

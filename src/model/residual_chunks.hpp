@@ -1,4 +1,4 @@
-// Residual chunks (paper Eq. 3, Sec. 3.2; SPEC (shared oracle folder, not in this repository) step 8): turning the shared decoder's outputs
+// Residual chunks (paper Eq. 3, Sec. 3.2; docs/model.md step 8): turning the shared decoder's outputs
 // o_c [B, K, T] (one per chunk c, all T frames) into the fine-scale prediction pred_1 [B, K, T].
 // Chunk c owns frames [s_c, s_c + L_c).
 //   FrameCumulative (authors' code): pred[t] = pred[t-1] + o_{chunk(t)}[t], pred[-1] = x[T-1]

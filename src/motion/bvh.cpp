@@ -1,5 +1,5 @@
 // BVH reader over a position-tracking cursor (line/col) and the column-vector FK of
-// skeletons.md "BVH skeletons". Flat arrays out: joints in file order with parent indices,
+// docs/skeletons.md "BVH skeletons". Flat arrays out: joints in file order with parent indices,
 // End Sites separately, motion as frames x channels. Every malformed input is an rc::Error
 // "file:line:col: expected ..., found ...". The hierarchy is read with an explicit stack of open
 // joints (no recursion per level); joint count, End Site count and depth are checked against
@@ -426,7 +426,7 @@ Vec3 bvh_local_translation(const BvhFile& bvh, int joint, int64_t frame) {
   for (size_t k = 0; k < j.channels.size(); ++k) {
     switch (j.channels[k]) {
       case BvhChannel::Xposition: t[0] = v[k]; break;  // a position channel REPLACES that axis of the
-      case BvhChannel::Yposition: t[1] = v[k]; break;  // OFFSET (skeletons.md "BVH skeletons")
+      case BvhChannel::Yposition: t[1] = v[k]; break;  // OFFSET (docs/skeletons.md "BVH skeletons")
       case BvhChannel::Zposition: t[2] = v[k]; break;
       default: break;
     }

@@ -1,4 +1,4 @@
-// BVH (Biovision hierarchy) reader and its forward kinematics (skeletons.md "BVH skeletons").
+// BVH (Biovision hierarchy) reader and its forward kinematics (docs/skeletons.md "BVH skeletons").
 //
 // A small parser over a position-tracking cursor produces flat arrays: joints in file order
 // (parents before children), each with OFFSET and a channel list (0, 3 or 6 channels, any

@@ -2,7 +2,7 @@
 // translation per frame, a frame rate and the skeleton. Built from the expmap text files
 // (H3.6M 99 / CMU 117 values, 50 Hz), BVH (Euler channels converted to expmap) or CSV, and
 // written back as expmap text or CSV. For H3.6M the stored root channels are per-frame deltas
-// (data/README.md); a Clip keeps them as stored and does not integrate them.
+// (docs/protocols.md §1.7); a Clip keeps them as stored and does not integrate them.
 #pragma once
 
 #include <cstdint>
@@ -36,7 +36,7 @@ enum class ClipFormat { Auto, ExpmapText, Bvh, Csv };
 Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
 // BVH: skeleton = the BVH joints (End Sites dropped), fps = 1 / Frame Time, rotations in the
 // field's row-vector convention: exp(r_j) = R_local^T, R_local = Euler channels composed in listed
-// order. Translations follow skeletons.md (a position channel replaces that axis of the OFFSET).
+// order. Translations follow docs/skeletons.md (a position channel replaces that axis of the OFFSET).
 // One joint carries the clip's root translation: the ROOT if one of its position channels varies,
 // else the first joint (file order) with a varying one ("the mover"; *note then says so, for
 // stderr). The mover keeps its OFFSET (rest pose) as offset and root_position[f] is its

@@ -1,5 +1,5 @@
 // Dataset loading (see dataset.hpp): file layout, 50 -> 25 Hz downsampling, used-joint channels.
-// The layout facts (file names, splits, which files the stored copies lack) are in data/README.md.
+// The layout facts (file names, splits, which files the stored copies lack) are in docs/protocols.md §1 and docs/evaluation.md.
 #include "motion/dataset.hpp"
 
 #include <algorithm>

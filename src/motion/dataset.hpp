@@ -1,6 +1,6 @@
 // The two benchmark datasets as ResChunk trains on them (paper, "Datasets"): H3.6M subjects /
 // CMU folders read from the expmap text files, downsampled 50 -> 25 Hz by keeping every second
-// frame (Python x[0::2], protocols.md 1) and reduced to the used joints (21 / 24, skeletons.md):
+// frame (Python x[0::2], docs/protocols.md §1) and reduced to the used joints (21 / 24, docs/skeletons.md):
 // channel k = 3 j + c is component c of the expmap of used joint j (joint 0 = root orientation).
 // Files that the standard layout names but the folder lacks are listed by name in
 // MotionSet::missing (never an error); a malformed file is an rc::Error naming it.
@@ -18,7 +18,7 @@ namespace rc::motion {
 
 enum class DatasetId { h36m, cmu };
 
-// Constants of one dataset (names fixed by the literature; data/README.md).
+// Constants of one dataset (names fixed by the literature; docs/protocols.md §1).
 struct DatasetInfo {
   DatasetId id;
   std::string name;                  // "h36m" or "cmu"

@@ -1,4 +1,4 @@
-// Exponential-map text files (protocols.md 1): one frame per line, comma-separated doubles.
+// Exponential-map text files (docs/protocols.md §1): one frame per line, comma-separated doubles.
 // A hand-written line scanner (no streams per value) so the 455 MB of H3.6M parse quickly;
 // every token is checked for being a complete, finite number.
 #include "motion/expmap_text.hpp"

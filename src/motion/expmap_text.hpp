@@ -1,6 +1,6 @@
 // Reader and writer for the exponential-map text files of H3.6M (99 values per line) and CMU
 // (117): one frame per line, comma-separated decimals (exponents allowed), no header
-// (protocols.md 1, data/README.md). Values are parsed as double. Errors name the file and line.
+// (docs/protocols.md §1). Values are parsed as double. Errors name the file and line.
 // Does not interpret the values (see clip.hpp) and does not downsample on read.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The field's forward kinematics (protocols.md 3b, row vectors): one loop over joints in order,
+// The field's forward kinematics (docs/protocols.md §3b, row vectors): one loop over joints in order,
 // p_j = o_j * G_par + p_par, G_j = R_j * G_par, R_j = expmap_to_rotmat_martinez(triplet j).
 // The root gets p_0 = o_0 + root position, G_0 = R_0 (Martinez fkl / LearnTrajDep fkl_torch).
 #include "motion/fk.hpp"

@@ -1,4 +1,4 @@
-// Forward kinematics of the field (row vectors, protocols.md 3b): p_j = o_j * G_par + p_par,
+// Forward kinematics of the field (row vectors, docs/protocols.md §3b): p_j = o_j * G_par + p_par,
 // G_j = R_j * G_par with R_j = expmap_to_rotmat_martinez(triplet j). Root rotation/translation
 // are applied as given (callers zero them for evaluation); no per-joint translation is added.
 // BVH skeletons use a different (column-vector) FK, see bvh.hpp.

@@ -1,6 +1,6 @@
 // Rotation conversions (see rotation.hpp): Rodrigues with Taylor terms near 0, its inverse with
 // the axis taken from the symmetric part near pi, the field's expmap2rotmat / rotmat2euler
-// (protocols.md 3a), quaternions (Shepperd), BVH Euler sequences and the nearest rotation via a
+// (docs/protocols.md §3a), quaternions (Shepperd), BVH Euler sequences and the nearest rotation via a
 // one-sided Jacobi SVD. Plain double arithmetic, no FMA-dependent tricks.
 #include "motion/rotation.hpp"
 
@@ -74,7 +74,7 @@ Mat3 expmap_to_rotmat(const Vec3& r) {
 }
 
 Mat3 expmap_to_rotmat_martinez(const Vec3& r) {
-  // protocols.md 3a: theta = |r|, k = r / (theta + eps), R = I + sin(theta) K + (1 - cos(theta)) K K.
+  // docs/protocols.md §3a: theta = |r|, k = r / (theta + eps), R = I + sin(theta) K + (1 - cos(theta)) K K.
   const double eps = 1.1920929e-7;
   const double t = norm3(r);
   const Vec3 k{r[0] / (t + eps), r[1] / (t + eps), r[2] / (t + eps)};
@@ -113,7 +113,7 @@ Vec3 rotmat_to_expmap(const Mat3& R) {
 }
 
 Vec3 rotmat_to_euler_martinez(const Mat3& R) {
-  // protocols.md 3a (Martinez rotmat2euler), R[row][col] = R[row*3+col].
+  // docs/protocols.md §3a (Martinez rotmat2euler), R[row][col] = R[row*3+col].
   const double r02 = R[0 * 3 + 2];
   if (r02 == 1.0 || r02 == -1.0) {
     const double e3 = 0.0;

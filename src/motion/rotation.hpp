@@ -4,7 +4,7 @@
 // Mat3 is row-major (R[row*3+col]) and acts on column vectors (v' = R v); the field's FK uses
 // row vectors (v' = v R), see vec_mat() and fk.hpp. Two expmap -> matrix formulas exist: the exact
 // Rodrigues formula (safe near 0 and pi) and the one the field's code uses with k = r/(|r|+eps)
-// (protocols.md 3a). Euler conversions follow protocols.md 3a (rotmat2euler) and BVH channel order.
+// (docs/protocols.md §3a). Euler conversions follow docs/protocols.md §3a (rotmat2euler) and BVH channel order.
 // No interpolation, no batching, no autodiff.
 #pragma once
 
@@ -30,7 +30,7 @@ Mat3 expmap_to_rotmat_martinez(const Vec3& r);
 // Inverse of Rodrigues, angle in [0, pi] (cv2.Rodrigues-like); safe near 0 and pi (axis from
 // the symmetric part when the angle is close to pi). Input should be a rotation matrix.
 Vec3 rotmat_to_expmap(const Mat3& r);
-// protocols.md 3a rotmat2euler; returns (E1, E2, E3) in radians.
+// docs/protocols.md §3a rotmat2euler; returns (E1, E2, E3) in radians.
 Vec3 rotmat_to_euler_martinez(const Mat3& r);
 
 struct Quat {
@@ -47,7 +47,7 @@ Mat3 euler_to_rotmat(const std::string& order, const Vec3& degrees);
 Mat3 axis_rotation(char axis, double radians);
 
 // Nearest rotation in the Frobenius norm (polar factor U V^T with determinant fix), computed
-// with a Jacobi SVD of M. Used to project predicted matrices (protocols.md 6).
+// with a Jacobi SVD of M. Used to project predicted matrices (docs/protocols.md §6).
 Mat3 nearest_rotation(const Mat3& m);
 
 }  // namespace rc::motion

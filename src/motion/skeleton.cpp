@@ -1,5 +1,5 @@
-// The H3.6M (32 joints, mm) and CMU (38 joints, 70 x protocols.md 4) skeleton constants and the
-// ResChunk joint subsets, copied from skeletons.md / protocols.md 3b and 4. The CMU joint names
+// The H3.6M (32 joints, mm) and CMU (38 joints, 70 x docs/protocols.md §4) skeleton constants and the
+// ResChunk joint subsets, copied from docs/skeletons.md / docs/protocols.md §3b and 4. The CMU joint names
 // are descriptive labels chosen here (the field's code leaves them unnamed): each joint is named
 // after the segment that starts at it, like the H3.6M names.
 #include "motion/skeleton.hpp"
@@ -38,7 +38,7 @@ const Skeleton& h36m_skeleton() {
                "LeftForeArm",  "LeftHand",       "LeftHandThumb", "LeftThumbSite", "LeftWristEnd",  "LeftWristSite",
                "RightShoulder", "RightArm",      "RightForeArm",  "RightHand",     "RightHandThumb", "RightThumbSite",
                "RightWristEnd", "RightWristSite"};
-    // protocols.md 3b, millimetres.
+    // docs/protocols.md §3b, millimetres.
     k.offsets = {{0, 0, 0},           {-132.948591, 0, 0}, {0, -442.894612, 0}, {0, -454.206447, 0},
                  {0, 0, 162.767078},  {0, 0, 74.999437},   {132.948826, 0, 0},  {0, -442.894413, 0},
                  {0, -454.206590, 0}, {0, 0, 162.767426},  {0, 0, 74.999948},   {0, 0.1, 0},
@@ -66,7 +66,7 @@ const Skeleton& cmu_skeleton() {
                "LeftHandIndex", "LeftHandIndexSite", "LeftThumb",        "LeftThumbSite", "RightShoulder",
                "RightArm",      "RightForeArm",    "RightHand",          "RightFingerBase", "RightHandIndex",
                "RightHandIndexSite", "RightThumb", "RightThumbSite"};
-    // protocols.md 4 (values / 70); multiplied by 70 below, the field's convention.
+    // docs/protocols.md §4 (values / 70); multiplied by 70 below, the field's convention.
     const std::vector<Vec3> base = {
         {0, 0, 0},                  {0, 0, 0},                  {1.65674, -1.80282, 0.62477}, {2.5972, -7.13576, 0},
         {2.49236, -6.8477, 0},      {0.19704, -0.54136, 2.14581}, {0, 0, 1.11249},          {0, 0, 0},

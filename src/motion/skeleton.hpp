@@ -1,6 +1,6 @@
 // The two fixed skeletons of the benchmark datasets: H3.6M (32 joints, offsets in mm,
-// protocols.md 3b) and CMU Mocap (38 joints, offsets = 70 x protocols.md 4), with the joint
-// subsets ResChunk models (skeletons.md). A Skeleton is flat arrays: parents before children.
+// docs/protocols.md §3b) and CMU Mocap (38 joints, offsets = 70 x docs/protocols.md §4), with the joint
+// subsets ResChunk models (docs/skeletons.md). A Skeleton is flat arrays: parents before children.
 // Does not read skeletons from files (see bvh.hpp) and holds no motion.
 #pragma once
 
@@ -21,8 +21,8 @@ struct Skeleton {
   void validate() const;                    // rc::Error on inconsistent sizes or parent order
 };
 
-const Skeleton& h36m_skeleton();  // 32 joints, offsets in mm (protocols.md 3b)
-const Skeleton& cmu_skeleton();   // 38 joints, offsets = 70 x values of protocols.md 4
+const Skeleton& h36m_skeleton();  // 32 joints, offsets in mm (docs/protocols.md §3b)
+const Skeleton& cmu_skeleton();   // 38 joints, offsets = 70 x values of docs/protocols.md §4
 const std::vector<int>& h36m_used_joints();  // the 21 ResChunk joints
 const std::vector<int>& cmu_used_joints();   // the 24 ResChunk joints
 

@@ -1,6 +1,6 @@
 // torch.nn.BatchNorm1d over rows: x holds N rows of C channels (channel = flat index mod C).
 // The encoder's EluMLP uses it over [B*nj, H] / [B*E, H]; flatBN uses it on [B, K*F] (every
-// (node, feature) pair its own statistics over the batch; SPEC (shared oracle folder, not in this repository) "flatBN").
+// (node, feature) pair its own statistics over the batch; docs/model.md "Building blocks").
 // Train: batch mean and biased variance (double sums), then the running statistics update
 // (unbiased variance, momentum as the decimal 0.1); eval: running statistics. Needs N >= 2 in
 // train mode. The math is kernels/batch_norm.hpp (also used by the fused GC layer).

@@ -1,4 +1,4 @@
-// The GCN trunk's building blocks (SPEC (shared oracle folder, not in this repository) "Building blocks"; paper Eq. 1 and Sec. 3.2):
+// The GCN trunk's building blocks (docs/model.md "Building blocks"; paper Eq. 1 and Sec. 3.2):
 //   gc_layer:  dropout(tanh(flatBN(GraphConv(h))))  -- one fused op on the tape over the fused
 //              kernel (kernels/gc_layer.hpp: GraphConv + BatchNorm over the K*F (node, feature)
 //              columns + tanh + dropout), keeping 3 saved tensors (4 with dropout); tests check

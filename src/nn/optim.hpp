@@ -1,5 +1,5 @@
 // Adam with coupled L2 weight decay, and gradient clipping by value: the reference's training
-// step (oracle SPEC (shared oracle folder, not in this repository) "Training step"; paper Section 4: Adam, lr 2e-4; the code's beta2 0.9999).
+// step (docs/model.md "Training step"; paper Section 4: Adam, lr 2e-4; the code's beta2 0.9999).
 //
 // Adam::step() is torch 1.13's single-tensor Adam (no amsgrad, no maximize), element by
 // element in float32 with the scalar coefficients computed in double and rounded to float,

@@ -1,8 +1,8 @@
 // Everything a training run is configured by: the model's Config (model/config.hpp) and the
 // training options below, read from and written to the `key = value` format (config_file.hpp).
 // The key list, defaults and meaning are documented in docs/training.md; a checkpoint stores
-// the run's full configuration in this format. Defaults are the authors' code (the oracle's
-// README, "Training step", in the shared oracle folder, not in this repository): Adam(lr 2e-4, betas 0.9 / 0.9999, eps 1e-8, L2 5e-4), gradient value clip
+// the run's full configuration in this format. Defaults are the authors' code (docs/model.md
+// "Training step"): Adam(lr 2e-4, betas 0.9 / 0.9999, eps 1e-8, L2 5e-4), gradient value clip
 // 0.25, batch 128, dropout 0.3; data protocol "paper" (3 s windows, stride 10, random 2 s
 // sub-window, H3.6M validation on S11) or "authors" (stride 1, S11 trained, validation on S5).
 #pragma once

@@ -2,8 +2,8 @@
 // After every epoch the caller reports the eval-mode fine-scale loss nll_1 per validation
 // sample; training stops once `patience` consecutive epochs have not improved on the best value
 // seen (a strict decrease counts as an improvement). The authors' train.py stops on the value its
-// eval-mode forward returns, which is the encoder's KL term only (the oracle's README, paper vs
-// code 17; in the shared oracle folder, not in this repository) and does not measure prediction; we stop on nll_1 instead.
+// eval-mode forward returns, which is the encoder's KL term only (docs/paper_vs_code.md
+// #17) and does not measure prediction; we stop on nll_1 instead.
 #pragma once
 
 #include <cstdint>

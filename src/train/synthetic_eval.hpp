@@ -2,7 +2,7 @@
 // every 3 s window of the test sequences once, each with a fixed-seed 2 s sub-window (1 s
 // observed, 1 s future), the prediction turned into joint positions by FK on the synthetic stick
 // figure with the root rotation zeroed, and the mean per-joint position error in mm over all 16
-// joints (the mpjpe_mm convention of protocols.md 3b) at 80, 160, 320, 400, 560, 1000 ms.
+// joints (the mpjpe_mm convention of docs/protocols.md §3b) at 80, 160, 320, 400, 560, 1000 ms.
 // The baseline is zero velocity (the last observed frame repeated). Results come as
 // eval::EvalResult so the evaluator's Markdown table prints them.
 #pragma once

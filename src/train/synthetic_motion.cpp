@@ -124,7 +124,7 @@ std::vector<motion::Vec3> synthetic_positions(const float* model_frame) {
   std::vector<double> rot(static_cast<size_t>(3 * skel.num_joints()), 0.0);
   for (size_t j = 0; j < used.size(); ++j)
     for (int c = 0; c < 3; ++c) rot[static_cast<size_t>(3 * used[j] + c)] = model_frame[3 * j + c];
-  for (int c = 0; c < 3; ++c) rot[static_cast<size_t>(c)] = 0.0;  // root rotation zeroed (protocols.md 3b)
+  for (int c = 0; c < 3; ++c) rot[static_cast<size_t>(c)] = 0.0;  // root rotation zeroed (docs/protocols.md §3b)
   return motion::fk_expmap(skel, rot.data());
 }
 

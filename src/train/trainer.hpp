@@ -1,5 +1,5 @@
-// The training loop of the authors' train.py (the oracle's README "Training step", in the shared
-// oracle folder, not in this repository), resumable bit for bit: per step a batch of random 2 s
+// The training loop of the authors' train.py (docs/model.md "Training
+// step"), resumable bit for bit: per step a batch of random 2 s
 // sub-windows, zero_grad, train-mode forward (Eq. 8 loss = KL + nll_1 + nll_2), backward, gradient
 // value clipping (0.25), Adam with coupled L2 decay. After every epoch an eval-mode pass over the
 // fixed validation windows gives the prediction loss nll_1 per sample that early stopping watches

@@ -1,4 +1,4 @@
-// A paper-style figure of one srnn8 test window (protocols.md 3, 4): the last observed frames and
+// A paper-style figure of one srnn8 test window (docs/protocols.md §3, 4): the last observed frames and
 // the future frames every N ms up to 1000 ms, ground truth and a predictor's output, as joint
 // positions from the field's FK with the root zeroed (the view the mpjpe_mm metric scores).
 // Glue between eval (windows, predictor) and viz (drawing); it does not score anything.

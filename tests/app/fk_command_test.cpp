@@ -45,7 +45,7 @@ TEST(FkCommand, RealFileRowCount) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 994 * 31);
 }
 
-// skeletons.md "BVH skeletons", Check, through the program: frame 0 of sample.bvh has the hips
+// docs/skeletons.md "BVH skeletons", Check, through the program: frame 0 of sample.bvh has the hips
 // at height 38.57 (position channels replace the OFFSET; adding them gave 76.6).
 TEST(FkCommand, SampleFileHipsHeight) {
   RC_REQUIRE_BINARY();

@@ -3,7 +3,7 @@
 //   * srnn8 H3.6M euler, zero velocity, against the published zero-velocity rows of Martinez et al.
 //     2017 ("On human motion prediction using recurrent neural networks", Tables 1 and 2; the 11
 //     actions computable here). Published values are rounded to 2 decimals: |ours - published|
-//     <= 0.005 (rounding) + 1e-6 (their float32 parsing changes results by < 3e-7, protocols.md 1).
+//     <= 0.005 (rounding) + 1e-6 (their float32 parsing changes results by < 3e-7, docs/protocols.md §1).
 //   * golden values of an independent numpy transcription of the spec (reference_zero_velocity.py
 //     in this folder; it shares no code with the evaluator) for euler / mpjpe_mm (walking, eating),
 //     CMU euler (basketball) and ref_aa on all-windows (walking). Tolerance 1e-6 relative: our

@@ -1,6 +1,6 @@
 // Tests for src/eval/protocol.cpp: the srnn8 start frames against the check values of
-// protocols.md 3 and 4 (external: computed there with numpy), the window layout of each protocol,
-// the record count of all-windows (protocols.md 6.6) and the skipped actions of section 1.
+// docs/protocols.md §3 and 4 (external: computed there with numpy), the window layout of each protocol,
+// the record count of all-windows (docs/protocols.md §6.6) and the skipped actions of section 1.
 #include "eval/protocol.hpp"
 
 #include <gtest/gtest.h>
@@ -74,14 +74,14 @@ TEST_F(ProtocolRealData, H36mSrnn8WindowsAndSkipped) {
 
 TEST_F(ProtocolRealData, H36mSkipsExactlyTheFourSpecActions) {
   RC_REQUIRE_PATH(h36m());
-  // all-windows needs both subactions too (protocols.md 1); reading every S5 file once.
+  // all-windows needs both subactions too (docs/protocols.md §1); reading every S5 file once.
   const ProtocolWindows pw = build_protocol(motion::DatasetId::h36m, Protocol::all_windows, h36m());
   std::vector<std::string> skipped;
   for (const auto& s : pw.skipped) skipped.push_back(s.action);
   EXPECT_EQ(skipped, (std::vector<std::string>{"discussion", "directions", "sittingdown", "waiting"}));
   ASSERT_EQ(pw.actions.size(), 11u);
   EXPECT_EQ(pw.actions[0].action, "walking");
-  EXPECT_EQ(pw.actions[0].windows.size(), 5225u);  // (3000 - 148) + (2521 - 148), protocols.md 6.6
+  EXPECT_EQ(pw.actions[0].windows.size(), 5225u);  // (3000 - 148) + (2521 - 148), docs/protocols.md §6.6
   const EvalWindow& w = pw.actions[0].windows[7];
   EXPECT_EQ(w.observed.step, 2);
   EXPECT_EQ(w.observed.at(24), w.start + 48);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Independent numpy transcription of the zero-velocity evaluation (protocols.md 3a, 3b, 4, 6).
+"""Independent numpy transcription of the zero-velocity evaluation (docs/protocols.md §3a, 3b, 4, 6).
 
 Prints the golden values used by tests/eval/evaluator_test.cpp:
     python3 tests/eval/reference_zero_velocity.py DATA_DIR   (DATA_DIR holds h36m/ and cmu/)
@@ -113,7 +113,7 @@ H36M_MAJOR = [0, 1, 2, 3, 4, 6, 7, 8, 9, 11, 12, 13, 14, 16, 17, 18, 19, 24, 25,
 
 
 def ref_aa(data, action):
-    # Raw-expmap shortcut of protocols.md 6.5 (valid here: no rotation vector has norm > pi).
+    # Raw-expmap shortcut of docs/protocols.md §6.5 (valid here: no rotation vector has norm > pi).
     total, count = np.zeros(25), 0
     joints = [j for j in H36M_MAJOR if j != 0]
     for sub in (1, 2):

@@ -51,7 +51,7 @@ core::Tensor observed_windows(const motion::Clip& clip) {
   return x;
 }
 
-// mpjpe_mm of predicted frame k of window w (protocols.md 4: all 38 joints, root zeroed; values
+// mpjpe_mm of predicted frame k of window w (docs/protocols.md §4: all 38 joints, root zeroed; values
 // the model does not predict taken from the last observed frame, as the evaluator fills them).
 double window_mpjpe(const motion::Clip& clip, const core::Tensor& pred, int w, int k) {
   const std::vector<int>& used = motion::cmu_used_joints();

@@ -21,9 +21,9 @@ using testutil::smooth_motion;
 TEST(ResChunkState, PaperConfigCounts) {
   const ResChunk m(Config{}, 1);
   const std::vector<std::string> names = m.state_names();
-  EXPECT_EQ(names.size(), 441u);  // the oracle's SPEC (shared oracle folder): 441 state_dict entries
+  EXPECT_EQ(names.size(), 441u);  // docs/parameters.md: 441 state_dict entries
   EXPECT_EQ(m.named_parameters().size(), 281u);
-  EXPECT_EQ(m.num_parameters(), 5771239);  // SPEC: 5,771,239 trainable (+ 8,820 in edge2node_mat)
+  EXPECT_EQ(m.num_parameters(), 5771239);  // docs/parameters.md: 5,771,239 trainable (+ 8,820 in edge2node_mat)
   EXPECT_EQ(names.front(), "joint_grouping.edge2node_mat");
   EXPECT_EQ(names[1], "joint_grouping.mlp1.model.0.weight");
   EXPECT_EQ(names.back(), "end_gcn_2.gcn.bias");

@@ -1,7 +1,7 @@
 // Tests for src/motion/bvh.cpp: small fixture files (rotation orders, 0/3/6 channels, a root
 // without channels, position channels between rotations, scientific notation, CRLF), every
 // error class with file:line:col, and the real CMU / mocapdata.com files (counts from
-// MANIFEST.txt and data/README.md, the scale of scaled_131_01 found from the offsets).
+// MANIFEST.txt and README of the shared data folder, the scale of scaled_131_01 found from the offsets).
 #include "motion/bvh.hpp"
 #include "motion/bvh_writer.hpp"
 
@@ -617,7 +617,7 @@ TEST(BvhReal, SampleFileSixChannelsEverywhere) {
   EXPECT_EQ(k, 114);
 }
 
-// skeletons.md "BVH skeletons", Check: with position channels replacing the OFFSET, frame 0 has
+// docs/skeletons.md "BVH skeletons", Check: with position channels replacing the OFFSET, frame 0 has
 // the hips at height 38.57 (not 76.6), the feet a few units above the floor, and every bone as
 // long as its OFFSET in every frame (adding channels to offsets doubles them).
 TEST(BvhReal, SampleFileCheckNumbers) {
@@ -659,7 +659,7 @@ TEST(BvhReal, ScaledFileIsTheUnscaledTimesOneFactor) {
   RC_REQUIRE_PATH(pu);
   RC_REQUIRE_PATH(ps);
   const BvhFile u = read_bvh(pu), s = read_bvh(ps);
-  EXPECT_EQ(s.frames, 995);  // one duplicated frame at the end (data/README.md)
+  EXPECT_EQ(s.frames, 995);  // one duplicated frame at the end (README of the shared data folder)
   EXPECT_DOUBLE_EQ(s.frame_time, 0.008333);
   ASSERT_EQ(s.joints.size(), u.joints.size());
   // The scale factor from the offsets: the ratio of every clearly non-zero offset component.
@@ -679,7 +679,7 @@ TEST(BvhReal, ScaledFileIsTheUnscaledTimesOneFactor) {
         EXPECT_NEAR(s.joints[j].offset[k] / u.joints[j].offset[k], scale, 2e-4 * scale) << u.joints[j].name;
       }
     }
-  EXPECT_NEAR(scale, 0.056444, 1e-5);  // CMU's metres per unit (data/README.md)
+  EXPECT_NEAR(scale, 0.056444, 1e-5);  // CMU's metres per unit (README of the shared data folder)
   // Positions: scaled = scale x unscaled, frame for frame. The files print offsets with 5-6
   // digits and rotations agree to ~1e-3 degrees, which bounds the difference (see below).
   double worst = 0;

@@ -1,7 +1,7 @@
 // Tests for src/motion/dataset.cpp: file layout and missing-file lists, 50 -> 25 Hz downsampling
 // (ceil(n / 2) frames, frames 0, 2, 4, ...), the used-joint channel map k = 3 j + c, errors for bad
 // folders, subjects, actions and malformed files; and, on the real data, the frame counts that
-// data/README.md and protocols.md state.
+// the shared data folder's README and docs/protocols.md state.
 #include "motion/dataset.hpp"
 
 #include <gtest/gtest.h>
@@ -129,7 +129,7 @@ TEST(Dataset, ScatterInvertsSelect) {
   EXPECT_EQ(back[0], -1.0);  // root position untouched
 }
 
-// Real data: frame counts of data/README.md (50 Hz lines) halved and rounded up (protocols.md 1).
+// Real data: frame counts of the shared data folder's README (50 Hz lines; S5 in docs/protocols.md §1.4) halved and rounded up (docs/protocols.md §1).
 TEST(DatasetRealData, H36mS5CountsAndMissing) {
   const std::string dir = rc::testing::data_dir() + "/h36m";
   RC_REQUIRE_PATH(dir);

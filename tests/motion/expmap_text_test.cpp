@@ -49,7 +49,7 @@ TEST(ExpmapText, RealH36mFile) {
     ASSERT_EQ(want.size(), 99u);
     for (int k = 0; k < 99; ++k) EXPECT_EQ(s.frame(f)[k], want[static_cast<size_t>(k)]) << f << "," << k;
   }
-  for (int k = 0; k < 6; ++k) EXPECT_NEAR(s.frame(0)[k], 0.0, 1e-7);  // data/README.md: row 0 root = 0
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(s.frame(0)[k], 0.0, 1e-7);  // docs/protocols.md §1.7: row 0 root = 0
   // 0 = take the first line's count.
   EXPECT_EQ(read_expmap_text(path, 0).values_per_frame, 99);
   EXPECT_TRUE(fails_with([&] { read_expmap_text(path, 117); }, {path + ":1", "found 99 values, expected 117"}));

@@ -1,4 +1,4 @@
-// Tests for src/motion/fk.cpp (the field's row-vector FK, protocols.md 3b): zero rotations give
+// Tests for src/motion/fk.cpp (the field's row-vector FK, docs/protocols.md §3b): zero rotations give
 // cumulative offsets, a 90-degree rotation of one joint moves exactly its descendants as worked
 // out by hand, bone lengths survive random rotations, the root translation shifts everything.
 #include "motion/fk.hpp"
@@ -23,13 +23,13 @@ TEST(Fk, ZeroRotationGivesCumulativeOffsetsH36m) {
   const std::vector<Vec3> p = fk_expmap(s, zero.data());
   ASSERT_EQ(p.size(), 32u);
   EXPECT_EQ(p[0], (Vec3{0, 0, 0}));
-  // Hand sums of protocols.md 3b offsets along the chains.
+  // Hand sums of docs/protocols.md §3b offsets along the chains.
   EXPECT_NEAR(dist(p[3], {-132.948591, -897.101059, 0}), 0.0, 1e-9);
   EXPECT_NEAR(dist(p[5], {-132.948591, -897.101059, 162.767078 + 74.999437}), 0.0, 1e-9);
   EXPECT_NEAR(dist(p[14], {0, 0.1 + 233.383263 + 257.077681 + 121.134938, 0}), 0.0, 1e-9);
   EXPECT_NEAR(dist(p[19], {0, 0.1 + 233.383263 + 257.077681 + 151.034226 + 278.882773 + 251.733451, 0}), 0.0, 1e-9);
   EXPECT_NEAR(dist(p[21], {0, 0.1 + 233.383263 + 257.077681 + 151.034226 + 278.882773 + 251.733451, 99.999627}), 0.0, 1e-9);
-  // Twins coincide (protocols.md 3b).
+  // Twins coincide (docs/protocols.md §3b).
   EXPECT_EQ(p[16], p[13]);
   EXPECT_EQ(p[24], p[13]);
   EXPECT_EQ(p[20], p[19]);
@@ -53,7 +53,7 @@ TEST(Fk, NinetyDegreesAboutZAtTheRightHip) {
   const std::vector<Vec3> p = fk_expmap(s, rot.data());
   const std::vector<double> zero(96, 0.0);
   const std::vector<Vec3> p0 = fk_expmap(s, zero.data());
-  // protocols.md 3a: the field's matrix for (0, 0, t) is I + sin(t) c K + (1 - cos t) c^2 K^2 with
+  // docs/protocols.md §3a: the field's matrix for (0, 0, t) is I + sin(t) c K + (1 - cos t) c^2 K^2 with
   // c = t / (t + eps), i.e. for t = pi/2: [[1-c^2, -c, 0], [c, 1-c^2, 0], [0, 0, 1]] (c -> 1 gives
   // Rz(90)). Row vectors: (x, y, z) * R = (x(1-c^2) + y c, -x c + y(1-c^2), z), so the shin bone
   // (0, -442.894612, 0) turns to about (-442.894612, 0, 0); the toe bone along z is unchanged.
@@ -92,7 +92,7 @@ TEST(Fk, BoneLengthsPreservedUnderRandomRotations) {
       for (size_t j = 1; j < n; ++j) {
         const Vec3& o = s->offsets[j];
         const double len = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
-        // The field's matrices are rotations up to ~1.2e-7 relative (protocols.md 3a epsilon).
+        // The field's matrices are rotations up to ~1.2e-7 relative (docs/protocols.md §3a epsilon).
         EXPECT_NEAR(dist(p[j], p[static_cast<size_t>(s->parents[j])]), len, 1e-6 * (len + 1)) << j;
       }
     }

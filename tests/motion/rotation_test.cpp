@@ -1,6 +1,6 @@
 // Tests for src/motion/rotation.cpp: Rodrigues round trips (random, near 0, near and exactly
 // pi), orthonormality, hand-known matrices for 90-degree rotations, the Martinez formulas of
-// protocols.md 3a, quaternion sign handling, BVH Euler sequences and the nearest rotation.
+// docs/protocols.md §3a, quaternion sign handling, BVH Euler sequences and the nearest rotation.
 #include "motion/rotation.hpp"
 
 #include <gtest/gtest.h>

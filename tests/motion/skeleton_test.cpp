@@ -1,5 +1,5 @@
-// Tests for src/motion/skeleton.cpp: the constants of skeletons.md / protocols.md 3b and 4
-// (sizes, parents, offsets, the joint twins protocols.md names) and validate().
+// Tests for src/motion/skeleton.cpp: the constants of docs/skeletons.md / docs/protocols.md §3b and 4
+// (sizes, parents, offsets, the joint twins docs/protocols.md names) and validate().
 #include "motion/skeleton.hpp"
 
 #include <gtest/gtest.h>
@@ -26,7 +26,7 @@ TEST(Skeleton, H36mConstants) {
   EXPECT_EQ(s.offsets[1], (Vec3{-132.948591, 0, 0}));
   EXPECT_EQ(s.offsets[26], (Vec3{0, 278.892924, 0}));
   EXPECT_EQ(s.offsets[30], (Vec3{0, 137.499922, 0}));
-  // protocols.md 3b: 16 and 24 share parent and offset with 13; 20, 23, 28, 31 have zero offsets.
+  // docs/protocols.md §3b: 16 and 24 share parent and offset with 13; 20, 23, 28, 31 have zero offsets.
   for (int j : {16, 24}) {
     EXPECT_EQ(s.parents[j], s.parents[13]);
     EXPECT_EQ(s.offsets[j], s.offsets[13]);
@@ -41,7 +41,7 @@ TEST(Skeleton, CmuConstants) {
   const std::vector<int> parents = {-1, 0, 1, 2, 3, 4, 5, 0, 7, 8, 9, 10, 11, 0, 13, 14, 15, 16, 17, 18,
                                     15, 20, 21, 22, 23, 24, 25, 23, 27, 15, 29, 30, 31, 32, 33, 34, 32, 36};
   EXPECT_EQ(s.parents, parents);
-  // 70 x protocols.md 4.
+  // 70 x docs/protocols.md §4.
   EXPECT_DOUBLE_EQ(s.offsets[2][0], 70 * 1.65674);
   EXPECT_DOUBLE_EQ(s.offsets[2][1], 70 * -1.80282);
   EXPECT_DOUBLE_EQ(s.offsets[2][2], 70 * 0.62477);

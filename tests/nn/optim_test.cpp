@@ -6,7 +6,7 @@
 //   p1 = Parameter([0.5, -1, 0, 2, 1e-3, -3]); p2 = Parameter([[0.25, -0.75], [1.5, 0]]);
 //   p3 = Parameter([7.0])  (never given a gradient)
 //   for t in 0..2: p1.grad = G1[t]; p2.grad = G2[t]; opt.step(); print p1, p2, exp_avg/exp_avg_sq of p1
-// Independently, every step is re-derived here in double from the SPEC (shared oracle folder, not in this repository) formulas (not from the
+// Independently, every step is re-derived here in double from the formulas of docs/model.md "Training step" and docs/numerics.md "Adam" (not from the
 // code under test) and compared with a tolerance for float32 rounding.
 #include <gtest/gtest.h>
 
@@ -52,7 +52,7 @@ void set_grad(ad::Var& v, const std::vector<float>& g) {
   for (size_t i = 0; i < g.size(); ++i) buf[static_cast<int64_t>(i)] = g[i];
 }
 
-// The SPEC's update in double precision, one parameter vector.
+// The Adam update of docs/numerics.md in double precision, one parameter vector.
 struct DoubleAdam {
   std::vector<double> p, m, v;
   void step(const std::vector<float>& g, int t) {

@@ -106,7 +106,7 @@ TEST(SkeletonFigure, StructureAndLabels) {
   EXPECT_EQ(count(svg, "<g class=\"skeleton\""), 8u);
   EXPECT_EQ(count(svg, "data-phase=\"observed\""), 4u);
   EXPECT_EQ(count(svg, "data-row=\"prediction\" data-column=\"3\" data-phase=\"future\" stroke=\"" + o.prediction_color), 1u);
-  // H3.6M: 31 bones, 4 of zero length (joints 20, 23, 28, 31 have zero offsets, protocols.md 3b) -> 27 lines.
+  // H3.6M: 31 bones, 4 of zero length (joints 20, 23, 28, 31 have zero offsets, docs/protocols.md §3b) -> 27 lines.
   EXPECT_EQ(count(svg, "<line x1="), 8u * 27u);
   EXPECT_NE(svg.find("walking &lt;test&gt; &amp; co"), std::string::npos);
   for (const char* label : {">-40 ms<", ">0 ms<", ">80 ms<", ">160 ms<", ">ground truth<", ">prediction<", ">observed<"})
