@@ -23,7 +23,7 @@ namespace {
 
 std::string bundle_path(const char* name) { return rc::testing::shared_dir() + "/oracle/bundles/" + name; }
 
-// The rule of the oracle's compare_bundle.py (in the shared oracle folder, not in this repository):
+// The rule of the oracle's compare_bundle.py (docs/model.md "Crosscheck"):
 // max |actual - expected| <= 20 * err.NAME + 1e-6 * max |expected|.
 void expect_matches_oracle(const core::Bundle& b, const std::string& name, const core::Tensor& pred_bkt) {
   const core::Tensor& want = b.f32(name);  // [B, T, K] (the reference's eval layout)
