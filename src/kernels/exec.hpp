@@ -1,4 +1,4 @@
-// How a kernel runs: the one parallel-for hook and the per-thread GEMM scratch hook.
+// How a kernel runs: the parallel-for hooks and the per-thread GEMM scratch hook.
 //
 // Every kernel in src/kernels takes an `const Exec&` first. A default-constructed Exec runs every
 // loop serially on the caller and has no scratch (what the embedded core uses, with its own
@@ -21,6 +21,11 @@ struct Exec {
   // indices where possible, possibly on several threads at once; returns when all are done.
   // nullptr: one call body(ctx, 0, n) on the caller.
   void (*run)(void* self, int64_t n, int64_t grain, RangeBody body, void* ctx) = nullptr;
+  // Runs body(ctx, i, i + 1) once for every i in [0, n), handing the indices out one at a time to
+  // whichever thread is free (GEMM tiles: a thread slowed down by other work takes fewer).
+  // nullptr: GEMM runs its tiles serially on the caller. The work-sharing counter lives with the
+  // thread pool (nn/exec.cpp), so the kernel layer compiles no atomics.
+  void (*run_each)(void* self, int64_t n, RangeBody body, void* ctx) = nullptr;
   // Scratch owned by the calling thread: at least `floats` floats, 64-byte aligned, valid until
   // the same thread asks again. Needed by gemm (gemm_scratch_floats()); nullptr = none.
   float* (*thread_scratch)(void* self, size_t floats) = nullptr;

@@ -11,7 +11,6 @@
 #include "kernels/gemm.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -219,7 +218,7 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
     }
     return;
   }
-  const int threads = ex.run ? ex.threads : 1;
+  const int threads = ex.run_each ? ex.threads : 1;
   const double flops = 2.0 * static_cast<double>(g.m) * static_cast<double>(g.n) *
                        static_cast<double>(g.k) * static_cast<double>(count);
   // Below ~20 MFLOP (~0.15 ms on one core) waking the pool costs about what it saves (measured on
@@ -256,13 +255,10 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
     body(0, total);
     return;
   }
-  // Tiles are handed out one at a time from a shared counter, so a thread slowed down by other
-  // work on the machine simply takes fewer tiles. Each tile is still computed whole by one
+  // Tiles are handed out one at a time (Exec::run_each). Each tile is computed whole by one
   // thread, so the results do not depend on which thread took it.
-  std::atomic<int64_t> next_tile{0};
-  for_range(ex, threads, 1, [&](int64_t, int64_t) {
-    for (int64_t t = next_tile.fetch_add(1); t < total; t = next_tile.fetch_add(1)) body(t, t + 1);
-  });
+  using Body = decltype(body);
+  ex.run_each(ex.self, total, [](void* ctx, int64_t t0, int64_t t1) { (*static_cast<Body*>(ctx))(t0, t1); }, &body);
 }
 
 }  // namespace

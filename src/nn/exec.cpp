@@ -1,6 +1,7 @@
 // The pool-backed kernel Exec and the checked GEMM (see exec.hpp).
 #include "nn/exec.hpp"
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,15 @@ namespace {
 
 void pool_run(void*, int64_t n, int64_t grain, kernels::RangeBody body, void* ctx) {
   core::parallel_for(n, grain, [&](int64_t b, int64_t e) { body(ctx, b, e); });
+}
+
+// Indices handed out one at a time from a shared counter: one range per thread, each taking the
+// next index when its last is done.
+void pool_run_each(void*, int64_t n, kernels::RangeBody body, void* ctx) {
+  std::atomic<int64_t> next{0};
+  core::parallel_for(core::num_threads(), 1, [&](int64_t, int64_t) {
+    for (int64_t i = next.fetch_add(1); i < n; i = next.fetch_add(1)) body(ctx, i, i + 1);
+  });
 }
 
 // Grown on demand, never shrunk; one per thread, so concurrent GEMM tiles never share it.
@@ -34,6 +44,7 @@ void check(const kernels::GemmArgs& g, const char* who, int64_t count, int64_t s
 kernels::Exec pool_exec() {
   kernels::Exec ex;
   ex.run = pool_run;
+  ex.run_each = pool_run_each;
   ex.thread_scratch = thread_scratch;
   ex.threads = core::num_threads();
   return ex;
