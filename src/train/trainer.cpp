@@ -299,137 +299,93 @@ void Trainer::load(const core::Bundle& f) {
 
 // ---- run loop ---------------------------------------------------------------------------------
 
-RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& out, bool resumed,
-                        const std::function<int()>& interrupted) {
-  namespace fs = std::filesystem;
-  fs::create_directories(run_dir);
-  const run::TrainOptions& opt = tr.config().train;
-  const std::string log_path = (fs::path(run_dir) / "log.csv").string();
-  const std::string svg_path = (fs::path(run_dir) / "loss.svg").string();
-  const std::string last_path = (fs::path(run_dir) / "last.ckpt").string();
-  const std::string best_path = (fs::path(run_dir) / "best.ckpt").string();
-  LossLog log(log_path, resumed ? tr.steps_done() : -1);
-  const std::string title = "ResChunk " + opt.dataset + " (" + tr.config().model.summary() + ")";
+namespace {
 
-  int64_t planned = opt.epochs * tr.steps_per_epoch();
-  if (opt.max_steps > 0) planned = std::min(planned, opt.max_steps);
-  RunSummary s;
-  const int64_t first_step = tr.steps_done();
-  double session_train_s = 0, window_s = 0;
-  int64_t window_steps = 0;
-  bool saved_now = false;
-  auto save_last = [&] {
-    io::write_checkpoint_file(last_path, tr.save());
-    write_loss_curve_svg(svg_path, log.rows(), title);
-    s.last_checkpoint = last_path;
-    saved_now = true;
-  };
-  if (fs::exists(best_path) && resumed) s.best_checkpoint = best_path;
+// The run folder's files and when they are written: last.ckpt and loss.svg after every
+// validation, every checkpoint_every steps and at the end; best.ckpt on a new best validation.
+class RunFiles {
+ public:
+  RunFiles(const std::string& run_dir, bool resumed, RunSummary& summary)
+      : dir_(run_dir), log_(path("log.csv")), svg_(path("loss.svg")), last_(path("last.ckpt")), best_(path("best.ckpt")),
+        s_(summary) {
+    std::filesystem::create_directories(run_dir);
+    if (resumed && std::filesystem::exists(best_)) s_.best_checkpoint = best_;
+  }
+  void save_last(const Trainer& tr, const LossLog& log_rows, const std::string& title) {
+    io::write_checkpoint_file(last_, tr.save());
+    write_loss_curve_svg(svg_, log_rows.rows(), title);
+    s_.last_checkpoint = last_;
+    saved_now_ = true;
+  }
+  void save_best(const Trainer& tr) {
+    io::write_checkpoint_file(best_, tr.save());
+    s_.best_checkpoint = best_;
+  }
+  // Whether the newest state is on disk as last.ckpt (so the end of the run need not save again).
+  bool saved_now() const { return saved_now_; }
+  void stepped() { saved_now_ = false; }
+  const std::string& log_path() const { return log_; }
+
+ private:
+  std::string path(const char* name) const { return (std::filesystem::path(dir_) / name).string(); }
+  std::string dir_, log_, svg_, last_, best_;
+  RunSummary& s_;
+  bool saved_now_ = false;
+};
+
+// Why the run stops before its next step, or "" to go on; sets s.interrupted_by on a signal.
+std::string stop_before_step(const Trainer& tr, const run::TrainOptions& opt, double session_train_s,
+                             const std::function<int()>& interrupted, RunSummary& s) {
+  if (opt.max_steps > 0 && tr.steps_done() >= opt.max_steps) return "max_steps reached";
+  if (tr.epoch() >= opt.epochs) return "epoch limit reached";
+  if (opt.time_limit_s > 0 && session_train_s >= opt.time_limit_s) return "time limit reached";
+  if (interrupted) {
+    if (const int sig = interrupted()) {
+      s.interrupted_by = sig;
+      return "interrupted";
+    }
+  }
+  return "";
+}
+
+// The median of a run's step times without its first step (which fills the heap).
+double median_step(std::vector<double> seconds) {
+  if (seconds.size() > 1) seconds.erase(seconds.begin());
+  if (seconds.empty()) return 0.0;
+  std::sort(seconds.begin(), seconds.end());
+  const size_t n = seconds.size();
+  return n % 2 ? seconds[n / 2] : 0.5 * (seconds[n / 2 - 1] + seconds[n / 2]);
+}
+
+void print_start(std::ostream& out, const Trainer& tr, int64_t planned, bool resumed) {
+  const run::TrainOptions& opt = tr.config().train;
   out << "training " << opt.dataset << " (" << opt.protocol << " protocol), " << tr.config().model.summary() << "\n"
       << "  batch " << opt.batch << ", " << tr.steps_per_epoch() << " steps per epoch, up to " << planned << " steps"
-      << (resumed ? ", resumed at step " + std::to_string(first_step) : std::string()) << ", lr " << opt.lr;
+      << (resumed ? ", resumed at step " + std::to_string(tr.steps_done()) : std::string()) << ", lr " << opt.lr;
   if (resumed && tr.resumed_from_lr() != opt.lr) out << " (the checkpoint's run used lr " << tr.resumed_from_lr() << ")";
   out << "\n";
   out.flush();
+}
 
-  std::vector<double> step_seconds;  // this invocation's steps, for the median
-  step_seconds.reserve(size_t(std::clamp<int64_t>(planned - first_step, 0, 1 << 20)));
-  const auto loop_t0 = Clock::now();
-  while (true) {
-    if (opt.max_steps > 0 && tr.steps_done() >= opt.max_steps) { s.stop_reason = "max_steps reached"; break; }
-    if (tr.epoch() >= opt.epochs) { s.stop_reason = "epoch limit reached"; break; }
-    if (opt.time_limit_s > 0 && session_train_s >= opt.time_limit_s) { s.stop_reason = "time limit reached"; break; }
-    if (interrupted) {
-      if (const int sig = interrupted()) {
-        s.interrupted_by = sig;
-        s.stop_reason = "interrupted";
-        break;
-      }
-    }
-    saved_now = false;
-    const StepResult r = tr.step();
-    step_seconds.push_back(r.seconds);
-    session_train_s += r.seconds;
-    window_s += r.seconds;
-    ++window_steps;
-    LogRow row;
-    row.kind = "train";
-    row.epoch = (tr.steps_done() - 1) / tr.steps_per_epoch();
-    row.step = tr.steps_done();
-    row.samples = opt.batch;
-    row.elapsed_s = tr.elapsed_s();
-    row.kl = r.kl;
-    row.nll_1 = r.nll_1;
-    row.nll_2 = r.nll_2;
-    row.loss = r.loss;
-    row.nll_1_per_sample = r.nll_1 / static_cast<double>(opt.batch);
-    log.append(row);
-    if (tr.steps_done() % opt.log_every == 0 || tr.steps_done() == first_step + 1) {
-      const double sps = static_cast<double>(window_steps * opt.batch) / std::max(window_s, 1e-9);
-      const double per_step = session_train_s / static_cast<double>(tr.steps_done() - first_step);
-      out << "epoch " << row.epoch + 1 << " step " << tr.steps_done() << "/" << planned << " | " << g4(sps) << " samples/s | kl "
-          << g4(r.kl) << " nll_1 " << g4(r.nll_1) << " nll_2 " << g4(r.nll_2) << " loss " << g4(r.loss) << " | ETA "
-          << hms(per_step * static_cast<double>(planned - tr.steps_done())) << "\n";
-      out.flush();
-      window_s = 0;
-      window_steps = 0;
-    }
-    if (tr.steps_done() % tr.steps_per_epoch() == 0) {
-      const ValidationResult v = tr.validate();
-      LogRow vr;
-      vr.kind = "val";
-      vr.epoch = tr.epoch();
-      vr.step = tr.steps_done();
-      vr.samples = v.samples;
-      vr.elapsed_s = tr.elapsed_s();
-      vr.kl = v.kl;
-      vr.nll_1 = v.nll_1_per_sample;
-      vr.nll_2 = v.nll_2_per_sample;
-      vr.loss = v.kl + v.nll_1_per_sample + v.nll_2_per_sample;
-      vr.nll_1_per_sample = v.nll_1_per_sample;
-      log.append(vr);
-      const bool best = tr.early_stopping().update(v.nll_1_per_sample, tr.epoch());
-      out << "epoch " << tr.epoch() << " done | validation nll_1/sample " << g4(v.nll_1_per_sample) << " (kl " << g4(v.kl) << ", "
-          << v.samples << " windows, " << g4(v.seconds) << " s)" << (best ? " | new best" : "") << " | no improvement for "
-          << tr.early_stopping().bad_epochs();
-      if (opt.patience > 0) {
-        out << "/" << opt.patience << " epochs\n";
-      } else {
-        out << " epochs (early stopping off)\n";
-      }
-      out.flush();
-      if (best) {
-        io::write_checkpoint_file(best_path, tr.save());
-        s.best_checkpoint = best_path;
-      }
-      save_last();
-      if (tr.early_stopping().should_stop()) { s.stop_reason = "early stopping"; break; }
-    } else if (opt.checkpoint_every > 0 && tr.steps_done() % opt.checkpoint_every == 0) {
-      save_last();
-    }
+void print_validation(std::ostream& out, const Trainer& tr, const ValidationResult& v, bool best) {
+  out << "epoch " << tr.epoch() << " done | validation nll_1/sample " << g4(v.nll_1_per_sample) << " (kl " << g4(v.kl) << ", "
+      << v.samples << " windows, " << g4(v.seconds) << " s)" << (best ? " | new best" : "") << " | no improvement for "
+      << tr.early_stopping().bad_epochs();
+  const int patience = tr.config().train.patience;
+  if (patience > 0) {
+    out << "/" << patience << " epochs\n";
+  } else {
+    out << " epochs (early stopping off)\n";
   }
-  if (!saved_now) save_last();
-  const double loop_s = seconds_since(loop_t0);
-  s.steps = tr.steps_done();
-  s.epochs = tr.epoch();
-  s.train_seconds = tr.elapsed_s();
-  const int64_t session_steps = tr.steps_done() - first_step;
-  s.samples_per_s = session_train_s > 0 ? static_cast<double>(session_steps * opt.batch) / session_train_s : 0.0;
-  s.wall_samples_per_s = loop_s > 0 ? static_cast<double>(session_steps * opt.batch) / loop_s : 0.0;
-  if (step_seconds.size() > 1) step_seconds.erase(step_seconds.begin());  // the first step fills the heap
-  if (!step_seconds.empty()) {
-    std::sort(step_seconds.begin(), step_seconds.end());
-    const size_t n = step_seconds.size();
-    s.median_step_s = n % 2 ? step_seconds[n / 2] : 0.5 * (step_seconds[n / 2 - 1] + step_seconds[n / 2]);
-    s.implied_samples_per_s = s.median_step_s > 0 ? static_cast<double>(opt.batch) / s.median_step_s : 0.0;
-  }
-  s.best_val_nll_1 = tr.early_stopping().best();
-  s.best_epoch = tr.early_stopping().best_epoch();
+  out.flush();
+}
+
+void print_summary(std::ostream& out, const RunSummary& s, int64_t batch, const std::string& run_dir) {
   out << "stopped: " << s.stop_reason << " after " << s.steps << " steps (" << s.epochs << " epochs), training time "
       << hms(s.train_seconds) << ", " << g4(s.samples_per_s) << " samples/s\n"
       << "  throughput " << g4(s.wall_samples_per_s) << " samples/s of wall clock (data, validation, logging and"
       << " checkpoints included); the median step, " << g4(1e3 * s.median_step_s) << " ms, implies "
-      << g4(s.implied_samples_per_s) << " samples/s (as `reschunk bench train --batch " << opt.batch << "` measures)\n"
+      << g4(s.implied_samples_per_s) << " samples/s (as `reschunk bench train --batch " << batch << "` measures)\n"
       << "  last checkpoint " << s.last_checkpoint << "\n";
   if (s.interrupted_by)
     out << "  saved " << s.last_checkpoint << " at step " << s.steps << " (weights, Adam state, RNG and sampler position);"
@@ -438,6 +394,92 @@ RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& o
     out << "  best checkpoint " << s.best_checkpoint << " (epoch " << s.best_epoch << ", validation nll_1/sample " << g4(s.best_val_nll_1)
         << ")\n";
   out.flush();
+}
+
+// Progress lines: throughput over the steps since the last line, ETA from this invocation's mean.
+class ProgressPrinter {
+ public:
+  ProgressPrinter(std::ostream& out, const Trainer& tr, int64_t planned)
+      : out_(out), tr_(tr), planned_(planned), first_step_(tr.steps_done()) {}
+  void step(const StepResult& r, int64_t epoch) {
+    session_s_ += r.seconds;
+    window_s_ += r.seconds;
+    ++window_steps_;
+    const run::TrainOptions& opt = tr_.config().train;
+    if (tr_.steps_done() % opt.log_every != 0 && tr_.steps_done() != first_step_ + 1) return;
+    const double sps = static_cast<double>(window_steps_ * opt.batch) / std::max(window_s_, 1e-9);
+    const double per_step = session_s_ / static_cast<double>(tr_.steps_done() - first_step_);
+    out_ << "epoch " << epoch + 1 << " step " << tr_.steps_done() << "/" << planned_ << " | " << g4(sps) << " samples/s | kl "
+         << g4(r.kl) << " nll_1 " << g4(r.nll_1) << " nll_2 " << g4(r.nll_2) << " loss " << g4(r.loss) << " | ETA "
+         << hms(per_step * static_cast<double>(planned_ - tr_.steps_done())) << "\n";
+    out_.flush();
+    window_s_ = 0;
+    window_steps_ = 0;
+  }
+  double session_seconds() const { return session_s_; }
+
+ private:
+  std::ostream& out_;
+  const Trainer& tr_;
+  int64_t planned_, first_step_;
+  double session_s_ = 0, window_s_ = 0;
+  int64_t window_steps_ = 0;
+};
+
+}  // namespace
+
+RunSummary run_training(Trainer& tr, const std::string& run_dir, std::ostream& out, bool resumed,
+                        const std::function<int()>& interrupted) {
+  const run::TrainOptions& opt = tr.config().train;
+  RunSummary s;
+  RunFiles files(run_dir, resumed, s);
+  LossLog log(files.log_path(), resumed ? tr.steps_done() : -1);
+  const std::string title = "ResChunk " + opt.dataset + " (" + tr.config().model.summary() + ")";
+  int64_t planned = opt.epochs * tr.steps_per_epoch();
+  if (opt.max_steps > 0) planned = std::min(planned, opt.max_steps);
+  const int64_t first_step = tr.steps_done();
+  print_start(out, tr, planned, resumed);
+
+  ProgressPrinter progress(out, tr, planned);
+  std::vector<double> step_seconds;  // this invocation's steps, for the median
+  step_seconds.reserve(size_t(std::clamp<int64_t>(planned - first_step, 0, 1 << 20)));
+  const auto loop_t0 = Clock::now();
+  while ((s.stop_reason = stop_before_step(tr, opt, progress.session_seconds(), interrupted, s)).empty()) {
+    files.stepped();
+    const StepResult r = tr.step();
+    step_seconds.push_back(r.seconds);
+    const int64_t epoch = (tr.steps_done() - 1) / tr.steps_per_epoch();
+    log.append(LogRow{"train", epoch, tr.steps_done(), opt.batch, tr.elapsed_s(), r.kl, r.nll_1, r.nll_2, r.loss,
+                      r.nll_1 / static_cast<double>(opt.batch)});
+    progress.step(r, epoch);
+    if (tr.steps_done() % tr.steps_per_epoch() == 0) {
+      const ValidationResult v = tr.validate();
+      log.append(LogRow{"val", tr.epoch(), tr.steps_done(), v.samples, tr.elapsed_s(), v.kl, v.nll_1_per_sample,
+                        v.nll_2_per_sample, v.kl + v.nll_1_per_sample + v.nll_2_per_sample, v.nll_1_per_sample});
+      const bool best = tr.early_stopping().update(v.nll_1_per_sample, tr.epoch());
+      print_validation(out, tr, v, best);
+      if (best) files.save_best(tr);
+      files.save_last(tr, log, title);
+      if (tr.early_stopping().should_stop()) { s.stop_reason = "early stopping"; break; }
+    } else if (opt.checkpoint_every > 0 && tr.steps_done() % opt.checkpoint_every == 0) {
+      files.save_last(tr, log, title);
+    }
+  }
+  if (!files.saved_now()) files.save_last(tr, log, title);
+
+  const double loop_s = seconds_since(loop_t0);
+  const double session_s = progress.session_seconds();
+  const double session_samples = static_cast<double>((tr.steps_done() - first_step) * opt.batch);
+  s.steps = tr.steps_done();
+  s.epochs = tr.epoch();
+  s.train_seconds = tr.elapsed_s();
+  s.samples_per_s = session_s > 0 ? session_samples / session_s : 0.0;
+  s.wall_samples_per_s = loop_s > 0 ? session_samples / loop_s : 0.0;
+  s.median_step_s = median_step(std::move(step_seconds));
+  s.implied_samples_per_s = s.median_step_s > 0 ? static_cast<double>(opt.batch) / s.median_step_s : 0.0;
+  s.best_val_nll_1 = tr.early_stopping().best();
+  s.best_epoch = tr.early_stopping().best_epoch();
+  print_summary(out, s, opt.batch, run_dir);
   return s;
 }
 

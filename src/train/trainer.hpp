@@ -64,6 +64,7 @@ class Trainer {
   const model::ResChunk& model() const { return *model_; }
   const nn::Adam& optimizer() const { return *adam_; }
   EarlyStopping& early_stopping() { return early_; }
+  const EarlyStopping& early_stopping() const { return early_; }
   int64_t steps_done() const { return steps_; }
   int64_t steps_per_epoch() const { return steps_per_epoch_; }
   int64_t epoch() const { return steps_ / steps_per_epoch_; }   // completed epochs
