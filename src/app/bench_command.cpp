@@ -70,7 +70,7 @@ double time_one(const Shape3& s, std::vector<float>& a, std::vector<float>& b, s
 
 int bench_gemm(const Args& args) {
   Flags flags("reschunk bench gemm");
-  flags.add("threads", "thread count for the multi-threaded run (default: RESCHUNK_THREADS or all cores)");
+  add_thread_flag(flags, "thread count for the multi-threaded run");
   flags.add("reps", "timed repetitions per shape (the best is reported)", "5");
   if (!flags.parse(args)) return 0;
   const int64_t reps = flags.integer("reps");

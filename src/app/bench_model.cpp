@@ -57,7 +57,7 @@ double time_ms(F&& f) {
 
 void declare_common(Flags& f, const char* reps) {
   f.add("batch", "batch size");
-  f.add("threads", "worker threads (default: RESCHUNK_THREADS or all cores)");
+  add_thread_flag(f);
   f.add("reps", "timed calls (the median is printed)", reps);
   f.add("warmup", "untimed calls first (the first steps fault the heap in)", "2");
   f.add("seed", "parameter / data seed", "1");

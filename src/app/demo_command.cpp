@@ -64,7 +64,7 @@ int cmd_demo(const Args& args) {
   flags.add("lr", "Adam learning rate (default 3e-3)");
   flags.add("hidden", "GCN width (default 32)");
   flags.add("seed", "seed (default 1)");
-  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores); results do not depend on it");
+  add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   run::RunConfig cfg = demo_config();

@@ -40,7 +40,7 @@ int cmd_eval(const Args& args) {
   flags.add("actions", "comma list of actions (default: all of the dataset)", "");
   flags.add("batch", "windows per predictor call (0 = the model's preference)", "0");
   flags.add("json", "write the results as JSON to this file", "");
-  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores)");
+  add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
 

@@ -144,6 +144,10 @@ int default_thread_count() {
   return core::hardware_threads();
 }
 
+void add_thread_flag(Flags& flags, const std::string& what) {
+  flags.add("threads", what + " (default: RESCHUNK_THREADS or all cores); computed values do not depend on it");
+}
+
 void apply_thread_flag(const Flags& flags) {
   if (flags.has("threads")) {
     const int64_t n = flags.integer("threads");

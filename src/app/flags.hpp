@@ -55,6 +55,8 @@ class Flags {
 
 // RESCHUNK_THREADS if set (rc::Error on a bad value), else the hardware thread count.
 int default_thread_count();
+// Declares --threads, the same text in every command; `what` names the threads ("worker threads").
+void add_thread_flag(Flags& flags, const std::string& what = "worker threads");
 // Sets the library's thread count (core::set_num_threads) from --threads if given, else
 // default_thread_count(). Every command that computes calls it once before working.
 void apply_thread_flag(const Flags& flags);

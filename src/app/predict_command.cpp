@@ -143,7 +143,7 @@ int cmd_predict(const Args& args) {
                              "mpjpe of the prediction and of zero velocity against the held-out second");
   flags.add("figure", "also write a figure (.svg, or .html): the last observed frames, then prediction vs ground truth "
                       "(--hold-out) or vs the last observed pose at 80 ... 1000 ms", "");
-  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores)");
+  add_thread_flag(flags);
   flags.add_bool("deterministic", "checkpoint: skip the encoder / Gumbel noise / grouping (same pred_1, faster); a blob always runs "
                                   "the trunk only");
   if (!flags.parse(args)) return 0;

@@ -105,7 +105,7 @@ int cmd_render(const Args& args) {
   flags.add("every-ms", "spacing of the shown frames (multiple of 40)", "160");
   flags.add("observed", "observed frames shown before the prediction", "3");
   flags.add("out", "output file (.svg, or .html for a page with the SVG inline)");
-  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores); results do not depend on it");
+  add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string out = flags.str("out");

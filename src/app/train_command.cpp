@@ -110,7 +110,7 @@ int cmd_train(const Args& args) {
   flags.add("steps-per-epoch", "optimiser steps per epoch (0 = one pass over the training windows)");
   flags.add("checkpoint-every", "also write last.ckpt every N steps (0 = at epoch ends)");
   flags.add("log-every", "progress line every N steps (default 10)");
-  flags.add("threads", "worker threads (default RESCHUNK_THREADS or all cores); results do not depend on it");
+  add_thread_flag(flags);
   flags.add_bool("resume", "continue RUN_DIR/last.ckpt (same configuration; run-length flags may change)");
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
