@@ -123,7 +123,9 @@ class Parser {
     cur_.expect("HIERARCHY");
     while (true) {
       const Token t = cur_.next();
-      if (t.text == "ROOT") {
+      if (!t.text.empty() && t.text.front() == '#') {  // a comment line outside the joints (bvh_writer's unit line)
+        cur_.rest_of_line();
+      } else if (t.text == "ROOT") {
         parse_hierarchy(t);
       } else if (t.text == "MOTION") {
         if (out_.joints.empty()) cur_.fail_tok(t, "'ROOT' (a hierarchy with at least one joint)");
@@ -422,16 +424,17 @@ Mat3 bvh_local_rotation(const BvhFile& bvh, int joint, int64_t frame) {
 Vec3 bvh_local_translation(const BvhFile& bvh, int joint, int64_t frame) {
   const BvhJoint& j = bvh.joints.at(static_cast<size_t>(joint));
   const double* v = bvh.frame(frame) + j.first_channel;
-  Vec3 t = j.offset;
+  // Position channels REPLACE the OFFSET, as Blender's importer reads them: a joint with any
+  // position channel sits at its channel values, an axis without a channel at 0.
+  Vec3 t{0.0, 0.0, 0.0};
+  bool positioned = false;
   for (size_t k = 0; k < j.channels.size(); ++k) {
-    switch (j.channels[k]) {
-      case BvhChannel::Xposition: t[0] = v[k]; break;  // a position channel REPLACES that axis of the
-      case BvhChannel::Yposition: t[1] = v[k]; break;  // OFFSET (docs/skeletons.md "BVH skeletons")
-      case BvhChannel::Zposition: t[2] = v[k]; break;
-      default: break;
-    }
+    const int axis = static_cast<int>(j.channels[k]);
+    if (axis > 2) continue;  // rotation
+    t[static_cast<size_t>(axis)] = v[k];
+    positioned = true;
   }
-  return t;
+  return positioned ? t : j.offset;
 }
 
 std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame, std::vector<Mat3>* world_rotations) {

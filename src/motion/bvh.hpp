@@ -6,8 +6,9 @@
 // file:line:col and says what was expected and what was found; file text in a message is
 // escaped and cut (core/quote.hpp). The hierarchy is read with an explicit stack (no recursion
 // per nesting level), and joint count and depth are bounded before anything is stored.
-// FK: R_j = R_par * R_local, p_j = p_par + R_par * t_j, where t_j is the OFFSET with each axis
-// that has a position channel REPLACED by that channel (the OFFSET is the rest pose), Euler
+// FK: R_j = R_par * R_local, p_j = p_par + R_par * t_j, where t_j is the OFFSET (the rest pose)
+// for a joint without position channels and the position channels (an axis without one: 0, as
+// Blender's importer reads it) for a joint with any, Euler
 // degrees composed in listed order (column vectors). Writing: bvh_writer.hpp. No retargeting.
 #pragma once
 
@@ -48,6 +49,9 @@ struct BvhFile {
   int64_t channels_per_frame = 0;
   std::vector<double> motion;   // frames x channels_per_frame, row-major, as in the file
   std::string source;
+  // Written as "# comment" after HIERARCHY when not empty (one line); '#' lines between the
+  // ROOT blocks are skipped when reading (Blender's importer skips them too).
+  std::string comment;
 
   const double* frame(int64_t f) const;  // RC_ASSERT on range
   int find(const std::string& name) const;  // joint index, -1 if absent
@@ -60,8 +64,8 @@ BvhFile parse_bvh(const std::string& text, const std::string& name);
 BvhFile parse_bvh(const std::string& text, const std::string& name, bool allow_nonfinite);
 
 // Local rotation of joint j at frame f (its rotation channels composed in listed order; identity
-// for a joint without rotation channels) and local translation: the OFFSET, with each axis that
-// has a position channel replaced by the channel's value.
+// for a joint without rotation channels) and local translation: the OFFSET for a joint without
+// position channels, else the channels' values (an axis without a channel: 0).
 Mat3 bvh_local_rotation(const BvhFile& bvh, int joint, int64_t frame);
 Vec3 bvh_local_translation(const BvhFile& bvh, int joint, int64_t frame);
 

@@ -73,6 +73,10 @@ std::string format_bvh(const BvhFile& bvh, const std::string& what) {
   std::vector<std::vector<int>> sites(bvh.joints.size());
   for (size_t e = 0; e < bvh.end_sites.size(); ++e) sites.at(static_cast<size_t>(bvh.end_sites[e].parent)).push_back(static_cast<int>(e));
   std::string out = "HIERARCHY\n";
+  if (!bvh.comment.empty()) {
+    RC_ASSERT(bvh.comment.find_first_of("\r\n") == std::string::npos, "format_bvh: the comment must be one line");
+    out += "# " + bvh.comment + "\n";
+  }
   std::vector<int> open;  // joints whose '}' is still to be written: the chain to the current one
   auto close_one = [&]() {
     open.pop_back();
@@ -154,6 +158,8 @@ BvhFile bvh_from_clip(const Clip& clip, const std::string& what) {
   b.source = what;
   b.frames = clip.frames;
   b.frame_time = 1.0 / clip.fps;
+  b.comment = "written by reschunk: " + (s.length_unit.empty() ? std::string("lengths (OFFSET, root position) in the source clip's unit")
+                                                                : "lengths (OFFSET, root position) in " + s.length_unit);
   const std::vector<BvhChannel> root_channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition,
                                                  BvhChannel::Zrotation, BvhChannel::Yrotation, BvhChannel::Xrotation};
   const std::vector<BvhChannel> joint_channels = {BvhChannel::Zrotation, BvhChannel::Yrotation, BvhChannel::Xrotation};
@@ -180,7 +186,7 @@ BvhFile bvh_from_clip(const Clip& clip, const std::string& what) {
       if (s.parents[static_cast<size_t>(j)] < 0) {
         const Vec3& o = s.offsets[static_cast<size_t>(j)];
         const Vec3& t = clip.root_position.at(static_cast<size_t>(f));
-        for (int k = 0; k < 3; ++k) b.motion.push_back(o[static_cast<size_t>(k)] + t[static_cast<size_t>(k)]);
+        for (int k = 0; k < 3; ++k) b.motion.push_back(o[static_cast<size_t>(k)] + s.root_scale * t[static_cast<size_t>(k)]);
       }
       const Vec3 zyx = rotmat_to_euler_zyx_degrees(transpose(expmap_to_rotmat(clip.rotation(f, j))));
       b.motion.insert(b.motion.end(), zyx.begin(), zyx.end());

@@ -65,14 +65,20 @@ Clip clip_from_expmap(const ExpmapSequence& seq, double fps) {
 
 namespace {
 
-// First frame (> 0) where motion column `col` differs from frame 0 by more than print noise,
-// or -1. "Constant" allows exporter noise below 1e-6 relative (BVH files print ~6 digits;
-// e.g. sample.bvh has 3.43 next to -6.7e-15 and 1.4e-12 in the same channel).
+// First frame (> 0) where motion column `col` differs from frame 0 by more than float32 noise,
+// or -1. Exporters compute constant channels in float32 and print them (Blender: %.6f after a
+// chain of float32 matrix products, e.g. 15.735707 then 15.735682, 1.6e-6 relative); float32
+// spacing is 6e-8 relative, so 1e-5 relative leaves room for ~100 rounding steps, and 1e-4
+// absolute (file units) covers values near 0 whose noise comes from the larger numbers they
+// were computed from.
+constexpr double kConstantRelative = 1e-5, kConstantAbsolute = 1e-4;
+
 int64_t first_change(const BvhFile& bvh, int col) {
   if (bvh.frames == 0) return -1;
   const double v0 = bvh.frame(0)[col];
+  const double tolerance = kConstantAbsolute + kConstantRelative * std::fabs(v0);
   for (int64_t f = 1; f < bvh.frames; ++f)
-    if (std::fabs(bvh.frame(f)[col] - v0) > 1e-6 * (1.0 + std::fabs(v0))) return f;
+    if (std::fabs(bvh.frame(f)[col] - v0) > tolerance) return f;
   return -1;
 }
 
@@ -136,6 +142,11 @@ Clip clip_from_bvh(const BvhFile& bvh, std::string* note) {
     c.skeleton.offsets.push_back(rest ? bj.offset : bvh_local_translation(bvh, static_cast<int>(j), 0));
   }
   c.skeleton.validate();
+  // The H3.6M / CMU skeleton's names: the dataset's clip, whose root translation is stored in
+  // 1 / root_scale of the file's (offset) unit.
+  const Skeleton* dataset = dataset_skeleton(c.skeleton.names);
+  c.skeleton.root_scale = dataset ? dataset->root_scale : 1.0;
+  if (dataset) c.skeleton.length_unit = dataset->length_unit;
   const int nj = c.num_joints();
   const Vec3& rest = bvh.joints[static_cast<size_t>(mover)].offset;
   const int mover_parent = bvh.joints[static_cast<size_t>(mover)].parent;
@@ -149,6 +160,8 @@ Clip clip_from_bvh(const BvhFile& bvh, std::string* note) {
       bvh_fk(bvh, f, &world);
       d = mat_vec(world[static_cast<size_t>(mover_parent)], d);
     }
+    if (c.skeleton.root_scale != 1.0)
+      for (double& v : d) v /= c.skeleton.root_scale;
     c.root_position.push_back(d);
     for (int j = 0; j < nj; ++j) c.rotations.push_back(rotmat_to_expmap(transpose(bvh_local_rotation(bvh, j, f))));
   }

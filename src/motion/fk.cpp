@@ -1,6 +1,6 @@
 // The field's forward kinematics (docs/protocols.md §3b, row vectors): one loop over joints in order,
 // p_j = o_j * G_par + p_par, G_j = R_j * G_par, R_j = expmap_to_rotmat_martinez(triplet j).
-// The root gets p_0 = o_0 + root position, G_0 = R_0 (Martinez fkl / LearnTrajDep fkl_torch).
+// The root gets p_0 = o_0 + root_scale * root position, G_0 = R_0 (Martinez fkl / LearnTrajDep fkl_torch).
 #include "motion/fk.hpp"
 
 #include "core/error.hpp"
@@ -18,7 +18,8 @@ std::vector<Vec3> fk_expmap(const Skeleton& s, const double* rotations, const Ve
     const Mat3 rj = expmap_to_rotmat_martinez(r);
     const int par = s.parents[j];
     if (par < 0) {
-      p[j] = {s.offsets[j][0] + root_position[0], s.offsets[j][1] + root_position[1], s.offsets[j][2] + root_position[2]};
+      const double k = s.root_scale;  // root_position in the data's units, offsets in k times them
+      p[j] = {s.offsets[j][0] + k * root_position[0], s.offsets[j][1] + k * root_position[1], s.offsets[j][2] + k * root_position[2]};
       g[j] = rj;
     } else {
       RC_ASSERT(static_cast<size_t>(par) < j, "fk_expmap: parent after child");

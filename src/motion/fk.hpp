@@ -15,7 +15,7 @@ namespace rc::motion {
 // plus the rotated offset o_0, which is zero for both fixed skeletons).
 std::vector<Vec3> fk_expmap(const Skeleton& s, const double* rotations);
 
-// Same, plus a root translation added to every joint.
+// Same, plus a root translation (times s.root_scale, in offset units) added to every joint.
 std::vector<Vec3> fk_expmap(const Skeleton& s, const double* rotations, const Vec3& root_position);
 
 }  // namespace rc::motion

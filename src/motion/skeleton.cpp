@@ -47,6 +47,7 @@ const Skeleton& h36m_skeleton() {
                  {0, 0, 0},           {0, 0, 99.999627},   {0, 100.000188, 0},  {0, 0, 0},
                  {0, 257.077681, 0},  {0, 151.031437, 0},  {0, 278.892924, 0},  {0, 251.728680, 0},
                  {0, 0, 0},           {0, 0, 99.999888},   {0, 137.499922, 0},  {0, 0, 0}};
+    k.length_unit = "mm";
     k.validate();
     return k;
   }();
@@ -79,10 +80,18 @@ const Skeleton& cmu_skeleton() {
         {-3.36431, 0, 0},           {0, 0, 0},                  {-0.73041, 0, 0},             {-0.58887, 0, 0},
         {0, 0, 0},                  {-0.59786, 0, 0.59786}};
     for (const Vec3& o : base) k.offsets.push_back({70.0 * o[0], 70.0 * o[1], 70.0 * o[2]});
+    k.root_scale = 70.0;  // the stored root translation is in the unscaled units
+    k.length_unit = "mm as the field scales CMU (70 x the data's units; root position = 70 x the expmap file's)";
     k.validate();
     return k;
   }();
   return s;
+}
+
+const Skeleton* dataset_skeleton(const std::vector<std::string>& names) {
+  if (names == h36m_skeleton().names) return &h36m_skeleton();
+  if (names == cmu_skeleton().names) return &cmu_skeleton();
+  return nullptr;
 }
 
 const std::vector<int>& h36m_used_joints() {

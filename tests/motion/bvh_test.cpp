@@ -183,9 +183,10 @@ TEST(Bvh, SixChannelsInAnyOrderAndPartialChannelSets) {
   for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(r[i], want[i], 1e-15);
   // Rz(90) Rx(90) maps x -> y, y -> z, z -> x: the bone (1,2,3) becomes (3,1,2).
   EXPECT_LT(dist(bvh_fk(f, 0)[2], {1 + 3, 2 + 1, 3 + 2}), 1e-14);
-  // Position channels on a subset of the axes replace only those axes of the OFFSET.
+  // Position channels on a subset of the axes replace the whole OFFSET, an axis without a
+  // channel at 0 (Blender's importer: BvhBlender.PartialPositionChannelsAsBlenderPlacesThem).
   const BvhFile y = parse_bvh(one_joint_file("2 Yposition Zrotation", "7 0"), "y.bvh");
-  EXPECT_EQ(bvh_local_translation(y, 1, 0), (Vec3{0.5, 7, 0}));
+  EXPECT_EQ(bvh_local_translation(y, 1, 0), (Vec3{0, 7, 0}));
   const BvhFile zx = parse_bvh(one_joint_file("3 Zposition Xrotation Xposition", "-4 0 2.5"), "zx.bvh");
   EXPECT_EQ(bvh_local_translation(zx, 1, 0), (Vec3{2.5, 0, -4}));
   EXPECT_EQ(bvh_fk(zx, 0)[2], (Vec3{3.5, 2, -1}));

@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
+#include "motion/expmap_text.hpp"
 #include "motion/fk.hpp"
 #include "motion/temp_dir.hpp"
 #include "support/paths.hpp"
@@ -280,6 +282,47 @@ TEST(BvhWriterReal, ExpmapToBvhToExpmapKeepsTheRotations) {
     std::cout << rel << ": " << c.frames << " frames, worst rotation-matrix element difference " << worst_rot << ", root " << worst_root
               << "\n";
   }
+}
+
+// The CMU walk of docs/examples as BVH stands on the floor and walks: the root translation is
+// written in the offsets' unit (70 x the expmap file's). Measured over its 150 frames: the
+// lowest foot joint (LeftFoot .. RightToeSite) at y 57.2 .. 100.4 (the toe joint's centre above
+// the sole; leg length ~940), the toe lower in each frame moves a median 1.26 units per frame
+// in the ground plane (90th percentile 3.45) while the hips move 13.3. With the root unscaled
+// the toes are at y -1089 and slide a median 12.2. Bounds: the lowest foot joint within
+// [0, 120] (never under the floor, not more than ~20 above what the data holds); the stance toe
+// slides a median below 2.5 and a 90th percentile below 6 (about twice what is measured and a
+// fifth of the body's speed, so a foot dragged along with the hips fails).
+TEST(BvhWriterReal, CmuWalkStandsOnTheFloorAndDoesNotSkate) {
+  const Clip c = clip_from_expmap(read_expmap_text(rc::testing::source_dir() + "/docs/examples/cmu_walking.txt", 117));
+  const BvhFile b = parse_bvh(format_bvh(bvh_from_clip(c, "w.bvh"), "w.bvh"), "w.bvh");
+  ASSERT_EQ(b.frames, 150);
+  const std::vector<std::string> feet = {"LeftFoot", "LeftToeBase", "LeftToeSite", "RightFoot", "RightToeBase", "RightToeSite"};
+  const int left_toe = b.find("LeftToeBase"), right_toe = b.find("RightToeBase");
+  ASSERT_GE(left_toe, 0);
+  ASSERT_GE(right_toe, 0);
+  double low_min = 1e300, low_max = -1e300;
+  std::vector<double> slide;
+  std::vector<Vec3> p = bvh_fk(b, 0);
+  for (int64_t f = 0; f < b.frames; ++f) {
+    double low = 1e300;
+    for (const std::string& n : feet) low = std::min(low, p[static_cast<size_t>(b.find(n))][1]);
+    low_min = std::min(low_min, low);
+    low_max = std::max(low_max, low);
+    if (f + 1 == b.frames) break;
+    const std::vector<Vec3> q = bvh_fk(b, f + 1);
+    const size_t toe = static_cast<size_t>(p[static_cast<size_t>(left_toe)][1] < p[static_cast<size_t>(right_toe)][1] ? left_toe : right_toe);
+    slide.push_back(std::hypot(q[toe][0] - p[toe][0], q[toe][2] - p[toe][2]));
+    p = q;
+  }
+  std::sort(slide.begin(), slide.end());
+  const double median = slide[slide.size() / 2], p90 = slide[slide.size() * 9 / 10];
+  EXPECT_GE(low_min, 0.0);
+  EXPECT_LE(low_max, 120.0);
+  EXPECT_LT(median, 2.5);
+  EXPECT_LT(p90, 6.0);
+  std::cout << "cmu_walking.bvh: lowest foot joint y " << low_min << " .. " << low_max << ", stance toe slide per frame median " << median
+            << ", 90th percentile " << p90 << "\n";
 }
 
 }  // namespace

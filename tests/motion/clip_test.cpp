@@ -169,6 +169,15 @@ TEST(Clip, BvhPositionChannelsOnNonRootJoints) {
   // Print noise below 1e-6 relative still counts as constant (first frame's value is kept).
   EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.5000001 0 1e-12 0\n", "n.bvh")).skeleton.offsets[1],
             (Vec3{0.5, 0, 0}));
+  // Float32 noise as Blender's exporter prints it (Spine's Xposition 15.735707 then 15.735682 in
+  // an exported file) and 9e-5 absolute near 0 are constant: within 1e-4 + 1e-5 |first value|.
+  EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 6 7 15.735707 90 0 0\n5 6 8 15.735682 0 -0.00009 0\n", "b.bvh")).skeleton.offsets[1],
+            (Vec3{15.735707, 0, 0}));
+  // Just past the bound (1e-4 + 1.5735707e-4 = 2.5735707e-4) it is motion, and refused here.
+  EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 15.735707 90 0 0\n5 6 8 15.735965 0 0 0\n", "m.bvh")); },
+                         {"m.bvh", "varying Xposition", "frame 1: 15.735965"}));
+  EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0 90 0 0\n5 6 8 0.00011 0 0 0\n", "z.bvh")); },
+                         {"z.bvh", "varying Xposition", "frame 1: 0.00011"}));
   // A second moving joint cannot be represented: the error names joint, channel and frame.
   EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.7 0 0 0\n", "v.bvh")); },
                          {"v.bvh", "joint 'A'", "varying Xposition", "frame 1: 0.7, frame 0: 0.5", "joint 'R' already carries"}));
