@@ -37,9 +37,9 @@ endforeach()
 file(GLOB_RECURSE APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 
-# Files allowed to contract a*b+c into FMA (docs/numerics.md).
+# The GEMM micro-kernel's own options (its fused multiply-adds are explicit; docs/numerics.md).
 # Some AVX-512 targets default to 256-bit vectors, which makes the 9x32 kernel block spill.
-set(KERNEL_OPTIONS -ffp-contract=fast)
+set(KERNEL_OPTIONS)
 if(RESCHUNK_NATIVE)
   include(CheckCXXSourceCompiles)
   set(CMAKE_REQUIRED_FLAGS -march=native)

@@ -84,8 +84,9 @@ ifeq ($(WERROR),1)
 endif
 LDLIBS += -pthread
 
-# Files whose inner loops are allowed to contract a*b+c into FMA (docs/numerics.md).
-FMA_SOURCES := src/kernels/gemm_micro.cpp
+# The GEMM micro-kernel, which gets KERNEL_FLAGS (its fused multiply-adds are explicit, and every
+# file is built with -ffp-contract=off: docs/numerics.md).
+KERNEL_SOURCES := src/kernels/gemm_micro.cpp
 
 LIB_SOURCES  := $(sort $(shell find src -name '*.cpp' ! -path 'src/app/*' ! -path 'src/infer/*'))
 # The inference core (src/infer, docs/inference.md): no exceptions, no RTTI, no C++ runtime;
@@ -124,13 +125,13 @@ all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast $(KERNEL_FLAGS),) -c $< -o $@
+	$(CXX) $(CXXFLAGS) $(if $(filter $<,$(KERNEL_SOURCES)),$(KERNEL_FLAGS),) -c $< -o $@
 
 $(BUILD)/obj/src/infer/%.o: CXXFLAGS += $(INFER_FLAGS)
 
 $(BUILD)/obj-infer/%.o: %.cpp
 	@mkdir -p $(dir $@)
-	$(CXX) $(CXXFLAGS) $(INFER_FLAGS) $(if $(filter $<,$(FMA_SOURCES)),-ffp-contract=fast $(KERNEL_FLAGS),) -c $< -o $@
+	$(CXX) $(CXXFLAGS) $(INFER_FLAGS) $(if $(filter $<,$(KERNEL_SOURCES)),$(KERNEL_FLAGS),) -c $< -o $@
 
 $(BUILD)/obj/tests/%.o: CXXFLAGS += -Itests $(GTEST_INCLUDE) $(TEST_OPT)
 

@@ -1,7 +1,7 @@
 // GFLOP/s of the GEMM micro-kernel alone (src/kernels/gemm_micro.cpp) on one block, packed panels
 // in L1, kc = 256, CPU time: how close the register block a target gets comes to the core's
 // arithmetic peak (docs/inference.md "Speed"). Build it with the flags of the build to measure:
-//   g++ -std=c++20 -O3 -ffp-contract=fast [-march=...] -Isrc src/kernels/gemm_micro.cpp \
+//   g++ -std=c++20 -O3 -ffp-contract=off [-march=...] -Isrc src/kernels/gemm_micro.cpp \
 //       data_tools/bench_gemm_micro.cpp -o /tmp/bench_gemm_micro && /tmp/bench_gemm_micro
 #include <cstdio>
 #include <ctime>

@@ -2,7 +2,7 @@
 # Shows that the GEMM micro-kernel's inner loop is vectorised without -march flags, on x86-64
 # (SSE2 baseline), aarch64 (NEON baseline) and armhf with NEON (-mfpu=neon), and with AVX2 but
 # no AVX-512 (-march=x86-64-v3, the 4x16 block: 8 FMAs per k step): compiles
-# src/kernels/gemm_micro.cpp as the Makefile does (-O3 -ffp-contract=fast), disassembles
+# src/kernels/gemm_micro.cpp as the Makefile does (-O3 -ffp-contract=off), disassembles
 # gemm_micro_kernel and counts its packed single-precision multiply/add instructions (one per
 # vector of the 4x8 block and k step: 8 fmla, or 8 mul + 8 add, in the loop). Exit status 1 if a
 # target has none, i.e. its loop is scalar, or if the loop has more than 3 instructions per packed
@@ -24,7 +24,7 @@ VERBOSE=0
 check() {  # name compiler objdump flags packed-regex
     name=$1 cxx=$2 objdump=$3 flags=$4 packed=$5
     if ! command -v "$cxx" >/dev/null 2>&1; then echo "$name: $cxx not installed (skipped)"; return; fi
-    "$cxx" -std=c++20 -O3 -ffp-contract=fast $flags -Isrc -c "$SRC" -o "$TMP/$name.o" || { status=1; return; }
+    "$cxx" -std=c++20 -O3 -ffp-contract=off $flags -Isrc -c "$SRC" -o "$TMP/$name.o" || { status=1; return; }
     "$objdump" -d --no-show-raw-insn "$TMP/$name.o" | awk '/<.*gemm_micro_kernel.*>:/{on=1;next} /^$/{on=0} on' > "$TMP/$name.s"
     awk -v re="$packed" -v out="$TMP/$name.loop" '
         function hex(h,   i, v) { v = 0; h = tolower(h)

@@ -7,9 +7,10 @@
 // step are a pack expansion, not a loop GCC may leave rolled, and the update of C tests
 // first/beta once outside its loops, since a test inside the row loop split its store groups
 // (8 + 4 + 2 + 1 + 1 floats) and that split reached back into the accumulators of the k loop. This
-// is the only file built with -ffp-contract=fast, so `acc += a*b` becomes one fused
-// multiply-add per term where the target has FMA (docs/numerics.md). Each accumulator sums its
-// kc products in ascending p, whatever the block's position in C.
+// file, like every other, is built with -ffp-contract=off: each multiply-add is written as
+// madd(), fused exactly where the target has a single-precision FMA instruction
+// (docs/numerics.md), so the rounding does not depend on what the compiler vectorises. Each
+// accumulator sums its kc products in ascending p, whatever the block's position in C.
 //
 // 32-bit ARM with NEON: GCC does not vectorise float arithmetic there without
 // -funsafe-math-optimizations (NEON flushes denormals to zero), which this project never uses; an
@@ -29,18 +30,28 @@
 namespace rc::kernels::detail {
 namespace {
 
+// a * b + c: one rounding where the target has a fused single-precision multiply-add
+// (__FP_FAST_FMAF: x86-64 with FMA, AArch64, Cortex-M4/M7/M55; s390x has one but GCC does not
+// say so), two elsewhere (x86-64 baseline, 32-bit ARM with VFPv3). The builtin, not std::fma: it
+// stays one instruction under -ffreestanding, where std::fma would call libm.
+#if defined(__FP_FAST_FMAF) || defined(__s390x__)
+inline float madd(float a, float b, float c) { return __builtin_fmaf(a, b, c); }
+#else
+inline float madd(float a, float b, float c) { return a * b + c; }
+#endif
+
 // acc[I][j] += a(I) * b[j] for every row I of the block: one k step. `a(I)` is row I's A value
 // of the step (from the packed panel, or from A's own rows, see gemm_micro_kernel_rows).
 template <int MR, int NR, class AValue, std::size_t... I>
 inline void block_step(float (&acc)[MR][NR], AValue a, const float* __restrict b, std::index_sequence<I...>) {
   auto row = [&](float (&r)[NR], float ai) {
-    for (int j = 0; j < NR; ++j) r[j] += ai * b[j];
+    for (int j = 0; j < NR; ++j) r[j] = madd(ai, b[j], r[j]);
   };
   (row(acc[I], a(I)), ...);
 }
 
-// The first k step: acc[I][j] = 0 + a[I] * b[j], the value block_step gives on zeroed
-// accumulators (0.0f + x keeps the sign rule of a zero start: +0 + -0 is +0). Used for the 9x32
+// The first k step: acc[I][j] = madd(a[I], b[j], 0), the value block_step gives on zeroed
+// accumulators (a +0 addend keeps the sign rule of a zero start: +0 + -0 is +0). Used for the 9x32
 // AVX-512 block only: there `acc = {}` became a 1152-byte memset call per block, with the
 // accumulators loaded back from the stack (5-8% of the samples of a batch-128 inference profile,
 // whose adjacency products have kc = 63; about 2% of a training step). On the 4x8 blocks (x86-64
@@ -48,7 +59,7 @@ inline void block_step(float (&acc)[MR][NR], AValue a, const float* __restrict b
 template <int MR, int NR, class AValue, std::size_t... I>
 inline void block_first_step(float (&acc)[MR][NR], AValue a, const float* __restrict b, std::index_sequence<I...>) {
   auto row = [&](float (&r)[NR], float ai) {
-    for (int j = 0; j < NR; ++j) r[j] = 0.0f + ai * b[j];
+    for (int j = 0; j < NR; ++j) r[j] = madd(ai, b[j], 0.0f);
   };
   (row(acc[I], a(I)), ...);
 }
@@ -59,13 +70,13 @@ inline void update_c(const float (&acc)[MR][NR], float* __restrict c, int64_t ld
                      bool first) {
   if (!first) {
     for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) c[i * ldc + j] += alpha * acc[i][j];
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] = madd(alpha, acc[i][j], c[i * ldc + j]);
   } else if (beta == 0.0f) {  // BLAS: C's old contents (even NaN) are ignored
     for (int i = 0; i < MR; ++i)
       for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j];
   } else {
     for (int i = 0; i < MR; ++i)
-      for (int j = 0; j < NR; ++j) c[i * ldc + j] = alpha * acc[i][j] + beta * c[i * ldc + j];
+      for (int j = 0; j < NR; ++j) c[i * ldc + j] = madd(alpha, acc[i][j], beta * c[i * ldc + j]);
   }
 }
 
