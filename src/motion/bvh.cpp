@@ -330,15 +330,9 @@ class Parser {
           cur_.fail_at(line, col, "expected " + std::to_string(c) + " values on motion line " + std::to_string(f + 1) +
                                       ", found more (extra value " + quoted(tok) + ")");
         double v = 0.0;
-        if (!parse_finite_double(tok, &v)) {
-          const std::string s(tok);
-          char* e = nullptr;
-          v = std::strtod(s.c_str(), &e);
-          const bool numeric = !s.empty() && e == s.c_str() + s.size();
-          if (!numeric || !allow_nonfinite_)
-            cur_.fail_at(line, col, "expected a finite number (frame " + std::to_string(f + 1) + ", channel " + std::to_string(k + 1) +
-                                        "), found " + quoted(tok));
-        }
+        if (!parse_finite_double(tok, &v) && !(allow_nonfinite_ && parse_any_double(tok, &v)))
+          cur_.fail_at(line, col, "expected a finite number (frame " + std::to_string(f + 1) + ", channel " + std::to_string(k + 1) +
+                                      "), found " + quoted(tok));
         row[k++] = v;
       }
       if (k != c)

@@ -18,13 +18,6 @@ namespace rc::motion {
 
 namespace {
 
-std::string_view trim(std::string_view s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
-  return s.substr(b, e - b);
-}
-
 bool valid_name(std::string_view s) {
   if (s.empty()) return false;
   for (char c : s)
@@ -38,10 +31,10 @@ std::vector<std::string_view> split(std::string_view line) {
   while (true) {
     const size_t c = line.find(',', p);
     if (c == std::string_view::npos) {
-      out.push_back(trim(line.substr(p)));
+      out.push_back(trim_blanks(line.substr(p)));
       return out;
     }
-    out.push_back(trim(line.substr(p, c - p)));
+    out.push_back(trim_blanks(line.substr(p, c - p)));
     p = c + 1;
   }
 }
@@ -68,7 +61,7 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
     pos = end + 1;
     ++line_no;
     const std::string where = name + ":" + std::to_string(line_no);
-    if (trim(line).empty()) rc::fail(where + ": empty line, expected " + (header ? "a header of column names" : "a row of numbers"));
+    if (trim_blanks(line).empty()) rc::fail(where + ": empty line, expected " + (header ? "a header of column names" : "a row of numbers"));
     const std::vector<std::string_view> fields = split(line);
     if (header) {
       for (size_t i = 0; i < fields.size(); ++i) {
@@ -87,15 +80,9 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
                " (the header's count)");
     for (size_t i = 0; i < fields.size(); ++i) {
       double v = 0.0;
-      if (!parse_finite_double(fields[i], &v)) {
-        const std::string s(fields[i]);
-        char* e = nullptr;
-        v = std::strtod(s.c_str(), &e);
-        const bool numeric = !s.empty() && e == s.c_str() + s.size();
-        if (!numeric || !allow_nonfinite)
-          rc::fail(where + ": column " + core::quote_untrusted(t.columns[i]) + " is " + core::quote_untrusted(s) +
-                   ", expected a finite number");
-      }
+      if (!parse_finite_double(fields[i], &v) && !(allow_nonfinite && parse_any_double(fields[i], &v)))
+        rc::fail(where + ": column " + core::quote_untrusted(t.columns[i]) + " is " + core::quote_untrusted(fields[i]) +
+                 ", expected a finite number");
       t.data.push_back(v);
     }
     ++t.rows;

@@ -17,13 +17,6 @@ namespace rc::motion {
 
 namespace {
 
-std::string_view trim(std::string_view s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
-  return s.substr(b, e - b);
-}
-
 std::string show(std::string_view tok) { return core::quote_untrusted(tok); }
 
 ExpmapSequence parse(const std::string& text, const std::string& path, int64_t expected_values,
@@ -43,14 +36,14 @@ ExpmapSequence parse(const std::string& text, const std::string& path, int64_t e
     pos = end + 1;
     ++line_no;
     const std::string where = path + ":" + std::to_string(line_no);
-    if (trim(line).empty()) rc::fail(where + ": empty line, expected " + (seq.values_per_frame > 0 ? std::to_string(seq.values_per_frame) : std::string("comma-separated")) + " values");
+    if (trim_blanks(line).empty()) rc::fail(where + ": empty line, expected " + (seq.values_per_frame > 0 ? std::to_string(seq.values_per_frame) : std::string("comma-separated")) + " values");
     int64_t count = 0;
     size_t p = 0;
     while (true) {
       size_t comma = line.find(',', p);
       const bool last = comma == std::string_view::npos;
       if (last) comma = line.size();
-      const std::string_view tok = trim(line.substr(p, comma - p));
+      const std::string_view tok = trim_blanks(line.substr(p, comma - p));
       ++count;
       if (tok.empty())
         rc::fail(where + ": value " + std::to_string(count) + " is empty" + (last ? " (trailing comma?)" : " (two commas in a row?)"));
@@ -60,10 +53,7 @@ ExpmapSequence parse(const std::string& text, const std::string& path, int64_t e
           rc::fail(where + ": value " + std::to_string(count) + " is " + show(tok) + ", expected a finite number");
         }
         // Lenient mode (inspection): keep NaN/Inf, still refuse text that is not a number.
-        const std::string t(tok);
-        char* e = nullptr;
-        v = std::strtod(t.c_str(), &e);
-        if (e != t.c_str() + t.size()) rc::fail(where + ": value " + std::to_string(count) + " is " + show(tok) + ", expected a number");
+        if (!parse_any_double(tok, &v)) rc::fail(where + ": value " + std::to_string(count) + " is " + show(tok) + ", expected a number");
       }
       seq.data.push_back(v);
       if (last) break;

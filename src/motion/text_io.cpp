@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -28,6 +29,23 @@ bool parse_finite_double(std::string_view token, double* out) {
   if (!std::isfinite(v)) return false;
   *out = v;
   return true;
+}
+
+bool parse_any_double(std::string_view token, double* out) {
+  if (token.empty()) return false;
+  const std::string s(token);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) return false;
+  *out = v;
+  return true;
+}
+
+std::string_view trim_blanks(std::string_view s) {
+  size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+  return s.substr(b, e - b);
 }
 
 }  // namespace rc::motion

@@ -1,5 +1,5 @@
-// Helpers shared by the motion readers: whole-file reading and a strict number parser (end
-// pointer, finiteness checked). The writers write through io::write_file_atomic
+// Helpers shared by the motion readers: whole-file reading, a strict number parser (end
+// pointer, finiteness checked), its lenient twin and blank trimming. The writers write through io::write_file_atomic
 // (io/atomic_file.hpp), so a failed write never leaves a partial output.
 // Standard library only; no memory mapping.
 #pragma once
@@ -15,5 +15,10 @@ std::string read_text_file(const std::string& path);
 // Parses the whole token as a finite double (decimal or exponent notation; no leading or
 // trailing garbage). Returns false if it is not one.
 bool parse_finite_double(std::string_view token, double* out);
+// The readers' lenient mode (inspection): the whole token as any number strtod reads, NaN and
+// Inf included. Returns false if it is not one.
+bool parse_any_double(std::string_view token, double* out);
+// `s` without leading and trailing blanks (space, tab, carriage return).
+std::string_view trim_blanks(std::string_view s);
 
 }  // namespace rc::motion
