@@ -41,7 +41,7 @@ Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
 // else the first joint (file order) with a varying one ("the mover"; *note then says so, for
 // stderr). The mover keeps its OFFSET (rest pose) as offset and root_position[f] is its
 // displacement from it, in world axes; every other joint's translation must be constant (up to
-// float32 noise: 1e-4 + 1e-5 |first value|, file units) and becomes its offset. A varying one elsewhere is refused naming
+// float32 noise: 1e-4 + 1e-5 x the file's largest |position channel|, file units) and becomes its offset. A varying one elsewhere is refused naming
 // joint, channel and frame, as is a second ROOT. fk_expmap(clip) then gives bvh_fk's positions
 // for the mover and its descendants (all joints when the mover is the ROOT); joints above a
 // non-root mover move with it.

@@ -169,15 +169,19 @@ TEST(Clip, BvhPositionChannelsOnNonRootJoints) {
   // Print noise below 1e-6 relative still counts as constant (first frame's value is kept).
   EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.5000001 0 1e-12 0\n", "n.bvh")).skeleton.offsets[1],
             (Vec3{0.5, 0, 0}));
-  // Float32 noise as Blender's exporter prints it (Spine's Xposition 15.735707 then 15.735682 in
-  // an exported file) and 9e-5 absolute near 0 are constant: within 1e-4 + 1e-5 |first value|.
+  // Float32 noise as Blender's exporter prints it is constant: within 1e-4 + 1e-5 S, S the
+  // file's largest |position channel|. Spine's Xposition 15.735707 then 15.735682 (S = 15.74):
   EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 6 7 15.735707 90 0 0\n5 6 8 15.735682 0 -0.00009 0\n", "b.bvh")).skeleton.offsets[1],
             (Vec3{15.735707, 0, 0}));
-  // Just past the bound (1e-4 + 1.5735707e-4 = 2.5735707e-4) it is motion, and refused here.
+  // LHipJoint's 0 offset under a root at y ~1250 (S = 1250.5: bound 0.0126), -1.3e-05 then 0.000267:
+  EXPECT_EQ(clip_from_bvh(parse_bvh(base + "5 1250 7 0 90 -0.000013 0\n5 1250.5 8 0 0 0.000267 0\n", "l.bvh")).skeleton.offsets[1],
+            (Vec3{0, -0.000013, 0}));
+  // Just past the bound (1e-4 + 1.5735707e-4 = 2.5735707e-4) it is motion, and refused here;
+  // so is a 2e-4 change in a file whose largest position is 8 (bound 1.8e-4).
   EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 15.735707 90 0 0\n5 6 8 15.735965 0 0 0\n", "m.bvh")); },
                          {"m.bvh", "varying Xposition", "frame 1: 15.735965"}));
-  EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0 90 0 0\n5 6 8 0.00011 0 0 0\n", "z.bvh")); },
-                         {"z.bvh", "varying Xposition", "frame 1: 0.00011"}));
+  EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0 90 0 0\n5 6 8 0.0002 0 0 0\n", "z.bvh")); },
+                         {"z.bvh", "varying Xposition", "frame 1: 2e-04"}));
   // A second moving joint cannot be represented: the error names joint, channel and frame.
   EXPECT_TRUE(fails_with([&] { clip_from_bvh(parse_bvh(base + "5 6 7 0.5 90 0 0\n5 6 8 0.7 0 0 0\n", "v.bvh")); },
                          {"v.bvh", "joint 'A'", "varying Xposition", "frame 1: 0.7, frame 0: 0.5", "joint 'R' already carries"}));
