@@ -6,7 +6,7 @@ namespace rc::app {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"bench", "measure GEMM, training-step and inference speed", cmd_bench},
-      {"convert", "convert a motion clip (expmap text, BVH, CSV) to expmap text or CSV", cmd_convert},
+      {"convert", "convert a motion clip (expmap text, BVH, CSV) to BVH, expmap text or CSV", cmd_convert},
       {"fk", "joint positions of every BVH frame as CSV", cmd_fk},
       {"inspect", "summarise a motion file: joints, frames, rates, value ranges, NaNs", cmd_inspect},
       {"eval", "score a model on a test protocol (tables + JSON)", cmd_eval},

@@ -38,7 +38,7 @@ std::string format_of_extension(const std::string& ext) {
 }  // namespace
 
 int cmd_convert(const Args& args) {
-  Flags flags("reschunk convert");
+  Flags flags("reschunk convert", Flags::Model::none);
   flags.add("in", "input clip: .txt (expmap text, 99 or 117 values), .bvh or .csv");
   flags.add("out", "output file: .bvh, .txt (expmap text) or .csv; the extension picks the format");
   flags.add("to", "output format bvh, expmap or csv, for an --out name without one of those extensions", std::string());

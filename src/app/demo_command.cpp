@@ -74,15 +74,15 @@ int cmd_demo(const Args& args) {
   if (flags.has("lr")) cfg.train.lr = flags.number("lr");
   if (flags.has("hidden")) {
     const int64_t h = flags.integer("hidden");
-    if (h < 1 || h > model::kMaxWidth) fail("reschunk demo: --hidden must be in [1, " + std::to_string(model::kMaxWidth) + "], got " + std::to_string(h));
+    if (h < 1 || h > model::kMaxWidth) fail("--hidden must be in [1, " + std::to_string(model::kMaxWidth) + "], got " + std::to_string(h));
     cfg.model.hidden = static_cast<int>(h);
   }
   if (flags.has("seed")) {
     const int64_t s = flags.integer("seed");
-    if (s < 0) fail("reschunk demo: --seed must be >= 0");
+    if (s < 0) fail("--seed must be >= 0");
     cfg.train.seed = static_cast<uint64_t>(s);
   }
-  if (cfg.train.max_steps < 1) fail("reschunk demo: --steps must be >= 1");
+  if (cfg.train.max_steps < 1) fail("--steps must be >= 1");
   run::validate_train_options(cfg.train, "reschunk demo: ");
   cfg.model.validate(cfg.train.batch, /*training=*/true);
 

@@ -52,9 +52,9 @@ int cmd_eval(const Args& args) {
     metrics.push_back(eval::parse_metric(m));
     eval::check_protocol_metric(protocol, metrics.back());
   }
-  if (metrics.empty()) fail("reschunk eval: --metric is empty");
+  if (metrics.empty()) fail("--metric is empty");
   const int64_t batch = flags.integer("batch");
-  if (batch < 0 || batch > 4096) fail("reschunk eval: --batch must be in [0, 4096], got " + std::to_string(batch));
+  if (batch < 0 || batch > 4096) fail("--batch must be in [0, 4096], got " + std::to_string(batch));
   auto predictor = eval::make_predictor(flags.str("model"), dataset);
 
   const std::string dir = eval::resolve_data_dir(flags.str("data"), dataset);

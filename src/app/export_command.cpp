@@ -41,9 +41,9 @@ int cmd_export(const Args& args) {
   if (!flags.parse(args)) return 0;
   const std::string format = flags.str("format");
   if (format != "tns" && format != "npz" && format != "blob" && format != "c-array")
-    fail("reschunk export: --format must be tns, npz, blob or c-array, got " + core::quote_untrusted(format));
+    fail("--format must be tns, npz, blob or c-array, got " + core::quote_untrusted(format));
   const std::string bn = flags.str("batchnorm");
-  if (bn != "fold" && bn != "keep") fail("reschunk export: --batchnorm must be fold or keep, got " + core::quote_untrusted(bn));
+  if (bn != "fold" && bn != "keep") fail("--batchnorm must be fold or keep, got " + core::quote_untrusted(bn));
   const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   if (format == "blob" || format == "c-array") {
     const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);
@@ -79,7 +79,7 @@ int cmd_import(const Args& args) {
   flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
   const std::string tns = flags.str("tns"), npz = flags.str("npz");
-  if (tns.empty() == npz.empty()) fail("reschunk import: pass one of --tns FILE or --npz FILE");
+  if (tns.empty() == npz.empty()) fail("pass one of --tns FILE or --npz FILE");
   const core::Bundle b = tns.empty() ? io::read_npz(npz) : io::read_tns(tns);
   const core::Bundle f = run::import_from_bundle(b, flags.str("config"), flags.str("prefix"));
   io::write_checkpoint_file(flags.str("out"), f);

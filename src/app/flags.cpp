@@ -1,6 +1,7 @@
 // Implementation of the shared flag parser (see flags.hpp).
 #include "app/flags.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -14,10 +15,51 @@
 
 namespace rc::app {
 
-Flags::Flags(std::string command) : command_(std::move(command)) {
-  add("memory-limit",
-      "refuse model configurations whose estimated memory (model + one batch) exceeds this many GiB; 0 = no limit "
-      "(default: the machine's physical memory)");
+Flags::Flags(std::string command, Model model) : command_(std::move(command)) {
+  if (model == Model::builds)
+    add("memory-limit",
+        "refuse model configurations whose estimated memory (model + one batch) exceeds this many GiB; 0 = no limit "
+        "(default: the machine's physical memory)");
+}
+
+namespace {
+
+// Levenshtein distance (insert, delete, substitute: 1 each).
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+size_t common_start(const std::string& a, const std::string& b) {
+  size_t n = 0;
+  while (n < a.size() && n < b.size() && a[n] == b[n]) ++n;
+  return n;
+}
+
+}  // namespace
+
+std::string Flags::nearest_flag(const std::string& name) const {
+  std::string best;
+  size_t best_d = std::max<size_t>(2, name.size() / 2) + 1, best_start = 0;
+  for (const std::string& known : order_) {  // ties: the longer common start, then the first declared
+    const size_t d = edit_distance(name, known), start = common_start(name, known);
+    if (d < best_d || (d == best_d && !best.empty() && start > best_start)) {
+      best_d = d;
+      best_start = start;
+      best = known;
+    }
+  }
+  return best;
 }
 
 void Flags::add(const std::string& name, const std::string& help, std::optional<std::string> def) {
@@ -51,28 +93,32 @@ bool Flags::parse(const std::vector<std::string>& args) {
         name = name.substr(0, eq);
       }
       auto it = specs_.find(name);
-      if (it == specs_.end()) fail(command_ + ": unknown flag " + core::quote_untrusted("--" + name) + " (see --help)");
+      if (it == specs_.end()) {
+        const std::string near = nearest_flag(name);
+        fail("unknown flag " + core::quote_untrusted("--" + name) + (near.empty() ? std::string() : "; did you mean --" + near + "?") +
+             " (see --help)");
+      }
       if (it->second.is_bool) {
-        if (value) fail(command_ + ": flag --" + name + " takes no value");
+        if (value) fail("flag --" + name + " takes no value");
         values_.insert_or_assign(name, std::string(1, '1'));  // (not = "1": GCC 12 -Wrestrict false positive)
         continue;
       }
       if (!value) {
-        if (i + 1 >= args.size()) fail(command_ + ": flag --" + name + " needs a value");
+        if (i + 1 >= args.size()) fail("flag --" + name + " needs a value");
         value = args[++i];
       }
       values_[name] = *value;
       continue;
     }
-    if (next_positional >= positional_.size()) fail(command_ + ": unexpected argument " + core::quote_untrusted(arg) + " (see --help)");
+    if (next_positional >= positional_.size()) fail("unexpected argument " + core::quote_untrusted(arg) + " (see --help)");
     values_[positional_[next_positional++].first] = arg;
   }
   for (size_t p = next_positional; p < positional_.size(); ++p) {
-    if (positional_[p].second) fail(command_ + ": missing argument " + positional_[p].first + " (see --help)");
+    if (positional_[p].second) fail("missing argument " + positional_[p].first + " (see --help)");
   }
   if (values_.count("memory-limit")) {
     const double gib = number("memory-limit");
-    if (gib < 0 || gib > 1e9) fail(command_ + ": --memory-limit expects GiB in [0, 1e9], got " + core::quote_untrusted(values_["memory-limit"]));
+    if (gib < 0 || gib > 1e9) fail("--memory-limit expects GiB in [0, 1e9], got " + core::quote_untrusted(values_["memory-limit"]));
     model::set_memory_limit(static_cast<uint64_t>(gib * 1073741824.0));
   }
   return true;
@@ -88,7 +134,7 @@ std::string Flags::str(const std::string& name) const {
   if (auto it = values_.find(name); it != values_.end()) return it->second;
   auto spec = specs_.find(name);
   if (spec != specs_.end() && spec->second.def) return *spec->second.def;
-  fail(command_ + ": missing required flag --" + name + " (see --help)");
+  fail("missing required flag --" + name + " (see --help)");
 }
 
 int64_t Flags::integer(const std::string& name) const {
@@ -97,7 +143,7 @@ int64_t Flags::integer(const std::string& name) const {
   char* end = nullptr;
   const long long v = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || errno == ERANGE) {
-    fail(command_ + ": --" + name + " expects an integer, got " + core::quote_untrusted(text));
+    fail("--" + name + " expects an integer, got " + core::quote_untrusted(text));
   }
   return v;
 }
@@ -105,7 +151,7 @@ int64_t Flags::integer(const std::string& name) const {
 int64_t Flags::integer(const std::string& name, int64_t min, int64_t max) const {
   const int64_t v = integer(name);
   if (v < min || v > max)
-    fail(command_ + ": --" + name + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(v));
+    fail("--" + name + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(v));
   return v;
 }
 
@@ -115,7 +161,7 @@ double Flags::number(const std::string& name) const {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    fail(command_ + ": --" + name + " expects a finite number, got " + core::quote_untrusted(text));
+    fail("--" + name + " expects a finite number, got " + core::quote_untrusted(text));
   }
   return v;
 }
@@ -131,7 +177,7 @@ std::string Flags::help() const {
   for (const auto& name : order_) {
     const Spec& s = specs_.at(name);
     out << "  --" << name << (s.is_bool ? "" : " VALUE") << "\n      " << s.help;
-    if (s.def) out << " (default: " << *s.def << ")";
+    if (s.def && !s.def->empty()) out << " (default: " << *s.def << ")";  // an empty default: the help says what absence means
     out << "\n";
   }
   return out.str();

@@ -16,9 +16,12 @@ namespace rc::app {
 
 class Flags {
  public:
-  // `command` is used in error messages ("reschunk eval: ..."). Every command also accepts
-  // --memory-limit GIB (declared here): parse() applies it to model::set_memory_limit.
-  explicit Flags(std::string command);
+  // Whether the command builds a model: such commands also accept --memory-limit GIB
+  // (declared here; parse() applies it to model::set_memory_limit).
+  enum class Model { builds, none };
+  // `command` is the usage line's name ("reschunk eval"); error messages do not repeat it (the
+  // program prefixes "reschunk eval: error: ").
+  explicit Flags(std::string command, Model model = Model::builds);
 
   // Declarations: name without dashes, help text, default (empty = required/absent).
   void add(const std::string& name, const std::string& help, std::optional<std::string> def = std::nullopt);
@@ -38,6 +41,9 @@ class Flags {
   double number(const std::string& name) const;        // finite double
   bool flag(const std::string& name) const;            // boolean flags
   std::string help() const;
+  // The declared flag nearest to `name` by edit distance, if it is close enough to be a typo
+  // (at most max(2, half of `name`'s length) edits), else "".
+  std::string nearest_flag(const std::string& name) const;
 
  private:
   struct Spec {

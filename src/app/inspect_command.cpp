@@ -199,7 +199,7 @@ int inspect_tns(const std::string& path) {
 }  // namespace
 
 int cmd_inspect(const Args& args) {
-  Flags flags("reschunk inspect");
+  Flags flags("reschunk inspect", Flags::Model::none);
   flags.add_positional("FILE", "motion file: .txt (expmap text), .bvh or .csv; checkpoint (.ckpt), tns bundle (.tns) "
                                "or weights blob (.rcb, version 1 or 2: config, BatchNorm kept or folded, sizes, checksum, arena, tensors)");
   if (!flags.parse(args)) return 0;
@@ -215,7 +215,7 @@ int cmd_inspect(const Args& args) {
   if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
   if (has_suffix(path, ".csv")) return inspect_csv(path);
   if (has_suffix(path, ".txt")) return inspect_expmap(path);
-  fail("reschunk inspect: " + core::shown_path(path) + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt, .tns or .rcb");
+  fail("" + core::shown_path(path) + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt, .tns or .rcb");
 }
 
 }  // namespace rc::app

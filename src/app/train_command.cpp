@@ -64,7 +64,7 @@ std::string dataset_of(const Flags& flags) {
     for (const auto& kv : io::read_key_value_file(flags.str("config")))
       if (kv.key == "dataset") return kv.value;
   }
-  fail("reschunk train: --dataset is required (h36m, cmu or synthetic)");
+  fail("--dataset is required (h36m, cmu or synthetic)");
 }
 
 void apply_flags(const Flags& flags, run::RunConfig& cfg) {
@@ -76,7 +76,7 @@ void apply_flags(const Flags& flags, run::RunConfig& cfg) {
   if (flags.has("lr")) t.lr = flags.number("lr");
   if (flags.has("seed")) {
     const int64_t s = flags.integer("seed");
-    if (s < 0) fail("reschunk train: --seed must be >= 0");
+    if (s < 0) fail("--seed must be >= 0");
     t.seed = static_cast<uint64_t>(s);
   }
   if (flags.has("max-steps")) t.max_steps = flags.integer("max-steps");
@@ -87,7 +87,7 @@ void apply_flags(const Flags& flags, run::RunConfig& cfg) {
   if (flags.has("log-every")) t.log_every = flags.integer("log-every");
   if (t.max_steps < 0 || t.val_samples < 0 || t.steps_per_epoch < 0 || t.checkpoint_every < 0 || t.log_every < 1 ||
       t.time_limit_s < 0)
-    fail("reschunk train: --max-steps, --val-samples, --steps-per-epoch, --checkpoint-every, --time-limit must be >= 0 and --log-every >= 1");
+    fail("--max-steps, --val-samples, --steps-per-epoch, --checkpoint-every, --time-limit must be >= 0 and --log-every >= 1");
   run::validate_train_options(t, "reschunk train: ");
 }
 
@@ -123,13 +123,13 @@ int cmd_train(const Args& args) {
   core::Bundle ckpt;
   const std::string last = (std::filesystem::path(run_dir) / "last.ckpt").string();
   if (resume) {
-    if (!std::filesystem::exists(last)) fail("reschunk train --resume: no checkpoint " + core::shown_path(last));
+    if (!std::filesystem::exists(last)) fail("--resume: no checkpoint " + core::shown_path(last));
     ckpt = io::read_checkpoint_file(last);
     cfg = run::checkpoint_config(ckpt);
     if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
   } else {
     if (std::filesystem::exists(last))
-      fail("reschunk train: " + last + " exists; pass --resume to continue that run or choose another --out");
+      fail("" + last + " exists; pass --resume to continue that run or choose another --out");
     cfg = run::default_run_config(dataset_of(flags));
     if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
   }

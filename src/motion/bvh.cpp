@@ -456,10 +456,10 @@ std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame, std::vector<Mat3>* w
 
 std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame) { return bvh_fk(bvh, frame, nullptr); }
 
-void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path) {
+std::string format_bvh_positions_csv(const BvhFile& bvh, const std::string& what) {
   for (const BvhJoint& j : bvh.joints)
     if (j.name.find_first_of(",\"\n\r") != std::string::npos)
-      rc::fail(out_path + ": joint name " + core::quote_untrusted(j.name) + " contains a comma, quote or line break; cannot write CSV");
+      rc::fail(what + ": joint name " + core::quote_untrusted(j.name) + " contains a comma, quote or line break; cannot write CSV");
   std::string out = "frame,joint,x,y,z\n";
   out.reserve(static_cast<size_t>(bvh.frames) * bvh.joints.size() * 64 + 32);
   for (int64_t f = 0; f < bvh.frames; ++f) {
@@ -475,7 +475,11 @@ void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path) {
       out += '\n';
     }
   }
-  io::write_file_atomic(out_path, out);
+  return out;
+}
+
+void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path) {
+  io::write_file_atomic(out_path, format_bvh_positions_csv(bvh, out_path));
 }
 
 }  // namespace rc::motion

@@ -76,9 +76,11 @@ TEST(FkCommand, BadInputFailsWithoutOutput) {
   EXPECT_NE(r.output.find(in + ":21:16:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("expected 9 values on motion line 3, found 8"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
+  // Without --out (CSV to stdout) the same error, and nothing but the error is printed.
   const auto m = rc::testing::run_reschunk(t, {"fk", "--bvh", in});
   EXPECT_EQ(m.status, 2);
-  EXPECT_NE(m.output.find("--out"), std::string::npos) << m.output;
+  EXPECT_EQ(m.output.find("reschunk fk: error: " + in + ":21:16:"), 0u) << m.output;
+  EXPECT_EQ(m.output.find("frame,joint"), std::string::npos) << m.output;
 }
 
 }  // namespace
