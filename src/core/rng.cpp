@@ -37,6 +37,8 @@ inline uint64_t mask_for(uint64_t v) {
 
 }  // namespace
 
+uint64_t splitmix64_first(uint64_t seed) { return splitmix64(seed); }
+
 Rng::Rng(uint64_t seed) {
   uint64_t x = seed;
   for (auto& word : s_) word = splitmix64(x);

@@ -10,7 +10,7 @@
 //     bernoulli(p)  uniform() < p
 //   NumpyRandomState: MT19937 with init_genrand(seed) (std::mt19937 is exactly that generator)
 //     and numpy's legacy RandomState.randint(low, high) masked-rejection algorithm
-//     (spec: evaluation protocols, section 2).
+//     (docs/protocols.md §2).
 #pragma once
 
 #include <array>
@@ -18,6 +18,10 @@
 #include <random>
 
 namespace rc::core {
+
+// The first output of splitmix64 started at `seed` (docs/rng.md): a well-mixed seed derived from
+// another, e.g. one per random stream of a training run.
+uint64_t splitmix64_first(uint64_t seed);
 
 class Rng {
  public:

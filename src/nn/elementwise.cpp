@@ -62,8 +62,6 @@ bool dropout_active(float p, bool training) {
   return true;
 }
 
-float dropout_keep_scale(float p) { return 1.0f / (1.0f - p); }
-
 kernels::DropoutKey draw_dropout_key(float p, core::Rng& rng) { return kernels::make_dropout_key(rng.next_u64(), p); }
 
 core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng) {

@@ -23,8 +23,6 @@ ad::Var dropout_with_mask(const ad::Var& x, const core::Tensor& mask);
 core::Tensor dropout_mask(const core::Shape& shape, float p, bool training, core::Rng& rng);
 // Is dropout active (train and p > 0)? Throws rc::Error unless p is in [0, 1).
 bool dropout_active(float p, bool training);
-// The kept elements' scale 1/(1-p), the same float dropout_draw_mask writes.
-float dropout_keep_scale(float p);
 // The key of one mask (one rng.next_u64()), as dropout and dropout_mask draw it; p in (0, 1).
 kernels::DropoutKey draw_dropout_key(float p, core::Rng& rng);
 

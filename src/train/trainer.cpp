@@ -2,10 +2,10 @@
 #include "train/trainer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <ostream>
@@ -15,6 +15,7 @@
 #include "autodiff/var.hpp"
 #include "core/error.hpp"
 #include "core/quote.hpp"
+#include "core/rng.hpp"
 #include "run/checkpoint.hpp"
 #include "train/loss_log.hpp"
 #include "train/loss_plot.hpp"
@@ -26,24 +27,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-uint64_t splitmix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-uint64_t bits_of(double v) {
-  uint64_t b;
-  std::memcpy(&b, &v, 8);
-  return b;
-}
-double double_of(uint64_t b) {
-  double v;
-  std::memcpy(&v, &b, 8);
-  return v;
-}
 
 constexpr uint64_t kValidationSeed = 0x76616C6964ull;  // fixed: every epoch scores the same sub-windows
 
@@ -78,8 +61,8 @@ std::string g4(double v) {
 // ---- Trainer ----------------------------------------------------------------------------------
 
 Trainer::Trainer(const run::RunConfig& cfg, const TrainData& data)
-    : cfg_(cfg), data_(&data), noise_rng_(splitmix(cfg.train.seed ^ 0x6E6F697365ull)),
-      sampler_seed_(splitmix(cfg.train.seed ^ 0x73616D706C6572ull)), early_(cfg.train.patience) {
+    : cfg_(cfg), data_(&data), noise_rng_(core::splitmix64_first(cfg.train.seed ^ 0x6E6F697365ull)),
+      sampler_seed_(core::splitmix64_first(cfg.train.seed ^ 0x73616D706C6572ull)), early_(cfg.train.patience) {
   run::validate_train_options(cfg_.train, "training options: ");
   cfg_.model.validate(cfg_.train.batch, /*training=*/true);
   model_ = std::make_unique<model::ResChunk>(cfg_.model, cfg_.train.seed);
@@ -199,8 +182,8 @@ core::Bundle Trainer::save() const {
   f.set_u64("sampler/fingerprint", {sampler_fingerprint()});
   f.set_i64_scalar("progress/step", steps_);
   f.set_i64_scalar("progress/steps_per_epoch", steps_per_epoch_);
-  f.set_u64("progress/elapsed_s", {bits_of(elapsed_s_)});
-  f.set_u64("early_stopping/best", {bits_of(early_.best())});
+  f.set_u64("progress/elapsed_s", {std::bit_cast<uint64_t>(elapsed_s_)});
+  f.set_u64("early_stopping/best", {std::bit_cast<uint64_t>(early_.best())});
   f.set_i64_scalar("early_stopping/best_epoch", early_.best_epoch());
   f.set_i64_scalar("early_stopping/bad_epochs", early_.bad_epochs());
   return f;
@@ -290,11 +273,11 @@ void Trainer::load(const core::Bundle& f) {
   steps_ = step;
 
   const auto& el = f.u64("progress/elapsed_s");
-  elapsed_s_ = el.size() == 1 ? double_of(el[0]) : 0.0;
+  elapsed_s_ = el.size() == 1 ? std::bit_cast<double>(el[0]) : 0.0;
   const auto& best = f.u64("early_stopping/best");
   const int64_t bad = f.i64_scalar("early_stopping/bad_epochs");
   if (best.size() != 1 || bad < 0) rc::fail(src + ": inconsistent checkpoint: early_stopping entries");
-  early_.restore(double_of(best[0]), f.i64_scalar("early_stopping/best_epoch"), static_cast<int>(bad));
+  early_.restore(std::bit_cast<double>(best[0]), f.i64_scalar("early_stopping/best_epoch"), static_cast<int>(bad));
 }
 
 // ---- run loop ---------------------------------------------------------------------------------

@@ -72,7 +72,6 @@ class Trainer {
   // The learning rate the loaded checkpoint's run used (0 before load()): a resume may change
   // the learning rate, one stage of a step schedule (docs/training.md "Resume").
   double resumed_from_lr() const { return resumed_from_lr_; }
-  void add_elapsed(double s) { elapsed_s_ += s; }
 
  private:
   void skip_samples(int64_t n);
