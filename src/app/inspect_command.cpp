@@ -11,17 +11,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
+#include <new>
 #include <iostream>
 #include <limits>
 
+#include "app/clip_forecast.hpp"
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
 #include "deploy/blob_writer.hpp"
+#include "infer/reschunk_infer.h"
 #include "io/tns.hpp"
 #include "motion/bvh.hpp"
+#include "motion/clip.hpp"
 #include "motion/csv_motion.hpp"
 #include "motion/expmap_text.hpp"
 #include "motion/skeleton.hpp"
@@ -49,7 +55,7 @@ struct Range {
   std::string str() const {
     if (lo > hi) return "(no finite values)";
     char b[96];
-    std::snprintf(b, sizeof b, "[%.6g, %.6g]", lo, hi);
+    std::snprintf(b, sizeof b, "[%.6g, %.6g]", lo + 0.0, hi + 0.0);  // + 0.0: -0 prints as 0
     return b;
   }
 };
@@ -58,7 +64,39 @@ bool has_suffix(const std::string& s, const std::string& suf) {
   return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
 }
 
-std::string pad(const std::string& s, size_t n) { return s.size() >= n ? s + " " : s + std::string(n - s.size(), ' '); }
+// Rows printed as columns as wide as their widest cell plus two blanks (the last column unpadded).
+void print_table(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<size_t> width;
+  for (const auto& r : rows)
+    for (size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  for (const auto& r : rows) {
+    std::string line;
+    for (size_t c = 0; c < r.size(); ++c) line += c + 1 < r.size() ? r[c] + std::string(width[c] + 2 - r[c].size(), ' ') : r[c];
+    std::cout << line << "\n";
+  }
+}
+
+// "skeleton: ..." for a weights blob describe_blob accepted: the dataset skeleton the model's
+// joint count belongs to, and what clip it needs.
+std::string blob_skeleton_line(const std::string& bytes, const std::string& path) {
+  std::unique_ptr<unsigned char[]> aligned(new (std::align_val_t(RC_BLOB_ALIGN)) unsigned char[bytes.size()]);
+  std::memcpy(aligned.get(), bytes.data(), bytes.size());
+  rc_info info{};
+  const int err = rc_blob_info(aligned.get(), bytes.size(), &info);
+  ::operator delete[](aligned.release(), std::align_val_t(RC_BLOB_ALIGN));
+  if (err != RC_OK) return "";
+  if (info.joints != 21 && info.joints != 24 && info.joints != 11)
+    return "skeleton: unknown (" + std::to_string(info.joints) + " joints; the known ones: 21 H3.6M, 24 CMU, 11 synthetic)\n";
+  const ModelSkeleton m = model_skeleton(info.joints, core::shown_path(path));
+  const int all = m.skeleton->num_joints();
+  std::string line = "skeleton: " + m.name + " (" + std::to_string(info.joints) + " of its " + std::to_string(all) + " joints modelled";
+  if (m.skeleton == &motion::h36m_skeleton() || m.skeleton == &motion::cmu_skeleton())
+    line += "; input: " + std::to_string(3 + 3 * all) + "-value expmap text, or a BVH / CSV with its joint names";
+  return line + ")\n";
+}
 
 int inspect_bvh(const std::string& path) {
   const motion::BvhFile b = motion::parse_bvh(motion::read_text_file(path), core::shown_path(path), true);
@@ -68,8 +106,9 @@ int inspect_bvh(const std::string& path) {
             << " End Sites)\nchannels per frame: " << b.channels_per_frame << "\nframes: " << b.frames
             << "\nframe time: " << b.frame_time << " s (" << 1.0 / b.frame_time << " Hz), duration "
             << static_cast<double>(b.frames) * b.frame_time << " s\nnon-finite values: " << nonfinite << "\n\n";
-  std::cout << pad("joint", 18) << pad("parent", 16) << pad("channels", 10) << pad("position range", 28) << "rotation range (deg)\n";
-  std::string moving;  // joints whose position channels vary (beyond print noise)
+  std::vector<std::vector<std::string>> table = {{"joint", "parent", "channels", "position range", "rotation range (deg)"}};
+  std::string moving;  // joints whose position channels vary (beyond float32 noise)
+  const double scale = motion::largest_position_channel(b);
   for (const motion::BvhJoint& j : b.joints) {
     Range pos, rot;
     std::string order;
@@ -80,21 +119,20 @@ int inspect_bvh(const std::string& path) {
       for (int64_t f = 0; f < b.frames; ++f) (c < 3 ? pos : rot).add(b.frame(f)[j.first_channel + static_cast<int>(k)]);
     }
     const bool has_pos = pos.lo <= pos.hi || pos.nonfinite, has_rot = rot.lo <= rot.hi || rot.nonfinite;
-    bool varies = false;  // per channel: a channel that changes beyond print noise
-    for (size_t k = 0; k < j.channels.size(); ++k) {
-      if (static_cast<int>(j.channels[k]) > 2) continue;
-      Range one;
-      for (int64_t f = 0; f < b.frames; ++f) one.add(b.frame(f)[j.first_channel + static_cast<int>(k)]);
-      if (one.lo <= one.hi && one.hi - one.lo > 1e-6 * (1.0 + std::max(std::fabs(one.lo), std::fabs(one.hi)))) varies = true;
-    }
+    bool varies = false;  // a position channel that changes beyond float32 noise (clip_from_bvh's rule)
+    for (size_t k = 0; k < j.channels.size(); ++k)
+      if (static_cast<int>(j.channels[k]) <= 2 && motion::first_varying_frame(b, j.first_channel + static_cast<int>(k), scale) >= 0)
+        varies = true;
     if (varies) {
       if (!moving.empty()) moving += ", ";
       moving += j.name;
     }
-    std::cout << pad(j.name, 18) << pad(j.parent < 0 ? "-" : b.joints[static_cast<size_t>(j.parent)].name, 16)
-              << pad(order.empty() ? "-" : order, 10) << pad(has_pos ? pos.str() : "-", 28) << (has_rot ? rot.str() : "-") << "\n";
+    table.push_back({j.name, j.parent < 0 ? "-" : b.joints[static_cast<size_t>(j.parent)].name, order.empty() ? "-" : order,
+                     has_pos ? pos.str() : "-", has_rot ? rot.str() : "-"});
   }
-  std::cout << "\nposition channels replace their axis of the OFFSET (the rest pose); joints whose position channels vary: "
+  print_table(table);
+  std::cout << "\nposition channels replace the OFFSET (the rest pose; an axis without one is 0, as Blender reads it); joints whose "
+               "position channels vary: "
             << (moving.empty() ? "none" : moving) << "\n";
   return 0;
 }
@@ -108,7 +146,7 @@ int inspect_expmap(const std::string& path) {
   std::cout << "file: " << core::shown_path(path) << "\nformat: expmap text (" << (v == 99 ? "H3.6M, 32 joints" : v == 117 ? "CMU, 38 joints" : "unknown skeleton")
             << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\nframe rate: 50 Hz assumed (the files do not say), duration "
             << static_cast<double>(s.frames) / 50.0 << " s\nnon-finite values: " << nonfinite << "\n\n";
-  std::cout << pad("group", 22) << pad("columns", 10) << pad("component range", 28) << "max |r| (rad)\n";
+  std::vector<std::vector<std::string>> table = {{"group", "columns", "component range", "max |r| (rad)"}};
   int64_t constant = 0;
   for (int64_t g = 0; 3 * g + 2 < v; ++g) {
     Range comp, norm;
@@ -122,8 +160,9 @@ int inspect_expmap(const std::string& path) {
     const std::string cols = std::to_string(3 * g) + "-" + std::to_string(3 * g + 2);
     char nb[32] = "-";
     if (g > 0 && norm.lo <= norm.hi) std::snprintf(nb, sizeof nb, "%.6g", norm.hi);
-    std::cout << pad(name, 22) << pad(cols, 10) << pad(comp.str(), 28) << nb << "\n";
+    table.push_back({name, cols, comp.str(), nb});
   }
+  print_table(table);
   if (v % 3 != 0) std::cout << "(" << v % 3 << " trailing values do not form a triplet)\n";
   std::cout << "\ntriplets with range < 1e-4 in every component: " << constant << "\n";
   return 0;
@@ -135,12 +174,13 @@ int inspect_csv(const std::string& path) {
   for (double x : t.data) nonfinite += std::isfinite(x) ? 0 : 1;
   std::cout << "file: " << core::shown_path(path) << "\nformat: CSV motion table\ncolumns: " << t.columns.size() << "\nrows (frames): " << t.rows
             << "\nnon-finite values: " << nonfinite << "\n\n";
-  std::cout << pad("column", 26) << "range\n";
+  std::vector<std::vector<std::string>> table = {{"column", "range"}};
   for (size_t c = 0; c < t.columns.size(); ++c) {
     Range r;
     for (int64_t i = 0; i < t.rows; ++i) r.add(t.data[static_cast<size_t>(i) * t.columns.size() + c]);
-    std::cout << pad(t.columns[c], 26) << r.str() << (r.nonfinite ? " (" + std::to_string(r.nonfinite) + " non-finite)" : "") << "\n";
+    table.push_back({t.columns[c], r.str() + (r.nonfinite ? " (" + std::to_string(r.nonfinite) + " non-finite)" : "")});
   }
+  print_table(table);
   return 0;
 }
 
@@ -207,7 +247,11 @@ int cmd_inspect(const Args& args) {
   core::check_input_file(path, "a file to inspect");
   if (has_suffix(path, ".rcb")) {
     const std::string bytes = motion::read_text_file(path);
-    std::cout << deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), core::shown_path(path));
+    std::string d = deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), core::shown_path(path));
+    const size_t config = d.find("\nconfig:");  // the skeleton line follows the configuration
+    const size_t at = config == std::string::npos ? d.size() : d.find('\n', config + 1) + 1;
+    d.insert(std::min(at, d.size()), blob_skeleton_line(bytes, path));
+    std::cout << d;
     return 0;
   }
   if (has_suffix(path, ".ckpt") || eval::looks_like_checkpoint(path)) return inspect_checkpoint(path);

@@ -66,35 +66,6 @@ Clip clip_from_expmap(const ExpmapSequence& seq, double fps) {
 
 namespace {
 
-// First frame (> 0) where motion column `col` differs from frame 0 by more than float32 noise,
-// or -1. Exporters compute channels in float32 from world-space matrices and print them
-// (Blender: %.6f), so a constant channel carries noise of the file's largest positions, not of
-// its own value: in a Blender export of a CMU walk (root y ~1250) a 0 offset reads -1.3e-05 then
-// 0.000267 (worst 4.9e-4 = 3.9e-7 of the largest position, ~7 float32 spacings). Constant:
-// within 1e-4 + 1e-5 * `scale` (the file's largest |position channel|), 25 times that noise and
-// still 1e-5 of the figure's size.
-constexpr double kConstantRelative = 1e-5, kConstantAbsolute = 1e-4;
-
-int64_t first_change(const BvhFile& bvh, int col, double scale) {
-  if (bvh.frames == 0) return -1;
-  const double v0 = bvh.frame(0)[col];
-  const double tolerance = kConstantAbsolute + kConstantRelative * scale;
-  for (int64_t f = 1; f < bvh.frames; ++f)
-    if (std::fabs(bvh.frame(f)[col] - v0) > tolerance) return f;
-  return -1;
-}
-
-// The largest |value| of any position channel in any frame (0 without position channels).
-double largest_position(const BvhFile& bvh) {
-  double m = 0.0;
-  for (const BvhJoint& j : bvh.joints)
-    for (size_t k = 0; k < j.channels.size(); ++k) {
-      if (static_cast<int>(j.channels[k]) > 2) continue;  // rotation
-      for (int64_t f = 0; f < bvh.frames; ++f) m = std::max(m, std::fabs(bvh.frame(f)[j.first_channel + static_cast<int>(k)]));
-    }
-  return m;
-}
-
 struct Varying {
   int joint = -1;
   size_t channel = 0;  // index into the joint's channel list
@@ -111,6 +82,36 @@ std::string varying_text(const BvhFile& bvh, const Varying& v) {
 
 }  // namespace
 
+// First frame (> 0) where motion column `col` differs from frame 0 by more than float32 noise,
+// or -1. Exporters compute channels in float32 from world-space matrices and print them
+// (Blender: %.6f), so a constant channel carries noise of the file's largest positions, not of
+// its own value: in a Blender export of a CMU walk (root y ~1250) a 0 offset reads -1.3e-05 then
+// 0.000267 (worst 4.9e-4 = 3.9e-7 of the largest position, ~7 float32 spacings). Constant:
+// within 1e-4 + 1e-5 * `scale` (the file's largest |position channel|), 25 times that noise and
+// still 1e-5 of the figure's size.
+namespace {
+constexpr double kConstantRelative = 1e-5, kConstantAbsolute = 1e-4;
+}  // namespace
+
+int64_t first_varying_frame(const BvhFile& bvh, int col, double scale) {
+  if (bvh.frames == 0) return -1;
+  const double v0 = bvh.frame(0)[col];
+  const double tolerance = kConstantAbsolute + kConstantRelative * scale;
+  for (int64_t f = 1; f < bvh.frames; ++f)
+    if (std::fabs(bvh.frame(f)[col] - v0) > tolerance) return f;
+  return -1;
+}
+
+double largest_position_channel(const BvhFile& bvh) {
+  double m = 0.0;
+  for (const BvhJoint& j : bvh.joints)
+    for (size_t k = 0; k < j.channels.size(); ++k) {
+      if (static_cast<int>(j.channels[k]) > 2) continue;  // rotation
+      for (int64_t f = 0; f < bvh.frames; ++f) m = std::max(m, std::fabs(bvh.frame(f)[j.first_channel + static_cast<int>(k)]));
+    }
+  return m;
+}
+
 Clip clip_from_bvh(const BvhFile& bvh, std::string* note) {
   if (bvh.joints.empty()) rc::fail(bvh.source + ": BVH has no joints");
   for (size_t j = 1; j < bvh.joints.size(); ++j)
@@ -118,12 +119,12 @@ Clip clip_from_bvh(const BvhFile& bvh, std::string* note) {
       rc::fail(bvh.source + ": joint " + core::quote_untrusted(bvh.joints[j].name) + " is a second ROOT; a clip holds one root");
   // Every position channel that varies over the frames, in file order.
   std::vector<Varying> varying;
-  const double scale = largest_position(bvh);
+  const double scale = largest_position_channel(bvh);
   for (size_t j = 0; j < bvh.joints.size(); ++j) {
     const BvhJoint& bj = bvh.joints[j];
     for (size_t k = 0; k < bj.channels.size(); ++k) {
       if (static_cast<int>(bj.channels[k]) > 2) continue;  // rotation
-      const int64_t f = first_change(bvh, bj.first_channel + static_cast<int>(k), scale);
+      const int64_t f = first_varying_frame(bvh, bj.first_channel + static_cast<int>(k), scale);
       if (f >= 0) varying.push_back({static_cast<int>(j), k, f});
     }
   }

@@ -46,6 +46,11 @@ Clip clip_from_expmap(const ExpmapSequence& seq, double fps = 50.0);
 // for the mover and its descendants (all joints when the mover is the ROOT); joints above a
 // non-root mover move with it.
 Clip clip_from_bvh(const BvhFile& bvh, std::string* note);
+// The constant-channel rule above: the first frame (> 0) where motion column `col` differs from
+// frame 0 by more than 1e-4 + 1e-5 * scale, or -1; scale = largest_position_channel(bvh), the
+// largest |value| of any position channel in any frame (0 without any).
+int64_t first_varying_frame(const BvhFile& bvh, int col, double scale);
+double largest_position_channel(const BvhFile& bvh);
 Clip clip_from_bvh(const BvhFile& bvh);
 // CSV columns: root_x,root_y,root_z, then <joint>_rx,<joint>_ry,<joint>_rz per joint, in order.
 // Joint names equal to the H3.6M or CMU skeleton's select that skeleton; other names give a

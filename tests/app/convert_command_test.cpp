@@ -166,5 +166,35 @@ TEST(InspectCommand, SummarisesEachFormat) {
   EXPECT_EQ(r.status, 2);
 }
 
+// Columns line up whatever the joint names' length, -0 prints as 0, and a weights blob names the
+// skeleton it is for.
+TEST(InspectCommand, AlignedColumnsNoMinusZeroAndTheBlobsSkeleton) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  const std::string bvh = t.write("long.bvh",
+                                  "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
+                                  " JOINT RightHandIndexSite_long_name\n {\n  OFFSET 0 1 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n"
+                                  "  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.04\n"
+                                  "-0 1 2 -0 0 5\n0 1 2 -0 0 6\n");
+  auto r = rc::testing::run_reschunk(t, {"inspect", bvh});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("-0"), std::string::npos) << r.output;
+  const size_t header = r.output.find("joint ");
+  ASSERT_NE(header, std::string::npos) << r.output;
+  auto line_at = [&](size_t p) { return r.output.substr(p, r.output.find('\n', p) - p); };
+  const std::string h = line_at(header);
+  const std::string row = line_at(r.output.find("RightHandIndexSite_long_name"));
+  // Each column starts at the same place in the header and the row with the long name.
+  EXPECT_EQ(h.find("parent"), row.find("Hips")) << h << "\n" << row;
+  EXPECT_EQ(h.find("channels"), row.find("ZrYrXr")) << h << "\n" << row;
+  EXPECT_EQ(h.find("rotation range"), row.find("[0, 6]")) << h << "\n" << row;
+  r = rc::testing::run_reschunk(t, {"inspect", rc::testing::source_dir() + "/docs/models/cmu.rcb"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nskeleton: CMU (24 of its 38 joints modelled; input: 117-value expmap text"), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"inspect", rc::testing::source_dir() + "/docs/models/h36m.rcb"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nskeleton: H3.6M (21 of its 32 joints modelled; input: 99-value expmap text"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace rc::motion
