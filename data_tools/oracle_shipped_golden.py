@@ -2,7 +2,7 @@
 """Golden numbers of the shipped CMU model, computed by the PyTorch oracle (not by this project's code).
 
   /usr/bin/python3 data_tools/oracle_shipped_golden.py --tns STATE.tns --clip docs/examples/cmu_walking.txt \
-      --out tests/eval/shipped_cmu_golden.inc [--oracle DIR] [--provenance TEXT]
+      [--blob docs/models/cmu.rcb] --out tests/eval/shipped_cmu_golden.inc [--oracle DIR] [--provenance TEXT]
 
 STATE.tns is the model's state dict as `reschunk export --checkpoint C.ckpt --out STATE.tns` writes it
 (reference names, configuration in `# reschunk-config:` lines; docs/checkpoint_format.md "Exchange with
@@ -200,6 +200,7 @@ def main():
     ap.add_argument("--tns", required=True, help="state dict exported by `reschunk export --checkpoint C --out STATE.tns`")
     ap.add_argument("--clip", default=os.path.join(ROOT, "docs", "examples", "cmu_walking.txt"))
     ap.add_argument("--synthetic", action="store_true", help="formula input, pred_1 only (any dataset; see above)")
+    ap.add_argument("--blob", default="docs/models/cmu.rcb", help="the shipped blob of this state dict (named in the include)")
     ap.add_argument("--out", required=True, help="C++ include file to write")
     ap.add_argument("--oracle", default=os.path.join(os.environ.get("RESCHUNK_SHARED", os.path.join(ROOT, "..", "shared")), "oracle"))
     ap.add_argument("--provenance", default="", help="extra provenance lines (the checkpoint, the command)")
@@ -258,10 +259,10 @@ def main():
     err_mpjpe = float(np.abs(np.array(m32) - np.array(m64)).max())
     max_mpjpe = float(np.abs(np.array(m64)).max())
 
-    lines = header_lines(np, torch, args, "the shipped CMU model docs/models/cmu.rcb",
+    lines = header_lines(np, torch, args, f"the shipped CMU model {args.blob}",
                          f"// clip: docs/examples/{os.path.basename(args.clip)} sha256 {sha256(args.clip)}")
     lines += [
-        "// Included by tests/eval/shipped_model_test.cpp inside namespace rc::testing::shipped.",
+        "// Included by tests/eval/shipped_model_test.cpp, each model's numbers inside a namespace of their own.",
         "",
         f"inline constexpr int kWindows = {len(STARTS)};",
         "inline constexpr int kStarts[kWindows] = {" + ", ".join(map(str, STARTS)) + "};  // clip line of each window's first observed frame",
