@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/quote.hpp"
 #include "deploy/blob_writer.hpp"
+#include "deploy/model_header.hpp"
 #include "io/atomic_file.hpp"
 #include "io/npz.hpp"
 #include "io/tns.hpp"
@@ -33,7 +34,8 @@ int cmd_export(const Args& args) {
   flags.add("out", "file to write");
   flags.add("format", "tns (state dict under the reference names), npz (the same state dict as float32 / int64 arrays "
                       "for numpy.load; no configuration), blob (weights blob for the inference core) or c-array (the blob's "
-                      "bytes as C source)", "tns");
+                      "bytes as C source, and beside it a header with its length and arena size: model.c -> model.h)",
+            "tns");
   flags.add("symbol", "c-array: name of the array", "reschunk_model");
   flags.add("batchnorm", "blob, c-array: fold (BatchNorm as scale and shift, version-2 blob: smaller and faster, "
                          "equal to the model up to float32 rounding) or keep (weight, bias and running statistics, "
@@ -55,7 +57,15 @@ int cmd_export(const Args& args) {
     if (format == "blob") {
       io::write_file_atomic(flags.str("out"), std::string(blob.begin(), blob.end()));
     } else {
-      io::write_file_atomic(flags.str("out"), deploy::blob_c_array(blob, flags.str("symbol")));
+      // model.c and beside it model.h (the same name ending in .h instead of .c, or with .h added)
+      const std::string out = flags.str("out");
+      const bool dot_c = out.size() > 2 && out.compare(out.size() - 2, 2, ".c") == 0;
+      const std::string header = (dot_c ? out.substr(0, out.size() - 2) : out) + ".h";
+      const std::string source = deploy::blob_c_array(blob, flags.str("symbol"));
+      io::write_file_atomic(header, deploy::blob_c_header(blob, flags.str("symbol")));
+      io::write_file_atomic(out, source);
+      std::cout << "wrote " << header << ": declarations and arena size (" << deploy::arena_bytes_any_target(blob, 1, false)
+                << " bytes at batch 1)\n";
     }
     std::cout << "wrote " << flags.str("out") << ": " << (format == "blob" ? "weights blob" : "C array of the weights blob")
               << " (version " << (bn == "fold" ? 2 : 1) << ", BatchNorm " << (bn == "fold" ? "folded" : "kept") << "), "

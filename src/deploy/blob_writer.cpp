@@ -200,10 +200,14 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   return blob;
 }
 
-std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol) {
+void check_c_identifier(const std::string& symbol) {
   bool ok = !symbol.empty() && !(symbol[0] >= '0' && symbol[0] <= '9');
   for (char c : symbol) ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
   if (!ok) rc::fail("c-array: " + core::quote_untrusted(symbol, 80) + " is not a C identifier");
+}
+
+std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol) {
+  check_c_identifier(symbol);
   std::string s;
   s.reserve(blob.size() * 5 + 512);
   s += "/* ResChunk weights blob (docs/blob_format.md), " + std::to_string(blob.size()) +

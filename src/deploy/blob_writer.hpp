@@ -36,6 +36,8 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
 // C source defining `const unsigned char SYMBOL[N]` (16-byte aligned, GCC/Clang attribute) and
 // `const size_t SYMBOL_bytes`, holding exactly the blob's bytes.
 std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol);
+// rc::Error unless `symbol` is a C identifier (letters, digits, '_', not starting with a digit).
+void check_c_identifier(const std::string& symbol);
 
 // Multi-line summary: configuration, chunk lengths, sizes, checksum, footprint (arena bytes
 // at batch 1 and 128), per-tensor table. rc::Error naming `source` if the blob is invalid.

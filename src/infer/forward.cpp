@@ -23,7 +23,7 @@ struct ArenaScratch {
 };
 float* arena_scratch(void* self, size_t floats) {
   ArenaScratch* s = static_cast<ArenaScratch*>(self);
-  return floats <= s->floats ? s->p : nullptr;  // the plan reserves gemm_scratch_floats()
+  return floats <= s->floats ? s->p : nullptr;  // the plan reserves the largest product's
 }
 
 struct Net {

@@ -1,15 +1,14 @@
 // Arena layout for one prediction (see plan.hpp).
 #include "infer/plan.hpp"
 
-#include <bit>
 #include <cstdint>
 #include <limits>
 
-#include "kernels/gemm.hpp"
+#include "kernels/graph_conv.hpp"
 
 namespace rc::infer {
 
-bool make_plan(const BlobView& v, int batch, Plan* plan) {
+bool make_plan(const BlobView& v, int batch, Plan* plan, const PlanTarget& target) {
   if (batch < 1) return false;
   const int sub_batch = batch < kSubBatch ? batch : kSubBatch;
   const uint64_t B = uint64_t(sub_batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.n_chunks;
@@ -37,12 +36,20 @@ bool make_plan(const BlobView& v, int batch, Plan* plan) {
   p.chunk_floats = size_t(lines(B * K * T));
   p.chunks = take(n * lines(B * K * T));
   p.stats = take(4 * B * F);  // kernels::pono_forward_scratch(B, F) = 2 B F doubles, in 64 bits
-  p.outs = take(n * sizeof(void*) / sizeof(float) + 1);
+  p.outs = take(n * target.pointer_bytes / sizeof(float) + 1);
   p.lengths = take(n);
   p.owner = take(T);
-  p.gemm_floats = kernels::gemm_scratch_floats();
+  // Packing scratch for the largest product: the GraphConvs t_in -> F (start_gcn), F -> F (GC
+  // blocks) and F -> T (the decoder's output), at most B samples each.
+  const int64_t b = sub_batch, k = v.nodes, f = v.hidden;
+  const bool any = target.any_gemm_block;
+  const size_t gemm_in = kernels::graph_conv_forward_gemm_floats(b, k, v.t_in, f, any);
+  const size_t gemm_mid = kernels::graph_conv_forward_gemm_floats(b, k, f, f, any);
+  const size_t gemm_out = kernels::graph_conv_forward_gemm_floats(b, k, f, v.t_out, any);
+  p.gemm_floats = gemm_in > gemm_mid ? gemm_in : gemm_mid;
+  if (gemm_out > p.gemm_floats) p.gemm_floats = gemm_out;
   p.gemm = take(p.gemm_floats);
-  if constexpr (std::endian::native != std::endian::little) {
+  if (target.big_endian) {
     p.weight_floats = size_t(v.data_bytes / 4);
     p.weights = take(v.data_bytes / 4);
   }

@@ -5,6 +5,7 @@
 // in size_t (32-bit targets).
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
@@ -39,7 +40,17 @@ struct Plan {
   size_t bytes = 0;                     // arena bytes to ask for (includes alignment slack)
 };
 
-// false if batch < 1 or a size overflows size_t.
-bool make_plan(const BlobView& v, int batch, Plan* plan);
+// What the arena's size depends on besides the blob and the batch: the GEMM register block (its
+// packing scratch), the pointer size (the chunk pointer table) and the byte order (a big-endian
+// host keeps a native copy of the weights).
+struct PlanTarget {
+  bool any_gemm_block = false;  // scratch for the largest register block of any target
+  size_t pointer_bytes = sizeof(void*);
+  bool big_endian = std::endian::native != std::endian::little;
+};
+
+// false if batch < 1 or a size overflows size_t. The offsets are for this build; with another
+// PlanTarget only plan->bytes is meaningful (an arena size for that target).
+bool make_plan(const BlobView& v, int batch, Plan* plan, const PlanTarget& target = PlanTarget{});
 
 }  // namespace rc::infer

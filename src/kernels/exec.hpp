@@ -27,7 +27,7 @@ struct Exec {
   // thread pool (nn/exec.cpp), so the kernel layer compiles no atomics.
   void (*run_each)(void* self, int64_t n, RangeBody body, void* ctx) = nullptr;
   // Scratch owned by the calling thread: at least `floats` floats, 64-byte aligned, valid until
-  // the same thread asks again. Needed by gemm (gemm_scratch_floats()); nullptr = none.
+  // the same thread asks again. Needed by gemm (gemm_scratch_floats(m, n, k)); nullptr = none.
   float* (*thread_scratch)(void* self, size_t floats) = nullptr;
   void* self = nullptr;
   int threads = 1;  // how many ranges may run at once (kernels use it only to size their tiles)

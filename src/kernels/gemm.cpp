@@ -112,11 +112,9 @@ void add_bias(float* c, int64_t ldc, int64_t rows, int64_t cols, const float* bi
 // panels are read in place where the micro-kernels do that well (kGemmReadsARows). Each C
 // element still sums the K blocks in ascending order, so neither the row-block count nor packing
 // changes a result.
-// `pack` holds kMC*kKC + kNC*kKC floats, 64-byte aligned.
+// `apack` holds mc * min(K, kKC) floats and `bpack` nc * min(K, kKC), 64-byte aligned.
 void compute_tile(const GemmArgs& g, int64_t i0, int64_t rows_total, int64_t mc, int64_t j0, int64_t nc,
-                  float* pack) {
-  float* apack = pack;
-  float* bpack = pack + kMC * kKC;
+                  float* apack, float* bpack) {
   alignas(64) float edge[kGemmMR * kGemmNR];
   for (int64_t p0 = 0; p0 < g.k; p0 += kKC) {
     const int64_t kc = std::min(kKC, g.k - p0);
@@ -201,8 +199,12 @@ void choose_tiles(int64_t m, int64_t n, int64_t tiles_wanted, int64_t& mc, int64
   }
 }
 
-float* aligned_pack(const Exec& ex) {
-  float* p = ex.thread_scratch(ex.self, gemm_scratch_floats());
+// Packing floats of a tile of at most mc x nc (multiples of the register block), plus the slack
+// that 64-byte aligning the start may take.
+int64_t pack_floats(int64_t mc, int64_t nc, int64_t k) { return (mc + nc) * std::min(k, kKC) + 16; }
+
+float* aligned_pack(const Exec& ex, int64_t floats) {
+  float* p = ex.thread_scratch(ex.self, size_t(floats));
   const auto addr = reinterpret_cast<std::uintptr_t>(p);
   return p + ((64 - (addr & 63)) & 63) / sizeof(float);
 }
@@ -238,8 +240,10 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
   const int64_t tile_rows = mc * std::min({by_count, by_size, blocks_m});
   const int64_t tiles_m = (g.m + tile_rows - 1) / tile_rows;
   const int64_t per_item = tiles_m * tiles_n;
+  const int64_t kc_most = std::min(g.k, kKC);
   auto body = [&](int64_t t0, int64_t t1) {
-    float* pack = aligned_pack(ex);
+    float* apack = aligned_pack(ex, pack_floats(mc, nc, g.k));
+    float* bpack = apack + mc * kc_most;
     for (int64_t t = t0; t < t1; ++t) {
       const int64_t item = t / per_item, tile = t % per_item;
       GemmArgs gi = g;
@@ -247,7 +251,7 @@ void run_batched(const Exec& ex, const GemmArgs& g, int64_t count, int64_t strid
       gi.b = g.b + item * stride_b;
       gi.c = g.c + item * stride_c;
       const int64_t i0 = (tile / tiles_n) * tile_rows, j0 = (tile % tiles_n) * nc;
-      compute_tile(gi, i0, std::min(tile_rows, g.m - i0), mc, j0, std::min(nc, g.n - j0), pack);
+      compute_tile(gi, i0, std::min(tile_rows, g.m - i0), mc, j0, std::min(nc, g.n - j0), apack, bpack);
     }
   };
   const int64_t total = count * per_item;
@@ -302,7 +306,26 @@ GemmError gemm_check(const GemmArgs& g, int64_t count, int64_t stride_a, int64_t
   return GemmError::Ok;
 }
 
-size_t gemm_scratch_floats() { return size_t((kMC + kNC) * kKC + 16); }
+namespace {
+// choose_tiles gives mc <= min(m, kMC) and nc <= min(n, kNC) rounded up to the register block
+// (kMC = 16 MR and kNC = 8 NR are multiples of it), whatever the thread count.
+size_t scratch_floats_for_block(int64_t m, int64_t n, int64_t k, int64_t mr, int64_t nr) {
+  if (m <= 0 || n <= 0 || k <= 0) return 0;  // no product: no packing
+  auto up = [](int64_t v, int64_t step) { return (v + step - 1) / step * step; };
+  return size_t(pack_floats(up(std::min(m, 16 * mr), mr), up(std::min(n, 8 * nr), nr), k));
+}
+static_assert(kMC == 16 * kGemmMR && kNC == 8 * kGemmNR, "scratch_floats_for_block repeats the tile limits");
+}  // namespace
+
+size_t gemm_scratch_floats(int64_t m, int64_t n, int64_t k) {
+  return scratch_floats_for_block(m, n, k, kGemmMR, kGemmNR);
+}
+
+size_t gemm_scratch_floats_any_target(int64_t m, int64_t n, int64_t k) {
+  size_t most = 0;
+  for (const detail::GemmBlock& b : detail::kGemmBlocks) most = std::max(most, scratch_floats_for_block(m, n, k, b.mr, b.nr));
+  return most;
+}
 
 void gemm_naive(const GemmArgs& g) {
   for (int64_t i = 0; i < g.m; ++i) {

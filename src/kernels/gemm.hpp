@@ -13,7 +13,7 @@
 // beta == 0 means C is overwritten (its old contents, even NaN, are ignored), as in BLAS.
 // C must not overlap A or B. Arguments are not checked here (no exceptions in this layer):
 // gemm_check() says whether they are valid; the training stack's nn::gemm checks and throws.
-// Packing scratch comes from ex.thread_scratch (gemm_scratch_floats() floats per thread).
+// Packing scratch comes from ex.thread_scratch (gemm_scratch_floats(m, n, k) floats per thread).
 #pragma once
 
 #include <cstddef>
@@ -44,8 +44,13 @@ const char* gemm_error_text(GemmError e);
 GemmError gemm_check(const GemmArgs& args, int64_t count = 1, int64_t stride_a = 0, int64_t stride_b = 0,
                      int64_t stride_c = 0);
 
-// Floats of thread scratch one gemm call may ask for on each thread (64-byte alignment included).
-size_t gemm_scratch_floats();
+// Floats of thread scratch one gemm or gemm_batched call of an m x n x k product asks for at
+// most, on each thread and for any thread count (64-byte alignment included; 0 when the product
+// is empty). It grows with the product up to (16 kGemmMR + 8 kGemmNR) * 256 + 16 floats.
+size_t gemm_scratch_floats(int64_t m, int64_t n, int64_t k);
+// The largest gemm_scratch_floats(m, n, k) of any target's register block (an arena size that
+// holds wherever the code is compiled: reschunk export's model.h).
+size_t gemm_scratch_floats_any_target(int64_t m, int64_t n, int64_t k);
 
 void gemm(const Exec& ex, const GemmArgs& args);
 void gemm_naive(const GemmArgs& args);

@@ -34,6 +34,18 @@ inline constexpr int kGemmMR = 4;
 #endif
 inline constexpr int kGemmNR = 2 * kGemmVecFloats;
 
+// Every register block above (MR, NR), for sizes that must hold on any target (gemm.hpp's
+// gemm_scratch_floats_any_target).
+struct GemmBlock {
+  int mr, nr;
+};
+inline constexpr GemmBlock kGemmBlocks[] = {{9, 32}, {4, 16}, {4, 8}};
+static_assert([] {
+  for (const GemmBlock& b : kGemmBlocks)
+    if (b.mr == kGemmMR && b.nr == kGemmNR) return true;
+  return false;
+}(), "kGemmBlocks must list this target's register block");
+
 // b_panel's rows are ldb floats apart: kGemmNR for a packed panel, or B's own row stride when
 // the driver reads a non-transposed B in place (gemm.cpp).
 void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, int64_t ldb, float* c, int64_t ldc,

@@ -30,6 +30,12 @@ void graph_conv_propagate(const Exec& ex, const float* S, int64_t batch, int64_t
   gemm_batched(ex, a, batch, 0, nodes * out, nodes * out);
 }
 
+size_t graph_conv_forward_gemm_floats(int64_t batch, int64_t nodes, int64_t in, int64_t out, bool any_target) {
+  auto floats = any_target ? gemm_scratch_floats_any_target : gemm_scratch_floats;
+  const size_t hw = floats(batch * nodes, out, in), as = floats(nodes, out, nodes);
+  return hw > as ? hw : as;
+}
+
 size_t graph_conv_backward_scratch(int64_t batch, int64_t nodes, int64_t out) {
   return size_t(batch * nodes * nodes + batch * nodes * out);
 }

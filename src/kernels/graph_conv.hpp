@@ -20,6 +20,10 @@ void graph_conv_forward(const Exec& ex, const float* h, int64_t batch, int64_t n
 void graph_conv_propagate(const Exec& ex, const float* S, int64_t batch, int64_t nodes, int64_t out,
                           const float* att, const float* bias, float* z);
 
+// GEMM packing scratch (Exec::thread_scratch floats) graph_conv_forward asks for at most: the
+// larger of its two products' gemm_scratch_floats (any_target: gemm_scratch_floats_any_target).
+size_t graph_conv_forward_gemm_floats(int64_t batch, int64_t nodes, int64_t in, int64_t out, bool any_target = false);
+
 // Floats of `scratch` graph_conv_backward needs: B*K*K (per-sample d att) + B*K*b (dS).
 size_t graph_conv_backward_scratch(int64_t batch, int64_t nodes, int64_t out);
 

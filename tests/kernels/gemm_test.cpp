@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "kernels/gemm.hpp"
+#include "kernels/gemm_micro.hpp"
 #include "nn/exec.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
@@ -424,7 +425,7 @@ TEST(Gemm, RejectsBadArguments) {
 // The embedded core's way: a default (serial) Exec whose only hook hands out one caller-owned
 // scratch block. Same bits as the pool-backed call.
 TEST(Gemm, SerialExecWithCallerScratchMatchesPool) {
-  static std::vector<float> block(kernels::gemm_scratch_floats());
+  static std::vector<float> block(kernels::gemm_scratch_floats(97, 131, 300));
   kernels::Exec serial;
   serial.thread_scratch = [](void*, size_t floats) -> float* { return floats <= block.size() ? block.data() : nullptr; };
   Problem pr(false, true, 97, 131, 300, 3, 1.0f, 0.0f, 11);
@@ -432,6 +433,43 @@ TEST(Gemm, SerialExecWithCallerScratchMatchesPool) {
   gemm(pr.args(via_pool));
   kernels::gemm(serial, pr.args(via_serial));
   EXPECT_EQ(via_pool, via_serial);
+}
+
+// gemm_scratch_floats(m, n, k) bounds what a call asks for, serially and with tiles shared out
+// (an Exec whose run_each runs the tiles in turn, as 4 threads would cut them), and is small for
+// a small product: the embedded core sizes its arena from it.
+TEST(Gemm, ScratchAskedIsAtMostTheBound) {
+  static size_t most = 0;
+  static std::vector<float> block;
+  kernels::Exec serial;
+  serial.thread_scratch = [](void*, size_t floats) -> float* {
+    most = std::max(most, floats);
+    return floats <= block.size() ? block.data() : nullptr;
+  };
+  kernels::Exec shared = serial;
+  shared.threads = 4;
+  shared.run_each = [](void*, int64_t n, kernels::RangeBody body, void* ctx) {
+    for (int64_t i = 0; i < n; ++i) body(ctx, i, i + 1);
+  };
+  const int64_t shapes[][3] = {{1, 1, 1}, {3, 5, 7}, {63, 3, 6}, {63, 256, 256}, {97, 131, 300}, {300, 700, 600},
+                               {2, 1000, 513}};
+  for (const auto& s : shapes) {
+    const int64_t m = s[0], n = s[1], k = s[2];
+    block.assign(kernels::gemm_scratch_floats(m, n, k), 0.0f);
+    for (const kernels::Exec* ex : {&serial, &shared}) {
+      Problem pr(false, false, m, n, k, 1, 1.0f, 0.0f, 5);
+      std::vector<float> expect = pr.c0, got = pr.c0;
+      gemm(pr.args(expect));
+      most = 0;
+      kernels::gemm(*ex, pr.args(got));
+      EXPECT_GT(most, 0u) << m << "x" << n << "x" << k;
+      EXPECT_LE(most, block.size()) << m << "x" << n << "x" << k;
+      EXPECT_EQ(got, expect) << m << "x" << n << "x" << k;
+    }
+  }
+  // 3 x 5 x 7 packs at most one register block of A and of B for its 7 steps.
+  EXPECT_LE(kernels::gemm_scratch_floats(3, 5, 7), size_t(7 * (kernels::detail::kGemmMR + kernels::detail::kGemmNR) + 16));
+  EXPECT_EQ(kernels::gemm_scratch_floats(0, 5, 7), 0u);
 }
 
 }  // namespace
