@@ -16,6 +16,11 @@
 #                     cross-build / cross-run do the two halves, cross-tools installs the tools
 #   make npz-check    numpy reads the .npz that export / crosscheck write, equal to their tns
 #                     (data_tools/check_npz.py; needs python3-numpy, not part of make test)
+#   make firmware ARCH=cortex-m4|cortex-m7|cortex-m55|cortex-a53
+#                     the inference core alone, bare-metal, into build-ARCH/libreschunk_infer.a
+#   make firmware-test
+#                     firmware images for the four QEMU boards, each predicting embedded blobs and
+#                     comparing every output bit with the host's prediction (docs/inference.md)
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan) in build/fuzz/ (docs/fuzzing.md)
 #   make fuzz-smoke   each harness FUZZ_SECONDS (default 30) from its corpus in fuzz/corpus/
 BUILD   ?= build
@@ -26,6 +31,32 @@ CXX     ?= g++
 CC      ?= gcc
 AR      ?= ar
 ARCH    ?=
+
+# Bare-metal targets of the inference core (docs/inference.md, "Porting"): the core's library only.
+FW_ARCHS := cortex-m4 cortex-m7 cortex-m55 cortex-a53
+ifneq ($(filter $(ARCH),$(FW_ARCHS)),)
+  FIRMWARE := $(ARCH)
+  override ARCH :=
+  BUILD  := build-$(FIRMWARE)
+  NATIVE := 0
+  FW_TRIPLE := $(if $(filter cortex-a53,$(FIRMWARE)),aarch64-linux-gnu,arm-none-eabi)
+  # The target's toolchain even where the host's compiler was named on the command line.
+  override CXX := $(FW_TRIPLE)-g++
+  override CC  := $(FW_TRIPLE)-gcc
+  override AR  := $(FW_TRIPLE)-ar
+  # The target's flags: a firmware links the archive when built with the same ones. The C library:
+  # newlib on Cortex-M, picolibc on the A53 (docs/inference.md, "Porting").
+  FW_FLAGS_cortex-m4  := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+  FW_FLAGS_cortex-m7  := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard
+  FW_FLAGS_cortex-m55 := -mcpu=cortex-m55 -mthumb -mfloat-abi=hard
+  # -mstrict-align: with the MMU off all memory is Device memory, where unaligned accesses fault.
+  FW_FLAGS_cortex-a53 := -mcpu=cortex-a53 -ffreestanding -mstrict-align
+  FW_FLAGS := $(FW_FLAGS_$(FIRMWARE)) -ffunction-sections -fdata-sections
+  # Debian's aarch64 C++ compiler is the Linux one: the core compiles against its headers (it uses
+  # only the header-only part of libstdc++ and memcpy, memset and sqrt, the same ABI in picolibc),
+  # and the firmware links picolibc.
+  ARCH_FLAGS := $(FW_FLAGS)
+endif
 
 # Cross builds: every tool comes from the target's toolchain (never the host's ar or g++).
 ifneq ($(ARCH),)
@@ -82,6 +113,7 @@ endif
 ifeq ($(WERROR),1)
   CXXFLAGS += -Werror
 endif
+
 LDLIBS += -pthread
 
 # The GEMM micro-kernel, which gets KERNEL_FLAGS (its fused multiply-adds are explicit, and every
@@ -97,6 +129,10 @@ INFER_SOURCES := $(sort $(shell find src/infer -name '*.cpp'))
 INFER_KERNELS := $(addprefix src/kernels/,activations.cpp batch_norm.cpp gc_layer.cpp gemm.cpp gemm_micro.cpp \
                    graph_conv.cpp pono.cpp reduce.cpp residual_chunks.cpp)
 INFER_FLAGS   := -fno-exceptions -fno-rtti
+ifneq ($(FIRMWARE),)
+  # Nothing of the C++ runtime: no guard variables, no unwind tables.
+  INFER_FLAGS += -fno-threadsafe-statics -fno-asynchronous-unwind-tables -fno-unwind-tables
+endif
 APP_SOURCES  := $(sort $(shell find src/app -name '*.cpp'))
 TEST_SOURCES := $(sort $(shell find tests -name '*.cpp'))
 
@@ -120,7 +156,8 @@ ifneq ($(ARCH),)
   GTEST_LIBS    := $(GTEST_LIB)
 endif
 
-.PHONY: all test demo demo-train npz-check clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke
+.PHONY: all test demo demo-train npz-check clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke \
+        firmware firmware-tools firmware-test
 all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
@@ -268,6 +305,8 @@ fuzz: fuzz-tools
 
 fuzz-smoke: fuzz
 	fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+include docs/examples/firmware/firmware.mk
 
 -include $(LIB_OBJECTS:.o=.d) $(INFER_OBJECTS:.o=.d) $(APP_OBJECTS:.o=.d) $(TEST_OBJECTS:.o=.d)
 -include $(wildcard $(FUZZ_BUILD)/obj/*/*.d $(FUZZ_BUILD)/obj/*/*/*.d)
