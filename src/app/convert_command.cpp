@@ -16,6 +16,7 @@
 #include "core/quote.hpp"
 #include "motion/bvh_writer.hpp"
 #include "motion/clip.hpp"
+#include "motion/skeleton.hpp"
 
 namespace rc::app {
 
@@ -81,6 +82,12 @@ int cmd_convert(const Args& args) {
   if (to == "csv") {
     motion::write_csv_motion(out, motion::clip_to_csv(clip));
   } else {
+    // Expmap text stores no skeleton: only the H3.6M and CMU layouts read back.
+    if (motion::dataset_skeleton(clip.skeleton.names) == nullptr)
+      fail(core::shown_path(in) + ": the clip's skeleton (" + std::to_string(clip.num_joints()) + " joints, first " +
+           core::quote_untrusted(clip.skeleton.names.empty() ? std::string() : clip.skeleton.names[0]) +
+           ") is neither H3.6M's (32 joints) nor CMU's (38, same names in order); expmap text holds only those two skeletons "
+           "(99 or 117 values), so --out " + core::quote_untrusted(out) + " could not be read back; write .bvh or .csv instead");
     motion::write_expmap_text(out, motion::clip_to_expmap(clip));
   }
   std::cout << "wrote " << out << " (" << to << "): " << clip.frames << " frames x " << clip.num_joints()

@@ -115,29 +115,37 @@ TEST(ConvertCommand, BvhToBvhKeepsTheFileAndStaticRootsAreNamed) {
   const BvhFile a = parse_bvh(text, "a"), b = read_bvh(t.file("same.bvh"));
   EXPECT_EQ(b.motion, a.motion);
   EXPECT_EQ(b.joints[1].channels, a.joints[1].channels);
-  // To expmap text: stderr says which joint carries the root translation.
-  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("s.txt")});
+  // To CSV: stderr says which joint carries the root translation.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("s.csv")});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("ROOT 'joint_Root' has constant position channels; the clip's root translation is that of joint 'Hips'"),
             std::string::npos)
       << r.output;
-  const ExpmapSequence s = read_expmap_text(t.file("s.txt"), 9);
-  EXPECT_EQ(s.frame(1)[0], 5.0);  // Hips' displacement from its OFFSET (0, 90, 0)
-  EXPECT_EQ(s.frame(1)[1], 1.0);
-  EXPECT_EQ(s.frame(1)[2], -2.0);
+  const CsvTable s = read_csv_motion(t.file("s.csv"));
+  ASSERT_EQ(s.rows, 2);
+  EXPECT_EQ(s.data[9 + 0], 5.0);  // frame 1: Hips' displacement from its OFFSET (0, 90, 0)
+  EXPECT_EQ(s.data[9 + 1], 1.0);
+  EXPECT_EQ(s.data[9 + 2], -2.0);
+  // Expmap text holds only the H3.6M and CMU skeletons: refused at once, nothing written.
+  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("s.txt")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("static.bvh: the clip's skeleton (2 joints, first 'joint_Root') is neither H3.6M's"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("write .bvh or .csv instead"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("s.txt")));
 }
 
-TEST(ConvertCommand, BvhToExpmapMatchesTheLibrary) {
+TEST(ConvertCommand, BvhToCsvMatchesTheLibrary) {
   RC_REQUIRE_BINARY();
   const std::string in = rc::testing::shared_dir() + "/data/bvh/131_01.bvh";
   RC_REQUIRE_PATH(in);
   TempDir t;
-  const std::string out = t.file("131.txt");
+  const std::string out = t.file("131.csv");
   const auto r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", out});
   ASSERT_EQ(r.status, 0) << r.output;
-  const ExpmapSequence got = read_expmap_text(out, 96);
-  EXPECT_EQ(got.frames, 994);
-  EXPECT_EQ(got.data, clip_to_expmap(load_clip(in)).data);
+  const CsvTable got = read_csv_motion(out);
+  EXPECT_EQ(got.rows, 994);
+  EXPECT_EQ(got.data, clip_to_csv(load_clip(in)).data);
 }
 
 TEST(InspectCommand, SummarisesEachFormat) {
