@@ -13,7 +13,10 @@
 // writer (deploy::make_blob), which must give a blob with the same configuration, chunk lengths
 // and tensor bits that predicts the same bits. Blobs of both layouts are read (version 1, and
 // version 2 with BatchNorm folded into scale/shift); the round trip covers the unfolded layout
-// only, since a folded blob no longer holds the state the writer folds from.
+// only, since a folded blob no longer holds the state the writer folds from, and the writer
+// writes it as version 1 whatever version the unfolded blob it read said.
+// Mutations are structure-aware (blob_mutator.hpp): header and directory fields get boundary
+// values and the checksum is recomputed after each, so every mutation reaches the field checks.
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -21,6 +24,7 @@
 
 #include "core/bundle.hpp"
 #include "deploy/blob_writer.hpp"
+#include "blob_mutator.hpp"
 #include "fuzz_common.hpp"
 #include "infer/blob_format.hpp"
 #include "infer/blob_view.hpp"
@@ -160,7 +164,8 @@ void check_round_trip(const BlobView& v, const rc_info& info, int batch, const s
   std::memcpy(w.data(), again.data(), again.size());
   BlobView u;
   if (parse_blob(w.data(), w.bytes, &u) != RC_OK) rc::fuzz::finding("make_blob wrote a blob the reader refuses");
-  if (u.version != v.version || u.joints != v.joints || u.t_in != v.t_in || u.t_out != v.t_out || u.hidden != v.hidden ||
+  // The writer writes an unfolded blob as version 1 (a version-2 blob may be unfolded too).
+  if (u.version != kBlobVersionUnfolded || u.joints != v.joints || u.t_in != v.t_in || u.t_out != v.t_out || u.hidden != v.hidden ||
       u.n_chunks != v.n_chunks || u.flags != v.flags || std::bit_cast<uint64_t>(u.bn_eps) != std::bit_cast<uint64_t>(v.bn_eps) ||
       std::bit_cast<uint64_t>(u.pono_eps) != std::bit_cast<uint64_t>(v.pono_eps))
     rc::fuzz::finding("blob round trip changed the configuration");
@@ -182,6 +187,10 @@ void check_round_trip(const BlobView& v, const rc_info& info, int batch, const s
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   rc::fuzz::limit_models();
   return 0;
+}
+
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
+  return rc::fuzz::mutate_blob_input(data, size, max_size, seed);
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -119,7 +119,11 @@ bool Flags::parse(const std::vector<std::string>& args) {
   if (values_.count("memory-limit")) {
     const double gib = number("memory-limit");
     if (gib < 0 || gib > 1e9) fail("--memory-limit expects GiB in [0, 1e9], got " + core::quote_untrusted(values_["memory-limit"]));
-    model::set_memory_limit(static_cast<uint64_t>(gib * 1073741824.0));
+    const double bytes = gib * 1073741824.0;
+    if (gib > 0 && bytes < 1.0)  // would round to 0, which means no limit
+      fail("--memory-limit " + core::quote_untrusted(values_["memory-limit"]) +
+           " GiB is below one byte; expected 0 (no limit) or at least 1 byte (9.32e-10 GiB)");
+    model::set_memory_limit(static_cast<uint64_t>(bytes));
   }
   return true;
 }

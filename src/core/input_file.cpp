@@ -1,61 +1,131 @@
-// Checked whole-file reads (see input_file.hpp).
+// Checked whole-file reads (see input_file.hpp). POSIX open/fstat/read: the file is opened with
+// O_NONBLOCK so that a FIFO without a writer cannot hang the open, its type and size are taken
+// from the open descriptor (no window between the check and the read), and nothing beyond the
+// limit is read.
 #include "core/input_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <system_error>
+#include <cerrno>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "core/quote.hpp"
 
 namespace rc::core {
+namespace {
 
-namespace fs = std::filesystem;
+// What a file that is neither a regular file nor a folder is, for messages.
+const char* kind_of(mode_t mode) {
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// The one-line reason an open or stat of an input failed.
+[[noreturn]] void fail_open(const std::string& path, const std::string& what, int err) {
+  std::string why;
+  if (err == ENOENT) why = "no such file";
+  else if (err == ELOOP) why = "too many levels of symbolic links (a symlink loop)";
+  else why = std::strerror(err);
+  fail(shown_path(path) + ": cannot open: " + why + " (expected " + what + ")");
+}
+
+// A regular file, or an rc::Error naming what it is instead.
+void require_regular(const std::string& path, const std::string& what, mode_t mode) {
+  if (S_ISDIR(mode)) fail(shown_path(path) + ": cannot open: is a folder (expected " + what + ")");
+  if (!S_ISREG(mode)) fail(shown_path(path) + ": cannot open: is " + kind_of(mode) + ", expected " + what + " (a regular file)");
+}
+
+// An open descriptor, closed on every exit.
+struct Fd {
+  int fd = -1;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// Opens without blocking and checks the type on the descriptor itself; the descriptor is left in
+// blocking mode for the reads.
+void open_regular(const std::string& path, const std::string& what, Fd* f, struct stat* st) {
+  if (path.empty()) fail("empty file name, expected " + what);
+  f->fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (f->fd < 0) {
+    const int err = errno;
+    // A socket cannot be opened at all (ENXIO): name what it is rather than the errno.
+    if (::stat(path.c_str(), st) == 0) require_regular(path, what, st->st_mode);
+    fail_open(path, what, err);
+  }
+  if (::fstat(f->fd, st) != 0) fail_open(path, what, errno);
+  require_regular(path, what, st->st_mode);
+  const int flags = ::fcntl(f->fd, F_GETFL);
+  if (flags < 0 || ::fcntl(f->fd, F_SETFL, flags & ~O_NONBLOCK) != 0) fail_open(path, what, errno);
+}
+
+}  // namespace
 
 void check_input_file(const std::string& path, const std::string& what) {
   if (path.empty()) fail("empty file name, expected " + what);
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) fail(shown_path(path) + ": cannot open: no such file (expected " + what + ")");
-  if (fs::is_directory(st)) fail(shown_path(path) + ": cannot open: is a folder (expected " + what + ")");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail_open(path, what, errno);  // stat never blocks, not even on a FIFO
+  require_regular(path, what, st.st_mode);
 }
 
 void check_output_folder(const std::string& path, const std::string& what) {
   if (path.empty()) fail("empty folder name, expected " + what);
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!ec && fs::exists(st) && !fs::is_directory(st)) fail(shown_path(path) + ": exists and is not a folder, expected " + what);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISDIR(st.st_mode)) fail(shown_path(path) + ": exists and is not a folder, expected " + what);
 }
 
 std::string read_input_file(const std::string& path, const std::string& what, uint64_t max_bytes) {
-  check_input_file(path, what);
+  Fd f;
+  struct stat st {};
+  open_regular(path, what, &f, &st);
   const std::string limit = std::to_string(max_bytes) + " bytes";
-  std::error_code ec;
-  const bool regular = fs::is_regular_file(path, ec);
-  if (regular) {
-    const uintmax_t size = fs::file_size(path, ec);
-    if (ec) fail(shown_path(path) + ": cannot determine the size of " + what + " (" + ec.message() + ")");
-    if (size > max_bytes) fail(shown_path(path) + ": " + std::to_string(size) + " bytes, larger than the limit of " + limit + " for " + what);
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(shown_path(path) + ": cannot open " + what + " for reading");
-  // Read in pieces: a regular file may change size between the check and the read, and a device
-  // or pipe has no size at all; either way the limit holds.
+  const uint64_t size = static_cast<uint64_t>(st.st_size);
+  if (size > max_bytes) fail(shown_path(path) + ": " + std::to_string(size) + " bytes, larger than the limit of " + limit + " for " + what);
+  // Read in pieces up to one byte past the limit: the file may grow between fstat and the read.
   std::string text;
   constexpr size_t kPiece = size_t{1} << 20;
   for (;;) {
     const size_t old = text.size();
     const size_t want = static_cast<size_t>(std::min<uint64_t>(kPiece, max_bytes + 1 - old));
     text.resize(old + want);
-    in.read(text.data() + old, static_cast<std::streamsize>(want));
-    const auto got = static_cast<size_t>(in.gcount());
-    text.resize(old + got);
+    const ssize_t got = ::read(f.fd, text.data() + old, want);
+    if (got < 0) {
+      if (errno == EINTR) {
+        text.resize(old);
+        continue;
+      }
+      fail(shown_path(path) + ": read error in " + what + " (" + std::strerror(errno) + ")");
+    }
+    text.resize(old + static_cast<size_t>(got));
     if (text.size() > max_bytes) fail(shown_path(path) + ": larger than the limit of " + limit + " for " + what);
-    if (got < want) break;
+    if (got == 0) break;
   }
-  if (in.bad()) fail(shown_path(path) + ": read error in " + what);
   return text;
+}
+
+std::string read_input_head(const std::string& path, size_t n) {
+  Fd f;
+  f.fd = path.empty() ? -1 : ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  struct stat st {};
+  if (f.fd < 0 || ::fstat(f.fd, &st) != 0 || !S_ISREG(st.st_mode)) return {};
+  std::string head(n, '\0');
+  size_t have = 0;
+  while (have < n) {
+    const ssize_t got = ::read(f.fd, head.data() + have, n - have);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    have += static_cast<size_t>(got);
+  }
+  head.resize(have);
+  return head;
 }
 
 }  // namespace rc::core

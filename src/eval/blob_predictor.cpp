@@ -2,13 +2,13 @@
 #include "eval/blob_predictor.hpp"
 
 #include <cstring>
-#include <fstream>
 #include <limits>
 
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
 #include "infer/blob_view.hpp"
+#include "model/resources.hpp"
 
 namespace rc::eval {
 
@@ -50,6 +50,22 @@ BlobPredictor::BlobPredictor(const std::string& path) : source_(path) {
          std::to_string(code) + "; the file says blob version " + std::to_string(version_) + ", this build's format version is " +
          std::to_string(RC_BLOB_VERSION) + "; re-export it with `reschunk export --format blob`)");
   }
+  check_arena(1);  // refuse at load a blob whose single-window arena is already above the limit
+}
+
+void BlobPredictor::check_arena(int batch) const {
+  const size_t arena_bytes = rc_arena_bytes(blob(), blob_bytes_, batch);
+  if (arena_bytes == 0) fail(source_ + ": the inference core cannot size an arena for a batch of " + std::to_string(batch));
+  // The blob, the arena and the output are held at once; the limit is model/resources.hpp's
+  // (the machine's physical memory unless --memory-limit says otherwise, 0 = none).
+  const double need = static_cast<double>(blob_bytes_) + static_cast<double>(arena_bytes) +
+                      4.0 * info_.nodes * info_.t_out * batch;
+  const uint64_t limit = model::memory_limit();
+  if (limit != 0 && need > static_cast<double>(limit))
+    fail(core::shown_path(source_) + ": the inference core needs " + model::format_bytes(need) + " for a batch of " +
+         std::to_string(batch) + " (arena " + model::format_bytes(static_cast<double>(arena_bytes)) + ", blob " +
+         model::format_bytes(static_cast<double>(blob_bytes_)) + "), more than the memory limit of " +
+         model::format_bytes(static_cast<double>(limit)) + " (--memory-limit GIB raises it)");
 }
 
 const void* BlobPredictor::blob() const {
@@ -76,8 +92,8 @@ core::Tensor BlobPredictor::predict(const core::Tensor& observed, int64_t n_futu
   const int64_t B = observed.dim(0);
   if (B < 1 || B > std::numeric_limits<int>::max()) fail(source_ + ": batch of " + std::to_string(B) + " windows");
   const int batch = static_cast<int>(B);
+  check_arena(batch);
   const size_t arena_bytes = rc_arena_bytes(blob(), blob_bytes_, batch);
-  if (arena_bytes == 0) fail(source_ + ": the inference core cannot size an arena for a batch of " + std::to_string(B));
   void* arena = aligned_bytes(arena_words_, arena_bytes);
   core::Tensor y({B, K, F});
   const int code = rc_predict(blob(), blob_bytes_, arena, arena_bytes, observed.data(), batch, y.data());
@@ -91,10 +107,8 @@ core::Tensor BlobPredictor::predict(const core::Tensor& observed, int64_t n_futu
 }
 
 bool looks_like_blob(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[8] = {};
-  if (!in.read(magic, 8)) return false;
-  return std::memcmp(magic, kMagic, 8) == 0;
+  const std::string head = core::read_input_head(path, 8);  // never blocks on a FIFO
+  return head.size() == 8 && std::memcmp(head.data(), kMagic, 8) == 0;
 }
 
 std::unique_ptr<BlobPredictor> try_make_blob_predictor(const std::string& spec) {

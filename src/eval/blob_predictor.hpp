@@ -36,6 +36,8 @@ class BlobPredictor : public Predictor {
 
  private:
   const void* blob() const;
+  // rc::Error when the blob, the arena for `batch` windows and the output exceed model::memory_limit().
+  void check_arena(int batch) const;
   std::string source_;
   rc_info info_{};
   uint32_t version_ = 0;

@@ -3,9 +3,9 @@
 #include "eval/checkpoint_predictor.hpp"
 
 #include <cstring>
-#include <fstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "run/checkpoint.hpp"
 
 namespace rc::eval {
@@ -48,10 +48,8 @@ core::Tensor CheckpointPredictor::predict(const core::Tensor& observed, int64_t 
 }
 
 bool looks_like_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[8] = {};
-  if (!in.read(magic, 8)) return false;
-  return std::memcmp(magic, io::kCheckpointMagic, 8) == 0;
+  const std::string head = core::read_input_head(path, 8);  // never blocks on a FIFO
+  return head.size() == 8 && std::memcmp(head.data(), io::kCheckpointMagic, 8) == 0;
 }
 
 std::unique_ptr<CheckpointPredictor> try_make_checkpoint_predictor(const std::string& spec) {

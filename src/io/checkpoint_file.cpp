@@ -48,8 +48,10 @@ class Reader {
  public:
   Reader(const std::vector<uint8_t>& b, size_t end, const std::string& source)
       : b_(b), end_(end), source_(source) {}
-  void need(size_t n, const char* what) const {
-    if (n > end_ - pos_)
+  // 64-bit on every target: a payload of n x width bytes must not be cut to a 32-bit size_t
+  // (armhf) before it is compared with what is left.
+  void need(uint64_t n, const char* what) const {
+    if (n > static_cast<uint64_t>(end_ - pos_))
       rc::fail(source_ + ": malformed checkpoint: " + what + " at byte " + std::to_string(pos_) +
                " runs past the end of the entries");
   }
@@ -225,7 +227,7 @@ core::Bundle decode_checkpoint(const std::vector<uint8_t>& b, const std::string&
     if ((et == core::EntryType::U64 || et == core::EntryType::Text) && ndim != 1)
       rc::fail(where + " (" + core::quote_untrusted(name) + "): " + core::entry_type_name(et) + " entries must be 1-D");
     const uint64_t width = et == core::EntryType::F32 ? 4 : et == core::EntryType::Text ? 1 : 8;
-    r.need(static_cast<size_t>(n * width), "payload");
+    r.need(n * width, "payload");  // n <= 2^40 (checked_numel), width <= 8: no overflow
     switch (et) {
       case core::EntryType::F32: {
         core::Tensor t(shape);

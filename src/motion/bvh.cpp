@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/number_text.hpp"
 #include "core/quote.hpp"
 #include "io/atomic_file.hpp"
@@ -279,7 +280,8 @@ class Parser {
     if (t.text.substr(0, 5) != "Time:") cur_.fail_tok(t, "'Frame Time:'");
     t = value_after(t, 5);
     double ft = 0.0;
-    if (!parse_finite_double(t.text, &ft) || !(ft > 0.0)) cur_.fail_tok(t, "a frame time in seconds (finite, > 0)");
+    if (!parse_finite_double(t.text, &ft) || !(ft >= kMinBvhFrameTime && ft <= kMaxBvhFrameTime))
+      cur_.fail_tok(t, "a frame time in seconds from 1e-06 to 3600");
     out_.frame_time = ft;
     // Refuse absurd counts before allocating: each value needs >= 1 character and 1 separator.
     const Token rest = cur_.rest_of_line();
@@ -291,6 +293,12 @@ class Parser {
                    "Frames: " + std::to_string(frames) + " cannot fit in the " + std::to_string(remaining) +
                        " bytes left (at least " + std::to_string(per_frame) + " per frame of " + std::to_string(channels_) +
                        " channels): truncated file or wrong frame count");
+    const uint64_t points = out_.joints.size() + out_.end_sites.size();  // <= 2 kMaxBvhJoints: no overflow below
+    if (static_cast<uint64_t>(frames) > kMaxBvhJointFrames / points)
+      cur_.fail_at(frames_tok.line, frames_tok.col,
+                   "Frames: " + std::to_string(frames) + " x " + std::to_string(points) +
+                       " joints and End Sites, expected at most " + std::to_string(kMaxBvhJointFrames) +
+                       " joint-frames (the positions FK computes for them)");
     out_.frames = frames;
     out_.motion.resize(static_cast<size_t>(frames * channels_));
     parse_frames(frames_tok);
@@ -460,8 +468,17 @@ std::string format_bvh_positions_csv(const BvhFile& bvh, const std::string& what
   for (const BvhJoint& j : bvh.joints)
     if (j.name.find_first_of(",\"\n\r") != std::string::npos)
       rc::fail(what + ": joint name " + core::quote_untrusted(j.name) + " contains a comma, quote or line break; cannot write CSV");
+  // A row is at most 20 digits of frame, the name, three numbers of at most 24 characters and
+  // four separators; refuse a CSV the project's own readers would refuse before building it.
+  uint64_t row_bytes = 0;
+  for (const BvhJoint& j : bvh.joints) row_bytes += j.name.size() + 20 + 3 * 24 + 4;
+  const uint64_t frames = static_cast<uint64_t>(bvh.frames);
+  if (frames != 0 && row_bytes > core::kMaxInputFileBytes / frames)
+    rc::fail(what + ": " + std::to_string(bvh.frames) + " frames of " + std::to_string(bvh.joints.size()) +
+             " joints would make a CSV of up to " + std::to_string(frames) + " x " + std::to_string(row_bytes) +
+             " bytes, more than the " + std::to_string(core::kMaxInputFileBytes) + " bytes the readers accept");
   std::string out = "frame,joint,x,y,z\n";
-  out.reserve(static_cast<size_t>(bvh.frames) * bvh.joints.size() * 64 + 32);
+  out.reserve(static_cast<size_t>(frames * row_bytes / 2));
   for (int64_t f = 0; f < bvh.frames; ++f) {
     const std::vector<Vec3> p = bvh_fk(bvh, f);
     for (size_t j = 0; j < p.size(); ++j) {

@@ -24,6 +24,13 @@ namespace rc::motion {
 // have a few hundred joints and chains of a few dozen.
 constexpr int kMaxBvhJoints = 10000;  // ROOT + JOINT blocks in one file (End Sites: as many)
 constexpr int kMaxBvhDepth = 1000;    // joints open at once (nesting levels)
+// What the frames imply, checked at the Frames/Frame Time lines before the motion is allocated:
+// (joints + End Sites) x frames positions for FK, a CSV row per frame (fk, convert, render), and
+// a frame rate whose products stay finite. 2^24 joint-frames are 400 MB of positions: 36 points
+// (the CMU skeleton with its End Sites) at 120 Hz for 64 minutes.
+constexpr uint64_t kMaxBvhJointFrames = uint64_t{1} << 24;
+constexpr double kMinBvhFrameTime = 1e-6;  // seconds: 1 MHz
+constexpr double kMaxBvhFrameTime = 3600.0;  // one frame per hour
 
 enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
 const char* channel_name(BvhChannel c);

@@ -50,8 +50,8 @@ Vec3 rotmat_to_euler_zyx_degrees(const Mat3& r) {
 
 std::string format_bvh(const BvhFile& bvh, const std::string& what) {
   if (bvh.joints.empty()) rc::fail(what + ": no joints to write");
-  if (!(bvh.frame_time > 0.0) || !std::isfinite(bvh.frame_time))
-    rc::fail(what + ": frame time " + core::shortest_text(bvh.frame_time) + " s, expected finite and > 0");
+  if (!(bvh.frame_time >= kMinBvhFrameTime && bvh.frame_time <= kMaxBvhFrameTime))  // what parse_bvh reads back
+    rc::fail(what + ": frame time " + core::shortest_text(bvh.frame_time) + " s, expected 1e-06 to 3600 s");
   int64_t channels = 0;
   for (const BvhJoint& j : bvh.joints) {
     if (!writable_name(j.name))

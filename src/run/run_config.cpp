@@ -35,6 +35,11 @@ void validate_train_options(const TrainOptions& t, const std::string& where) {
   if (t.batch < 2) rc::fail(where + "batch must be >= 2 (train-mode BatchNorm needs two samples), found " + std::to_string(t.batch));
   if (!(t.lr > 0)) rc::fail(where + "lr must be > 0");
   if (t.epochs < 1) rc::fail(where + "epochs must be >= 1");
+  // The trainer plans epochs x steps_per_epoch steps (an int64); a sampler-derived count (0 here)
+  // is bounded by the data, whose windows fit in 2^31 per epoch.
+  if (t.steps_per_epoch > 0 && t.epochs > std::numeric_limits<int64_t>::max() / t.steps_per_epoch)
+    rc::fail(where + "epochs x steps_per_epoch = " + std::to_string(t.epochs) + " x " + std::to_string(t.steps_per_epoch) +
+             " steps, above the limit of " + std::to_string(std::numeric_limits<int64_t>::max()));
   if (t.batch > model::kMaxBatch) rc::fail(where + "batch must be <= " + std::to_string(model::kMaxBatch) + ", found " + std::to_string(t.batch));
   // Synthetic data are generated in memory before training starts: bound them like a file.
   if (t.synthetic_train < 1 || t.synthetic_val < 1 || t.synthetic_test < 1 || t.synthetic_frames < 50)

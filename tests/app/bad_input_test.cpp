@@ -7,6 +7,7 @@
 // weights blobs, and file names with control bytes or 10 kB long (the message quotes them cut).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -341,6 +342,93 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
   }
   std::cout << "bad-input corpus: " << all.size() << " runs (" << hostile_names.size() << " with hostile file names), "
             << total << " s\n";
+}
+
+// Special files as inputs and sizes a file or flag implies: each refused at once (well under the
+// corpus's 20 s: a FIFO without a writer used to block for ever, /dev/zero to be read to 4 GB) with
+// exit 2 and one line naming the cause.
+TEST(BadInput, SpecialFilesAndImpliedSizesRefusedAtOnce) {
+  RC_REQUIRE_BINARY();
+  if (std::system("timeout --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no timeout(1) on this system";
+  if (!std::filesystem::exists("/dev/zero") || !std::filesystem::exists("/dev/urandom")) GTEST_SKIP() << "no /dev/zero";
+  TempDir dir;
+  namespace fs = std::filesystem;
+  const std::string good_bvh = dir.write("good.bvh", kGoodBvh), out = dir.file("out.csv");
+  const std::string good_ckpt = checkpoint_with_config(dir, "good.ckpt", "");
+  const std::string good_rcb = dir.file("good.rcb");
+  ASSERT_EQ(run_bad(dir, {"export", "--checkpoint", good_ckpt, "--format", "blob", "--out", good_rcb}).status, 0);
+  const std::string empty_dir = dir.file("empty_data");
+  fs::create_directories(empty_dir);
+  // FIFOs without a writer, devices under format extensions, a symlink loop.
+  std::map<std::string, std::string> fifo, zero;
+  for (const char* ext : {"bvh", "txt", "csv", "tns", "ckpt", "rcb", "cfg"}) {
+    fifo[ext] = dir.file(std::string("pipe.") + ext);
+    ASSERT_EQ(::mkfifo(fifo[ext].c_str(), 0600), 0);
+    zero[ext] = dir.file(std::string("zero.") + ext);
+    fs::create_symlink(std::string(ext) == std::string("rcb") ? "/dev/urandom" : "/dev/zero", zero[ext]);
+  }
+  const std::string loop = dir.file("loop.bvh");
+  fs::create_symlink(dir.file("loop2.bvh"), loop);
+  fs::create_symlink(loop, dir.file("loop2.bvh"));
+  // 10,000 joints x 200,000 frames in 0.4 MB; Frame Times whose frame rate overflows.
+  std::string big = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  for (int j = 1; j < 10000; ++j) big += "JOINT j\n{\nOFFSET 0 0 0\n}\n";
+  big += "}\nMOTION\nFrames: 200000\nFrame Time: 0.04\n";
+  for (int f = 0; f < 200000; ++f) big += "0\n";
+  const std::string big_bvh = dir.write("big.bvh", big);
+  auto with_frame_time = [&](const std::string& name, const std::string& ft) {
+    std::string b = kGoodBvh;
+    b.replace(b.find("Frame Time: 0.02"), 16, "Frame Time: " + ft);
+    return dir.write(name, b);
+  };
+  const std::string tiny_ft = with_frame_time("tiny.bvh", "5e-324"), small_ft = with_frame_time("small.bvh", "1e-300");
+  const std::string steps_cfg = dir.write("steps.cfg", "dataset = synthetic\nepochs = 2\nsteps_per_epoch = 9223372036854775807\n");
+
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;  // a fragment of the message
+  };
+  const std::vector<Case> cases = {
+      {{"inspect", fifo["bvh"]}, "FIFO"}, {{"inspect", fifo["rcb"]}, "FIFO"}, {{"inspect", fifo["ckpt"]}, "FIFO"},
+      {{"predict", "--checkpoint", fifo["ckpt"], "--input", good_bvh}, "FIFO"},
+      {{"predict", "--checkpoint", fifo["rcb"], "--input", good_bvh}, "FIFO"},
+      {{"predict", "--checkpoint", good_ckpt, "--input", fifo["bvh"]}, "FIFO"},
+      {{"fk", "--bvh", fifo["bvh"], "--out", out}, "FIFO"}, {{"convert", "--in", fifo["txt"], "--out", out}, "FIFO"},
+      {{"import", "--tns", fifo["tns"], "--out", dir.file("i.ckpt")}, "FIFO"},
+      {{"train", "--config", fifo["cfg"], "--out", dir.file("r")}, "FIFO"},
+      {{"eval", "--data", empty_dir, "--model", fifo["rcb"]}, ""},
+      {{"fk", "--bvh", zero["bvh"], "--out", out}, "character device"},
+      {{"convert", "--in", zero["txt"], "--out", out}, "character device"},
+      {{"convert", "--in", zero["csv"], "--out", dir.file("o.txt")}, "character device"},
+      {{"render", "--bvh", zero["bvh"], "--out", dir.file("f.svg")}, "character device"},
+      {{"inspect", zero["tns"]}, "character device"}, {{"import", "--tns", zero["tns"], "--out", dir.file("i.ckpt")}, "character device"},
+      {{"predict", "--checkpoint", zero["ckpt"], "--input", good_bvh}, "character device"},
+      {{"predict", "--checkpoint", zero["rcb"], "--input", good_bvh}, "character device"},
+      {{"inspect", zero["rcb"]}, "character device"}, {{"train", "--out", dir.file("r"), "--config", zero["cfg"]}, "character device"},
+      {{"inspect", loop}, "symlink loop"}, {{"fk", "--bvh", loop, "--out", out}, "symlink loop"},
+      {{"fk", "--bvh", big_bvh, "--out", out}, "joint-frames"}, {{"convert", "--in", big_bvh, "--out", out}, "joint-frames"},
+      {{"render", "--bvh", big_bvh, "--out", dir.file("f.svg")}, "joint-frames"},
+      {{"render", "--bvh", tiny_ft, "--out", dir.file("f.svg")}, "frame time"},
+      {{"render", "--bvh", small_ft, "--out", dir.file("f.svg")}, "frame time"},
+      {{"train", "--config", steps_cfg, "--out", dir.file("r")}, "epochs x steps_per_epoch"},
+      {{"train", "--dataset", "synthetic", "--steps-per-epoch", "9223372036854775807", "--out", dir.file("r")}, "epochs x steps_per_epoch"},
+      {{"train", "--dataset", "synthetic", "--memory-limit", "1e-10", "--out", dir.file("r")}, "below one byte"},
+      {{"predict", "--checkpoint", good_rcb, "--input", good_bvh, "--memory-limit", "1e-6"}, "more than the memory limit"},
+      {{"eval", "--data", empty_dir, "--model", good_rcb, "--memory-limit", "1e-6"}, "more than the memory limit"},
+  };
+  for (const Case& c : cases) {
+    const Outcome o = run_bad(dir, c.args);
+    std::string shown;
+    for (const auto& a : c.args) {
+      if (!shown.empty()) shown += ' ';
+      shown.append(a, 0, 60);
+    }
+    EXPECT_EQ(o.status, 2) << shown << "\n" << o.err;
+    EXPECT_TRUE(one_printable_line(o.err)) << shown << "\nstderr: " << o.err.substr(0, 3000);
+    EXPECT_NE(o.err.find(c.expect), std::string::npos) << shown << "\nstderr: " << o.err;
+    EXPECT_LT(o.seconds, 5.0 * time_scale()) << shown;
+    EXPECT_FALSE(fs::exists(dir.file("r"))) << shown;  // a refused train leaves no run folder
+  }
 }
 
 }  // namespace

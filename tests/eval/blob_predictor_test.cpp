@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -20,6 +21,7 @@
 #include "infer/infer_test_util.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/tns.hpp"
+#include "model/resources.hpp"
 #include "motion/temp_dir.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run_config.hpp"
@@ -140,6 +142,39 @@ TEST(BlobPredictor, RefusesWrongShapesAndNonFiniteInput) {
   core::Tensor bad({1, K, T}, 0.1f);
   bad[5] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_TRUE(rc::testing::fails_with([&] { p.predict(bad, 1); }, {"refused the prediction"}));
+}
+
+// The memory limit (model/resources.hpp, --memory-limit) applies to a blob too: the blob, the
+// arena rc_arena_bytes() asks for and the output are held at once.
+TEST(BlobPredictor, ArenaAboveTheMemoryLimitIsRefused) {
+  struct LimitGuard {
+    uint64_t old = model::memory_limit();
+    ~LimitGuard() { model::set_memory_limit(old); }
+  } guard;
+  TempDir dir;
+  const ModelFiles m = write_model_files(rc::testing::golden_dir() + "/j3_t8_n3.tns", dir, "small");
+  const std::string bytes = rc::testing::read_all(m.blob);
+  std::vector<uint64_t> words(bytes.size() / 8 + 3);
+  unsigned char* blob = reinterpret_cast<unsigned char*>(words.data());
+  blob += (16 - reinterpret_cast<uintptr_t>(blob) % 16) % 16;  // RC_BLOB_ALIGN on every target
+  std::memcpy(blob, bytes.data(), bytes.size());
+  rc_info info{};
+  ASSERT_EQ(rc_blob_info(blob, bytes.size(), &info), RC_OK);
+  auto need = [&](int batch) {
+    return uint64_t(bytes.size()) + rc_arena_bytes(blob, bytes.size(), batch) + 4ull * info.nodes * info.t_out * batch;
+  };
+  ASSERT_GT(need(8), need(1));
+
+  model::set_memory_limit(need(1) - 1);  // one byte short for a single window: refused at load
+  EXPECT_TRUE(rc::testing::fails_with([&] { BlobPredictor p(m.blob); },
+                                      {"small.rcb", "the inference core needs", "for a batch of 1", "more than the memory limit", "--memory-limit"}));
+  model::set_memory_limit(need(1));  // exactly enough for one window, not for eight
+  BlobPredictor p(m.blob);
+  const int64_t K = info.nodes, T = info.t_in;
+  EXPECT_NO_THROW(p.predict(core::Tensor({1, K, T}, 0.1f), 1));
+  EXPECT_TRUE(rc::testing::fails_with([&] { p.predict(core::Tensor({8, K, T}, 0.1f), 1); }, {"for a batch of 8", "more than the memory limit"}));
+  model::set_memory_limit(0);  // no limit
+  EXPECT_NO_THROW(p.predict(core::Tensor({8, K, T}, 0.1f), 1));
 }
 
 }  // namespace

@@ -102,6 +102,31 @@ TEST(CheckpointFile, CorruptedByteRefusedByChecksum) {
   }
 }
 
+// A payload size is compared in 64 bits on every target: shape {2^30 + 1} of f32 is 4 GiB + 4
+// bytes, which a 32-bit size_t (armhf) cut to 4 — the 4 bytes the file holds — so the reader then
+// allocated 4 GiB (std::length_error, not a message). Same for text {2^32 + 4}.
+TEST(CheckpointFile, PayloadSizeThatWrapsA32BitSizeIsRefused) {
+  struct Case {
+    core::Bundle file;
+    uint64_t dim;
+  };
+  core::Bundle f32;
+  f32.set("w", core::Tensor({1}, 0.5f));
+  core::Bundle text;
+  text.set_text("t", "abcd");
+  for (const Case& c : {Case{f32, (uint64_t{1} << 30) + 1}, Case{text, (uint64_t{1} << 32) + 4}}) {
+    auto bytes = encode_checkpoint(c.file);
+    // Header (32) + name length (4) + name "w"/"t" (1) + type, ndim (2) + reserved (2): the dimension.
+    constexpr size_t kDim = 32 + 4 + 1 + 2 + 2;
+    for (int i = 0; i < 8; ++i) bytes[kDim + i] = static_cast<uint8_t>(c.dim >> (8 * i));
+    const uint32_t crc = crc32(bytes.data(), bytes.size() - 4);
+    for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<uint8_t>(crc >> (8 * i));
+    const std::string msg = error_of(bytes);
+    EXPECT_NE(msg.find("x.ckpt: malformed checkpoint: payload at byte 49 runs past the end of the entries"), std::string::npos)
+        << c.dim << ": " << msg;
+  }
+}
+
 TEST(CheckpointFile, WrongVersionMagicAndPaddingRefused) {
   auto bytes = encode_checkpoint(sample_file());
   auto v2 = bytes;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "core/error.hpp"
 
@@ -67,23 +68,39 @@ TEST(RunConfig, FileOverridesAndSymbolicGroups) {
   std::filesystem::remove(path);
 }
 
+// The message of applying config `text` (read as `source`) to `dataset`'s defaults; "" if accepted.
+std::string config_error(const std::string& text, const std::string& dataset, const std::string& source) {
+  try {
+    RunConfig c = default_run_config(dataset);
+    io::KeyValueReader r(io::parse_key_values(text, source), source);
+    apply_config(r, c);
+  } catch (const rc::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(RunConfig, ErrorsNameFileAndLine) {
-  auto error_of = [](const std::string& text) {
-    try {
-      RunConfig c = default_run_config("h36m");
-      io::KeyValueReader r(io::parse_key_values(text, "bad.cfg"), "bad.cfg");
-      apply_config(r, c);
-    } catch (const rc::Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error_of = [](const std::string& text) { return config_error(text, "h36m", "bad.cfg"); };
   EXPECT_EQ(error_of("hidden = 8\nwidth = 3\n"), "bad.cfg:2: unknown key 'width'");
   EXPECT_EQ(error_of("\nbatch = 1\n"), "bad.cfg:2: key 'batch': expected an integer in [2, 65536], found '1'");
   EXPECT_EQ(error_of("use_pono = maybe\n"), "bad.cfg:1: key 'use_pono': expected true or false, found 'maybe'");
   EXPECT_EQ(error_of("fixed_labels = 0,1\n"), "bad.cfg:1: fixed_labels has 2 labels, num_joints is 21");
   EXPECT_NE(error_of("num_joints = 5\nfixed_labels = limbs_torso\n").find("bad.cfg:2: fixed_labels = limbs_torso is defined for"),
             std::string::npos);
+}
+
+TEST(RunConfig, ProductOfEpochsAndStepsPerEpochMustFitInt64) {
+  auto error_of = [](const std::string& text) { return config_error(text, "synthetic", "steps.cfg"); };
+  // 2 x (2^62 - 1) fits; 2 x 2^62 is 2^63, one above int64's maximum ("up to -... steps" before).
+  EXPECT_EQ(error_of("epochs = 2\nsteps_per_epoch = 4611686018427387903\n"), "");
+  EXPECT_EQ(error_of("epochs = 2\nsteps_per_epoch = 4611686018427387904\n"),
+            "steps.cfg: epochs x steps_per_epoch = 2 x 4611686018427387904 steps, above the limit of 9223372036854775807");
+  EXPECT_NE(error_of("epochs = 2147483647\nsteps_per_epoch = 9223372036854775807\n").find("epochs x steps_per_epoch"), std::string::npos);
+  TrainOptions t = default_run_config("synthetic").train;
+  t.epochs = 3;
+  t.steps_per_epoch = std::numeric_limits<int64_t>::max() / 2;
+  EXPECT_THROW(validate_train_options(t, "flags: "), rc::Error);
 }
 
 }  // namespace
