@@ -43,7 +43,7 @@ for t in cortex-m4 cortex-m7 cortex-m55 cortex-a53; do
   [ -f "$elf" ] || { echo "$elf missing: run make firmware-test first" >&2; exit 2; }
   case $t in
     cortex-m4) q="qemu-system-arm -M mps2-an386"; models="j3_t8_n3 h36m_real_j21_t6_n2" ;;
-    cortex-m7) q="qemu-system-arm -M mps2-an500"; models="j3_t8_n3 h36m_real_j21_t6_n2" ;;
+    cortex-m7) q="qemu-system-arm -M mps2-an500"; models="j3_t8_n3 h36m_real_j21_t6_n2 cmu_small" ;;
     cortex-m55) q="qemu-system-arm -M mps3-an547"; models="j3_t8_n3 h36m_real_j21_t6_n2" ;;
     cortex-a53) q="qemu-system-aarch64 -M virt -cpu cortex-a53 -m 512M"; models="cmu" ;;
   esac

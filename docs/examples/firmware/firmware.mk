@@ -21,6 +21,8 @@ FW_TARGETS  := cortex-m4 cortex-m7 cortex-m55 cortex-a53
 FW_GOLDEN   := j3_t8_n3 h36m_real_j21_t6_n2
 FW_MODELS_M := $(FW_GOLDEN)
 FW_MODELS_A := $(FW_GOLDEN) cmu
+# The microcontroller model (docs/models/cmu_small.rcb, under 1 MiB) on the Cortex-M7 board.
+FW_MODELS_M7 := $(FW_GOLDEN) cmu_small
 # The first is also built from `reschunk export --format c-array` (model.c, model.h) and run in a
 # static arena of model.h's size.
 FW_C_ARRAY := j3_t8_n3
@@ -43,7 +45,7 @@ $(FW_DATA)/%.rcb: tests/golden/%.tns $(if $(FIRMWARE),,$(APP))
 	build/reschunk export --checkpoint $(FW_DATA)/$*.ckpt --format blob --out $@
 $(FW_DATA)/model.c: tests/golden/$(FW_C_ARRAY).tns $(FW_DATA)/$(FW_C_ARRAY).rcb $(if $(FIRMWARE),,$(APP))
 	build/reschunk export --checkpoint $(FW_DATA)/$(FW_C_ARRAY).ckpt --format c-array --out $@
-$(FW_DATA)/cmu.rcb: docs/models/cmu.rcb
+$(FW_DATA)/%.rcb: docs/models/%.rcb
 	@mkdir -p $(dir $@)
 	cp $< $@
 
@@ -54,7 +56,7 @@ $(FW_DATA)/%.x.f32: $(FW_DATA)/%.rcb $(FW_DATA)/make_input
 $(FW_DATA)/%.y.f32: $(FW_DATA)/%.rcb $(FW_DATA)/%.x.f32 $(if $(FIRMWARE),,$(INFER_EXAMPLE))
 	build/infer_example $< $(FW_DATA)/$*.x.f32 $@ 1
 
-FW_HOST_FILES = $(foreach m,$(sort $(FW_MODELS_A)),$(FW_DATA)/$(m).rcb $(FW_DATA)/$(m).x.f32 $(FW_DATA)/$(m).y.f32) \
+FW_HOST_FILES = $(foreach m,$(sort $(FW_MODELS_A) $(FW_MODELS_M7)),$(FW_DATA)/$(m).rcb $(FW_DATA)/$(m).x.f32 $(FW_DATA)/$(m).y.f32) \
                 $(FW_DATA)/model.c
 .PRECIOUS: $(FW_DATA)/%.rcb $(FW_DATA)/%.x.f32 $(FW_DATA)/%.y.f32
 
@@ -77,7 +79,7 @@ ifeq ($(FIRMWARE),cortex-a53)
   FW_QEMU   := qemu-system-aarch64 -M virt -cpu cortex-a53 -m 512M
 else
   FW_START  := $(FW_DIR)/start_cortex_m.c
-  FW_MODELS := $(FW_MODELS_M)
+  FW_MODELS := $(if $(filter cortex-m7,$(FIRMWARE)),$(FW_MODELS_M7),$(FW_MODELS_M))
   FW_LD     := $(FW_DIR)/$(if $(filter cortex-m55,$(FIRMWARE)),mps3_an547.ld,mps2.ld)
   FW_BOARD_cortex-m4  := mps2-an386
   FW_BOARD_cortex-m7  := mps2-an500

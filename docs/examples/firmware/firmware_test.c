@@ -80,6 +80,10 @@ static int run_model(const struct fw_model* m, const void* blob, size_t blob_byt
     sh_puts(": does not fit the static buffers of this image\n");
     return 1;
   }
+  if (repeat == 0) { /* validation only (data_tools/firmware_cost.sh) */
+    sh_puts("\n");
+    return 0;
+  }
   paint_stack();
   for (r = 0; r < repeat; ++r) {
     rc = rc_predict(blob, blob_bytes, work, work_bytes, m->x, 1, y);
