@@ -1,7 +1,8 @@
 // The dependency rule of docs/architecture.md, enforced: the allowed-include table is read from
 // that document (so the rule and its description cannot drift) and every project include in
 // src/**/*.{h,hpp,c,cpp} is checked against it. A wrong-way include, a folder without a row or
-// a row naming an unknown folder fails with the file, line and include.
+// a row naming an unknown folder fails with the file, line and include; so does a row that lists a
+// folder its files do not include (the table states direct dependencies, not closures).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/paths.hpp"
@@ -124,13 +126,44 @@ TEST(Layering, EveryIncludeInSrcFollowsTheTable) {
   for (const std::string& v : violations(table, includes)) ADD_FAILURE() << v;
 }
 
+// The rows list direct dependencies: each allowed folder or header is included by at least one
+// file of the row's folder (a closure would allow more than the code uses).
+std::vector<std::string> unused_permissions(const Table& table, const std::vector<Include>& includes) {
+  std::set<std::pair<std::string, std::string>> used;  // (from folder, to folder) and (from, header)
+  for (const Include& inc : includes) {
+    const std::string from = inc.file.substr(0, inc.file.find('/'));
+    used.insert({from, inc.target.substr(0, inc.target.find('/'))});
+    used.insert({from, inc.target});
+  }
+  std::vector<std::string> out;
+  for (const auto& [folder, allowed] : table)
+    for (const std::string& a : allowed)
+      if (!used.count({folder, a}))
+        out.push_back("row src/" + folder + " of docs/architecture.md allows '" + a + "', which no file of src/" + folder +
+                      " includes (list direct dependencies only)");
+  return out;
+}
+
+TEST(Layering, EveryRowListsOnlyDirectDependencies) {
+  const fs::path src = fs::path(testing::source_dir()) / "src";
+  ASSERT_TRUE(fs::is_directory(src)) << src << " not found (set RESCHUNK_SOURCE)";
+  const Table table = parse_table(read_doc());
+  ASSERT_GE(table.size(), 10u);
+  for (const std::string& v : unused_permissions(table, scan(src))) ADD_FAILURE() << v;
+  // The check itself: a permission nobody uses is reported, a used one is not.
+  const Table t = {{"eval", {"core", "io"}}};
+  const std::vector<std::string> u = unused_permissions(t, {{"eval/report.cpp", 3, "core/error.hpp"}});
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_NE(u[0].find("allows 'io'"), std::string::npos) << u[0];
+}
+
 TEST(Layering, TheCheckCatchesWrongWayIncludes) {
   const Table table = parse_table(read_doc());
   ASSERT_TRUE(table.count("eval") && table.count("io") && table.count("infer"));
   const std::vector<Include> bad = {
       {"eval/predictor_factory.cpp", 7, "train/checkpoint_predictor.hpp"},  // inference on training
       {"model/reschunk.hpp", 19, "io/tns.hpp"},                             // model on a file format
-      {"kernels/gemm.cpp", 3, "core/thread_pool.hpp"},                      // allowed: core
+      {"nn/linear.cpp", 3, "kernels/gemm.hpp"},                             // allowed: kernels
       {"infer/forward.cpp", 4, "core/tensor.hpp"},                          // infer: no core header
       {"io/tns.cpp", 2, "io/tns.hpp"},                                      // own folder
       {"newfolder/x.cpp", 1, "core/error.hpp"},                             // no row
