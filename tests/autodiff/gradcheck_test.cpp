@@ -1,5 +1,5 @@
 // The checker itself must be able to fail: a wrong derivative, a vacuous all-zero gradient.
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 
 #include <gtest/gtest.h>
 

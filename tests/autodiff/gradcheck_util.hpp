@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 
 namespace rc::ad::testing {
 

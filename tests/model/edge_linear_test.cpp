@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
 

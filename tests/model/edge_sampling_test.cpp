@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "model/joint_graph.hpp"
 
 namespace rc::model {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "core/error.hpp"
 
 namespace rc::model {

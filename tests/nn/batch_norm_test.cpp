@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "core/error.hpp"
 
 namespace rc::nn {

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "core/error.hpp"
 #include "core/thread_pool.hpp"
 #include "kernels/dropout_mask.hpp"

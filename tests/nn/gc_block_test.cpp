@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "core/thread_pool.hpp"
 #include "nn/elementwise.hpp"
 

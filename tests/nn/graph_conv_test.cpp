@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "core/thread_pool.hpp"
 #include "nn/gc_block.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 #include "nn/elementwise.hpp"
 #include "nn/elu_mlp.hpp"
 

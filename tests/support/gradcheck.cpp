@@ -9,7 +9,7 @@
 // Normalising by the input's largest analytic entry keeps tiny entries from dominating. A wrong
 // derivative rule (a missing factor, a sign, a dropped broadcast term) gives errors of order 1,
 // so the default 2e-3 separates the two cases by two orders of magnitude. L is summed in double.
-#include "autodiff/gradcheck.hpp"
+#include "support/gradcheck.hpp"
 
 #include <algorithm>
 #include <cmath>
