@@ -29,8 +29,7 @@
 #include "motion/clip.hpp"
 #include "motion/dataset.hpp"
 #include "run/checkpoint.hpp"
-#include "eval/blob_predictor.hpp"
-#include "eval/checkpoint_predictor.hpp"
+#include "eval/predictor_factory.hpp"
 #include "io/atomic_file.hpp"
 #include "train/synthetic_motion.hpp"
 
@@ -42,43 +41,6 @@ std::string lower_extension(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return e;
-}
-
-// The model behind --checkpoint: a weights blob runs on the inference core, anything else is
-// read as a checkpoint (whose reader names what is wrong with a file that is neither).
-struct PredictModel {
-  std::unique_ptr<eval::Predictor> predictor;
-  int joints = 0;
-  int64_t t_in = 0, t_out = 0;
-  std::string note;  // which inference path ran
-  std::string kind;  // "inference core" or "checkpoint", for the figure's title
-};
-
-PredictModel load_predict_model(const std::string& path, bool deterministic) {
-  PredictModel m;
-  if (eval::looks_like_blob(path)) {
-    auto p = std::make_unique<eval::BlobPredictor>(path);
-    m.joints = p->info().joints;
-    m.t_in = p->info().t_in;
-    m.t_out = p->info().t_out;
-    m.note = p->inference_note();
-    m.kind = "inference core";
-    m.predictor = std::move(p);
-    return m;
-  }
-  core::check_input_file(path, "a checkpoint or a weights blob (.rcb)");
-  if (!eval::looks_like_checkpoint(path))
-    fail(core::shown_path(path) + ": neither a checkpoint (reschunk train / import) nor a weights blob (.rcb, reschunk export "
-         "--format blob): its first bytes are not either format's magic");
-  auto p = std::make_unique<eval::CheckpointPredictor>(io::read_checkpoint_file(path),
-                                                       deterministic ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
-  m.joints = p->config().num_joints;
-  m.t_in = p->config().t_in;
-  m.t_out = p->config().t_out;
-  m.note = p->inference_note();
-  m.kind = "checkpoint";
-  m.predictor = std::move(p);
-  return m;
 }
 
 std::string fixed(double v, int decimals) {
@@ -149,7 +111,8 @@ int cmd_predict(const Args& args) {
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string ckpt_path = flags.str("checkpoint"), in_path = flags.str("input");
-  PredictModel model = load_predict_model(ckpt_path, flags.flag("deterministic"));
+  const eval::LoadedModel model =
+      eval::load_model_file(ckpt_path, flags.flag("deterministic") ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
   const ModelSkeleton target = model_skeleton(model.joints, ckpt_path);
 
   std::string note;

@@ -98,12 +98,7 @@ core::Tensor BlobPredictor::predict(const core::Tensor& observed, int64_t n_futu
   core::Tensor y({B, K, F});
   const int code = rc_predict(blob(), blob_bytes_, arena, arena_bytes, observed.data(), batch, y.data());
   if (code != RC_OK) fail(source_ + ": the inference core refused the prediction: " + rc_error_string(code));
-  if (n_future == F) return y;
-  core::Tensor out({B, K, n_future});
-  for (int64_t b = 0; b < B; ++b)
-    for (int64_t k = 0; k < K; ++k)
-      for (int64_t t = 0; t < n_future; ++t) out[(b * K + k) * n_future + t] = y[(b * K + k) * F + t];
-  return out;
+  return first_frames(y, n_future);
 }
 
 bool looks_like_blob(const std::string& path) {

@@ -13,7 +13,6 @@ namespace rc::eval {
 CheckpointPredictor::CheckpointPredictor(const core::Bundle& file, NoisePath path, uint64_t noise_seed)
     : source_(file.source), path_(path), seed_(noise_seed), rng_(noise_seed) {
   model::Config cfg = run::checkpoint_config(file).model;
-  cfg.eval_skip_unused = path == NoisePath::Deterministic;
   model_ = run::load_model(file, &cfg);
 }
 
@@ -38,13 +37,7 @@ core::Tensor CheckpointPredictor::predict(const core::Tensor& observed, int64_t 
   // [B, K, t_out]: the planned trunk-only path, or the full reference forward drawing the noise
   const core::Tensor pred =
       path_ == NoisePath::Deterministic ? model_->predict(observed) : model_->predict_reference(observed, rng_);
-  if (n_future == c.t_out) return pred;
-  const int64_t B = pred.dim(0), K = pred.dim(1), T = pred.dim(2);
-  core::Tensor out({B, K, n_future});
-  for (int64_t b = 0; b < B; ++b)
-    for (int64_t k = 0; k < K; ++k)
-      for (int64_t t = 0; t < n_future; ++t) out[(b * K + k) * n_future + t] = pred[(b * K + k) * T + t];
-  return out;
+  return first_frames(pred, n_future);
 }
 
 bool looks_like_checkpoint(const std::string& path) {

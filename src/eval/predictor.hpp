@@ -36,4 +36,16 @@ class Predictor {
   virtual core::Tensor predict(const core::Tensor& observed, int64_t n_future) = 0;
 };
 
+// The first n frames of a prediction [B, C, T] (n <= T): what a model that predicts T frames
+// returns when asked for fewer.
+inline core::Tensor first_frames(const core::Tensor& pred, int64_t n) {
+  const int64_t B = pred.dim(0), C = pred.dim(1), T = pred.dim(2);
+  if (n == T) return pred;
+  core::Tensor out({B, C, n});
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t c = 0; c < C; ++c)
+      for (int64_t t = 0; t < n; ++t) out[(b * C + c) * n + t] = pred[(b * C + c) * T + t];
+  return out;
+}
+
 }  // namespace rc::eval
