@@ -19,7 +19,8 @@ thread_local Tape g_tape;
 thread_local bool g_grad_enabled = true;
 
 // dst += src, on the thread pool for large tensors (each element added once: no result depends
-// on the split). Serial, it was ~1% of a 2-thread training step at batch 128.
+// on the split). Serial, it would be ~1% of a 2-thread training step at batch 128
+// (`reschunk bench train --batch 128 --threads 2`).
 void add_into(Tensor& dst, const Tensor& src) {
   float* d = dst.data();
   const float* s = src.data();

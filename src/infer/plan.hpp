@@ -19,8 +19,8 @@ inline constexpr size_t kRegionAlign = 64;  // each region starts on a cache lin
 // Samples per pass of the network. In eval mode each sample's pred_1 depends on that sample alone
 // (BatchNorm from running statistics, PONO per sample), and a GEMM's result does not depend on its
 // row count (kernels/gemm.hpp), so passes of 8 give the numbers of one pass over the whole batch,
-// bit for bit. 8 samples' [8, 63, 256] activations (0.5 MB) stay in L2 where 128 samples' (8 MB)
-// did not: on the paper H3.6M model, one thread, 6.4 ms per sample in passes of 8 or 16,
+// bit for bit. 8 samples' [8, 63, 256] activations (0.5 MB) stay in L2; 128 samples' (8 MB) do
+// not: on the paper H3.6M model, one thread, 6.4 ms per sample in passes of 8 or 16 against
 // 8.9 ms in one pass of 128 (`reschunk bench infer --engine core --batch N --threads 1`).
 inline constexpr int kSubBatch = 8;
 
