@@ -4,10 +4,7 @@
 # convention; see docs/motion_formats.md). A thin wrapper around `reschunk convert`.
 set -u
 prog=bvh2expmap.sh
-if [ "$#" -ne 2 ]; then
-    echo "usage: $prog IN.bvh OUT.txt" >&2
-    exit 2
-fi
 . "$(dirname "$0")/common.sh"
+check_args "$prog" "$#" 2 2 "IN.bvh OUT.txt"
 need_reschunk "$prog"
 exec "$RESCHUNK" convert --in "$1" --out "$2" --to expmap

@@ -12,3 +12,10 @@ need_reschunk() {
         exit 2
     fi
 }
+# check_args PROG COUNT MIN MAX USAGE: exit 2 with "usage: PROG USAGE" unless MIN <= COUNT <= MAX.
+check_args() {
+    if [ "$2" -lt "$3" ] || [ "$2" -gt "$4" ]; then
+        echo "usage: $1 $5" >&2
+        exit 2
+    fi
+}

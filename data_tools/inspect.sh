@@ -3,10 +3,7 @@
 # frame rate, value ranges per channel group, NaN/Inf count. Wraps `reschunk inspect`.
 set -u
 prog=inspect.sh
-if [ "$#" -ne 1 ]; then
-    echo "usage: $prog FILE" >&2
-    exit 2
-fi
 . "$(dirname "$0")/common.sh"
+check_args "$prog" "$#" 1 1 FILE
 need_reschunk "$prog"
 exec "$RESCHUNK" inspect "$1"

@@ -4,11 +4,8 @@
 # is ../shared next to the repository unless RESCHUNK_SHARED names another.
 set -u
 prog=unpack_data.sh
-if [ "$#" -gt 1 ]; then
-    echo "usage: $prog [DEST]" >&2
-    exit 2
-fi
 . "$(dirname "$0")/common.sh"
+check_args "$prog" "$#" 0 1 "[DEST]"
 SHARED=${RESCHUNK_SHARED:-$REPO_DIR/../shared}
 UNPACK=$SHARED/data/unpack.sh
 if [ ! -f "$UNPACK" ]; then
