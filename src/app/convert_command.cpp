@@ -43,7 +43,8 @@ int cmd_convert(const Args& args) {
   flags.add("in", "input clip: .txt (expmap text, 99 or 117 values), .bvh or .csv");
   flags.add("out", "output file: .bvh, .txt (expmap text) or .csv; the extension picks the format");
   flags.add("to", "output format bvh, expmap or csv, for an --out name without one of those extensions", std::string());
-  flags.add("fps", "frame rate of a .txt / .csv input (BVH files carry their own); a BVH output stores it", "50");
+  flags.add("fps", "frame rate of a .txt / .csv input (BVH files carry their own; default: the rate a .txt states in its "
+                   "'# frame rate' line, else 50); BVH and expmap text outputs store it", "");
   if (!flags.parse(args)) return 0;
   const std::string in = flags.str("in"), out = flags.str("out");
   std::string to = flags.str("to");
@@ -71,7 +72,7 @@ int cmd_convert(const Args& args) {
   std::string note;
   motion::Clip clip = motion::load_clip(in, motion::ClipFormat::Auto, &note);
   if (!note.empty()) std::cerr << "convert: " << note << "\n";
-  if (!in_bvh) clip.fps = flags.number("fps");
+  if (!in_bvh && !flags.str("fps").empty()) motion::override_frame_rate(clip, flags.number("fps"), core::shown_path(in));
   if (to == "bvh") {
     const motion::BvhFile b = motion::bvh_from_clip(clip, out);
     motion::write_bvh(out, b);

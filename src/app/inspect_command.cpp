@@ -22,6 +22,7 @@
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/number_text.hpp"
 #include "core/quote.hpp"
 #include "deploy/blob_writer.hpp"
 #include "infer/reschunk_infer.h"
@@ -144,8 +145,9 @@ int inspect_expmap(const std::string& path) {
   int64_t nonfinite = 0;
   for (double x : s.data) nonfinite += std::isfinite(x) ? 0 : 1;
   std::cout << "file: " << core::shown_path(path) << "\nformat: expmap text (" << (v == 99 ? "H3.6M, 32 joints" : v == 117 ? "CMU, 38 joints" : "unknown skeleton")
-            << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\nframe rate: 50 Hz assumed (the files do not say), duration "
-            << static_cast<double>(s.frames) / 50.0 << " s\nnon-finite values: " << nonfinite << "\n\n";
+            << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\nframe rate: "
+            << (s.fps > 0.0 ? core::shortest_text(s.fps) + " Hz (stated in the file)" : std::string("50 Hz assumed (the file does not say)"))
+            << ", duration " << static_cast<double>(s.frames) / (s.fps > 0.0 ? s.fps : 50.0) << " s\nnon-finite values: " << nonfinite << "\n\n";
   std::vector<std::vector<std::string>> table = {{"group", "columns", "component range", "max |r| (rad)"}};
   int64_t constant = 0;
   for (int64_t g = 0; 3 * g + 2 < v; ++g) {

@@ -100,7 +100,8 @@ int cmd_predict(const Args& args) {
   flags.add("input", "the observed clip: expmap text (.txt), BVH (.bvh) or CSV (.csv)");
   flags.add("out", "output file: .bvh = BVH (observed + predicted second), .txt = expmap text, anything else CSV (default: CSV on stdout, "
                    "none with --hold-out)", "");
-  flags.add("fps", "frame rate of a .txt / .csv input (25 or 50; BVH files carry their own)", "50");
+  flags.add("fps", "frame rate of a .txt / .csv input (25 or 50; BVH files carry their own; default: the rate a .txt states in "
+                   "its '# frame rate' line, else 50)", "");
   flags.add_bool("hold-out", "keep the clip's last second as ground truth: observe the second before it, predict, and print the "
                              "mpjpe of the prediction and of zero velocity against the held-out second");
   flags.add("figure", "also write a figure (.svg, or .html): the last observed frames, then prediction vs ground truth "
@@ -119,7 +120,7 @@ int cmd_predict(const Args& args) {
   motion::Clip clip = motion::load_clip(in_path, motion::ClipFormat::Auto, &note);
   if (!note.empty()) std::cerr << "predict: " << note << "\n";
   const std::string ext = std::filesystem::path(in_path).extension().string();
-  if (ext != ".bvh") clip.fps = flags.number("fps");
+  if (ext != ".bvh" && !flags.str("fps").empty()) motion::override_frame_rate(clip, flags.number("fps"), core::shown_path(in_path));
   require_skeleton(clip, target, in_path, ckpt_path);
   const bool hold_out = flags.flag("hold-out");
   HeldOutSplit split;

@@ -146,6 +146,7 @@ Clip clip_from_bvh(const BvhFile& bvh, std::string* note) {
 
   Clip c;
   c.fps = 1.0 / bvh.frame_time;
+  c.fps_stated = true;
   c.frames = bvh.frames;
   for (size_t j = 0; j < bvh.joints.size(); ++j) {
     const BvhJoint& bj = bvh.joints[j];
@@ -264,7 +265,18 @@ Clip load_clip(const std::string& path, ClipFormat format, std::string* note) {
     case ClipFormat::ExpmapText:
     case ClipFormat::Auto: break;
   }
-  return clip_from_expmap(read_expmap_text(path, 0));
+  const ExpmapSequence seq = read_expmap_text(path, 0);
+  Clip c = clip_from_expmap(seq, seq.fps > 0.0 ? seq.fps : 50.0);  // the stated rate, else the datasets' 50 Hz
+  c.fps_stated = seq.fps > 0.0;
+  return c;
+}
+
+void override_frame_rate(Clip& clip, double fps, const std::string& what) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) rc::fail(what + ": --fps must be finite and > 0, got " + core::shortest_text(fps));
+  if (clip.fps_stated && fps != clip.fps)
+    rc::fail(what + ": --fps " + core::shortest_text(fps) + " but the file states " + core::shortest_text(clip.fps) +
+             " Hz; drop --fps (the file's rate is used)");
+  clip.fps = fps;
 }
 
 ExpmapSequence clip_to_expmap(const Clip& clip) {
@@ -272,6 +284,7 @@ ExpmapSequence clip_to_expmap(const Clip& clip) {
   const int j = clip.num_joints();
   s.frames = clip.frames;
   s.values_per_frame = 3 + 3 * static_cast<int64_t>(j);
+  s.fps = clip.fps;  // written as the file's "# frame rate" line
   s.data.reserve(static_cast<size_t>(s.frames * s.values_per_frame));
   for (int64_t f = 0; f < clip.frames; ++f) {
     const Vec3& r = clip.root_position[static_cast<size_t>(f)];

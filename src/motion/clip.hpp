@@ -23,6 +23,7 @@ struct Clip {
   int64_t frames = 0;
   std::vector<Vec3> root_position;  // frames
   std::vector<Vec3> rotations;      // frames x num_joints, expmap of joint j at [f*J + j]
+  bool fps_stated = false;          // the file gave fps (BVH Frame Time, expmap "# frame rate")
 
   int num_joints() const { return skeleton.num_joints(); }
   const Vec3& rotation(int64_t frame, int joint) const;
@@ -59,6 +60,9 @@ Clip clip_from_csv(const CsvTable& table, double fps = 50.0);
 // Format by extension (.txt expmap, .bvh, .csv) unless given.
 // `note` (optional) receives clip_from_bvh's note, empty if none.
 Clip load_clip(const std::string& path, ClipFormat format = ClipFormat::Auto, std::string* note = nullptr);
+
+// A --fps given for a clip: sets clip.fps; rc::Error naming `what` if the file stated another rate.
+void override_frame_rate(Clip& clip, double fps, const std::string& what);
 
 ExpmapSequence clip_to_expmap(const Clip& clip);  // root_position then rotations per frame
 CsvTable clip_to_csv(const Clip& clip);

@@ -1,6 +1,7 @@
 // Reader and writer for the exponential-map text files of H3.6M (99 values per line) and CMU
 // (117): one frame per line, comma-separated decimals (exponents allowed), no header
-// (docs/protocols.md §1). Values are parsed as double. Errors name the file and line.
+// (docs/protocols.md §1), except that files this project writes start with "# frame rate: R Hz"
+// ('#' lines before the first frame are read as header comments). Values are parsed as double. Errors name the file and line.
 // Does not interpret the values (see clip.hpp) and does not downsample on read.
 #pragma once
 
@@ -15,6 +16,9 @@ struct ExpmapSequence {
   int64_t values_per_frame = 0;
   std::vector<double> data;  // frames x values_per_frame, row-major
   std::string source;        // file it was read from (for messages)
+  // Frames per second the file states in a first line "# frame rate: 25 Hz" (written when > 0),
+  // 0 when it states none (the datasets' files: 50 Hz by protocol).
+  double fps = 0.0;
 
   const double* frame(int64_t f) const;  // RC_ASSERT on range
 };

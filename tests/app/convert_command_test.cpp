@@ -204,5 +204,24 @@ TEST(InspectCommand, AlignedColumnsNoMinusZeroAndTheBlobsSkeleton) {
   EXPECT_NE(r.output.find("\nskeleton: H3.6M (21 of its 32 joints modelled; input: 99-value expmap text"), std::string::npos) << r.output;
 }
 
+// The demo's prediction (25 Hz) says its rate, and inspect and convert use it; a --fps that
+// contradicts the file is refused.
+TEST(InspectCommand, PredictedTextStatesItsRate) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  const std::string out = t.file("pred.txt");
+  auto r = rc::testing::run_reschunk(t, {"predict", "--checkpoint", rc::testing::source_dir() + "/docs/models/cmu.rcb", "--input",
+                                         rc::testing::source_dir() + "/docs/examples/cmu_walking.txt", "--hold-out", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(rc::testing::read_all(out).rfind("# frame rate: 25 Hz\n", 0), 0u);
+  r = rc::testing::run_reschunk(t, {"inspect", out});
+  EXPECT_NE(r.output.find("frame rate: 25 Hz (stated in the file), duration 1 s"), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", out, "--out", t.file("p.bvh")});
+  EXPECT_NE(r.output.find("at 25 Hz"), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", out, "--fps", "50", "--out", t.file("q.bvh")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--fps 50 but the file states 25 Hz"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace rc::motion

@@ -175,5 +175,28 @@ TEST(ExpmapText, Downsample) {
   EXPECT_EQ(h.frame(7)[40], w.frame(14)[40]);
 }
 
+// Files written here state their rate in a first line the reader understands; files without
+// it (the datasets') have fps 0 (50 Hz by protocol); a malformed rate line is refused.
+TEST(ExpmapText, FrameRateHeaderLine) {
+  ExpmapSequence s;
+  s.frames = 2;
+  s.values_per_frame = 3;
+  s.data = {1, 2, 3, 4, 5, 6};
+  s.fps = 25;
+  const std::string text = format_expmap_text(s, "x.txt");
+  EXPECT_EQ(text, "# frame rate: 25 Hz\n1,2,3\n4,5,6\n");
+  const ExpmapSequence back = parse_expmap_text(text, "x.txt", 3);
+  EXPECT_EQ(back.fps, 25.0);
+  EXPECT_EQ(back.frames, 2);
+  EXPECT_EQ(back.data, s.data);
+  EXPECT_EQ(parse_expmap_text("1,2,3\n", "d.txt", 3).fps, 0.0);
+  EXPECT_EQ(parse_expmap_text("# any comment\n# frame rate: 12.5 Hz\n1,2,3\n", "c.txt", 3).fps, 12.5);
+  EXPECT_TRUE(fails_with([&] { parse_expmap_text("# frame rate: fast Hz\n1,2,3\n", "b.txt", 3); },
+                         {"b.txt:1: header '# frame rate: fast Hz', expected '# frame rate: R Hz'"}));
+  EXPECT_TRUE(fails_with([&] { parse_expmap_text("# frame rate: -5 Hz\n1,2,3\n", "n.txt", 3); }, {"n.txt:1:", "> 0"}));
+  // A '#' line after the first frame is not a header: refused as a value.
+  EXPECT_TRUE(fails_with([&] { parse_expmap_text("1,2,3\n# frame rate: 25 Hz\n", "l.txt", 3); }, {"l.txt:2:"}));
+}
+
 }  // namespace
 }  // namespace rc::motion
