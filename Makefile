@@ -21,6 +21,9 @@
 #   make firmware-test
 #                     firmware images for the four QEMU boards, each predicting embedded blobs and
 #                     comparing every output bit with the host's prediction (docs/inference.md)
+#   make viewer-check the animated HTML figure in headless Chromium: screenshots of two frames differ
+#                     where the skeletons are, no console error (data_tools/check_viewer.sh;
+#                     installs chromium and netpbm when missing; not part of make test)
 #   make fuzz         libFuzzer harnesses (clang, ASan + UBSan) in build/fuzz/ (docs/fuzzing.md)
 #   make fuzz-smoke   each harness FUZZ_SECONDS (default 30) from its corpus in fuzz/corpus/
 BUILD   ?= build
@@ -156,7 +159,7 @@ ifneq ($(ARCH),)
   GTEST_LIBS    := $(GTEST_LIB)
 endif
 
-.PHONY: all test demo demo-train npz-check clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke \
+.PHONY: all test demo demo-train npz-check viewer-check clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke \
         firmware firmware-tools firmware-test
 all: $(APP) $(INFER_LIB)
 
@@ -260,6 +263,9 @@ demo-train: $(APP)
 PYTHON ?= python3
 npz-check: $(APP)
 	$(PYTHON) data_tools/check_npz.py --bin $(APP)
+
+viewer-check: $(APP)
+	RESCHUNK_BIN=$(abspath $(APP)) CXX="$(CXX)" sh data_tools/check_viewer.sh $(BUILD)/viewer-check
 
 bench: $(APP)
 	$(APP) bench gemm

@@ -1,9 +1,14 @@
 // forecast_figure (see forecast_figure.hpp).
 #include "app/forecast_figure.hpp"
 
+#include <cctype>
+#include <filesystem>
 #include <vector>
 
+#include "core/error.hpp"
+#include "core/quote.hpp"
 #include "motion/fk.hpp"
+#include "viz/skeleton_animation.hpp"
 #include "viz/skeleton_figure.hpp"
 
 namespace rc::app {
@@ -19,7 +24,48 @@ std::string ms_label(int ms) {
   return s;
 }
 
-std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, bool html) {
+FigureFormat figure_format(const std::string& path, const std::string& flag) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".svg") return FigureFormat::Svg;
+  if (ext == ".html") return FigureFormat::Html;
+  std::string msg = flag + " " + core::shown_path(path) + ": a figure is written as .svg (still) or .html (animated page)";
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pdf") {
+    const std::filesystem::path svg = std::filesystem::path(path).replace_extension(".svg");
+    msg += "; for " + ext.substr(1) + " write the SVG and convert it, e.g. rsvg-convert -f " + (ext == ".pdf" ? "pdf" : "png") + " -o " +
+           core::shown_path(path) + " " + core::shown_path(svg.string()) + " (Debian package librsvg2-bin)";
+  }
+  fail(msg);
+}
+
+std::string svg_document(const std::string& svg) { return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svg; }
+
+namespace {
+
+// The page: the observed second, then truth (if any) and prediction, every frame at 25 Hz.
+std::string forecast_animation(const ClipForecast& fc, const motion::Clip* truth, const std::string& title) {
+  viz::Animation a;
+  a.title = title;
+  a.fps = fc.observed.fps;
+  for (int64_t f = 0; f < fc.observed.frames; ++f) a.observed.push_back(clip_pose(fc.observed, f));
+  if (truth) {
+    a.observed_label = "observed (its last frame held after 0 ms)";
+    viz::AnimationTrack t{"ground truth (held out)", a.style.truth_color, {}};
+    for (int64_t f = 0; f < fc.predicted.frames && f < truth->frames; ++f) t.frames.push_back(clip_pose(*truth, f));
+    a.tracks.push_back(std::move(t));
+  } else {
+    a.observed_label = "observed, then its last frame (no ground truth after the clip)";
+  }
+  viz::AnimationTrack p{a.style.prediction_label, a.style.prediction_color, {}};
+  for (int64_t f = 0; f < fc.predicted.frames; ++f) p.frames.push_back(clip_pose(fc.predicted, f));
+  a.tracks.push_back(std::move(p));
+  return viz::render_animation_html(fc.observed.skeleton, a);
+}
+
+}  // namespace
+
+std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, FigureFormat format) {
+  if (format == FigureFormat::Html) return forecast_animation(fc, truth, title);
   std::vector<viz::FigureColumn> columns;
   for (int back : {8, 4, 0}) {  // -320, -160, 0 ms: the observed frames
     const int64_t f = fc.observed.frames - 1 - back;
@@ -43,8 +89,7 @@ std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, c
   options.title = title;
   if (!truth) options.truth_label = "last observed frame (no ground truth after the clip)";
   else options.truth_label = "ground truth (held out)";
-  return html ? viz::render_sequences_html(fc.observed.skeleton, columns, options)
-              : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + viz::render_sequences(fc.observed.skeleton, columns, options);
+  return svg_document(viz::render_sequences(fc.observed.skeleton, columns, options));
 }
 
 }  // namespace rc::app

@@ -13,9 +13,17 @@
 
 namespace rc::app {
 
-// truth: 25 Hz frames after the observed second (at least 25), or null. SVG document text, or an
-// HTML page with the SVG inline when `html`.
-std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, bool html);
+// A figure file's format, from its name: .svg (the still figure) or .html (the animated page,
+// viz/skeleton_animation.hpp), any letter case. rc::Error naming `flag` (e.g.
+// --figure") for any other name (the program prefixes the command); a .png (or other raster) name says how to make one from the SVG.
+enum class FigureFormat { Svg, Html };
+FigureFormat figure_format(const std::string& path, const std::string& flag);
+// The document text of a figure: the XML declaration and the SVG, or the HTML page.
+std::string svg_document(const std::string& svg);
+
+// truth: 25 Hz frames after the observed second (at least 25), or null. SVG: the last observed
+// frames and the paper's horizons; HTML: every observed and predicted frame, played.
+std::string forecast_figure(const ClipForecast& fc, const motion::Clip* truth, const std::string& title, FigureFormat format);
 
 // Shared by the figures of `predict` and `render`: the pose of clip frame f (FK on the clip's
 // skeleton: root translation dropped, each column is drawn in place; root orientation kept),

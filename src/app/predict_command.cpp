@@ -9,7 +9,8 @@
 // predicted second, with the input's skeleton: the transition is visible in a viewer), else CSV;
 // no --out = CSV on stdout. The model: a checkpoint (the full model) or a weights blob (.rcb, run
 // by the inference core). --hold-out keeps the clip's last second as ground truth and prints the
-// mpjpe of the prediction against it (and of zero velocity); --figure draws the stick figures.
+// mpjpe of the prediction against it (and of zero velocity); --figure draws the stick figures
+// (.svg still, .html animated).
 // The forecast itself is app/clip_forecast.hpp, the figure app/forecast_figure.hpp.
 #include <cctype>
 #include <cmath>
@@ -104,14 +105,16 @@ int cmd_predict(const Args& args) {
                    "its '# frame rate' line, else 50)", "");
   flags.add_bool("hold-out", "keep the clip's last second as ground truth: observe the second before it, predict, and print the "
                              "mpjpe of the prediction and of zero velocity against the held-out second");
-  flags.add("figure", "also write a figure (.svg, or .html): the last observed frames, then prediction vs ground truth "
-                      "(--hold-out) or vs the last observed pose at 80 ... 1000 ms", "");
+  flags.add("figure", "also write a figure: .svg = the last observed frames, then prediction vs ground truth (--hold-out) "
+                      "or vs the last observed pose at 80 ... 1000 ms; .html = an animated page playing every frame", "");
   add_thread_flag(flags);
   flags.add_bool("deterministic", "checkpoint: skip the encoder / Gumbel noise / grouping (same pred_1, faster); a blob always runs "
                                   "the trunk only");
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string ckpt_path = flags.str("checkpoint"), in_path = flags.str("input");
+  const std::string figure_path = flags.str("figure");
+  const FigureFormat figure_kind = figure_path.empty() ? FigureFormat::Svg : figure_format(figure_path, "--figure");
   const eval::LoadedModel model =
       eval::load_model_file(ckpt_path, flags.flag("deterministic") ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
   const ModelSkeleton target = model_skeleton(model.joints, ckpt_path);
@@ -128,7 +131,7 @@ int cmd_predict(const Args& args) {
   const motion::Clip& observed_clip = hold_out ? split.observed_part : clip;
   const ClipForecast fc = forecast_clip(*model.predictor, observed_clip, target, model.t_in, model.t_out, in_path);
   const motion::Clip& out = fc.predicted;
-  const std::string out_path = flags.str("out"), figure_path = flags.str("figure");
+  const std::string out_path = flags.str("out");
   const int64_t step = std::abs(clip.fps - 50.0) < 1e-6 ? 2 : 1;
   const int64_t last = observed_clip.frames - 1, first = last - (model.t_in - 1) * step;
   std::cerr << "predict: observed " << (hold_out ? "the second before the held-out last second" : "the last second") << " of "
@@ -148,8 +151,7 @@ int cmd_predict(const Args& args) {
     const std::string title = file + (hold_out ? ": the held-out second after frame " + std::to_string(last) + ", ground truth vs "
                                                : ": the second after the clip, predicted by ") +
                               model_file + " (" + model.kind + ")";
-    io::write_file_atomic(figure_path, forecast_figure(fc, hold_out ? &split.truth : nullptr, title,
-                                                       lower_extension(figure_path) == ".html"));
+    io::write_file_atomic(figure_path, forecast_figure(fc, hold_out ? &split.truth : nullptr, title, figure_kind));
     std::cerr << "wrote " << core::shown_path(figure_path) << " (figure)\n";
   }
   if (out_path.empty()) {

@@ -5,7 +5,8 @@
 //   reschunk render --bvh FILE [--model M] --out fig.svg [--every-ms 160] [--observed 3]
 //     the user's own clip: its last frames, and with --model the predicted second after its last
 //     frame (the top row then holds the last observed pose: there is no ground truth after a clip).
-// A .html output name gives an HTML page with the SVG inline. Written atomically.
+// The output's name picks the format: .svg a still figure, .html an animated page playing every
+// frame (viz/skeleton_animation.hpp); anything else is refused before any work. Written atomically.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -16,7 +17,6 @@
 #include "app/flags.hpp"
 #include "app/forecast_figure.hpp"
 #include "core/error.hpp"
-#include "core/number_text.hpp"
 #include "core/quote.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/predictor_factory.hpp"
@@ -24,6 +24,7 @@
 #include "motion/clip.hpp"
 #include "motion/fk.hpp"
 #include "motion/skeleton.hpp"
+#include "viz/skeleton_animation.hpp"
 #include "viz/skeleton_figure.hpp"
 #include "viz/srnn8_figure.hpp"
 
@@ -31,7 +32,7 @@ namespace rc::app {
 
 namespace {
 
-std::string render_bvh(const std::string& path, const std::string& model_spec, int every_ms, int observed, bool html) {
+std::string render_bvh(const std::string& path, const std::string& model_spec, int every_ms, int observed, FigureFormat format) {
   if (every_ms < 40 || every_ms > 1000 || every_ms % 40 != 0)
     fail("render: --every-ms must be a multiple of 40 between 40 and 1000, got " + std::to_string(every_ms));
   if (observed < 0 || observed > 12) fail("render: --observed must be 0..12, got " + std::to_string(observed));
@@ -42,7 +43,18 @@ std::string render_bvh(const std::string& path, const std::string& model_spec, i
   viz::FigureOptions options;
   std::vector<viz::FigureColumn> columns;
   const std::string file = std::filesystem::path(path).filename().string();
-  if (model_spec.empty()) {  // the clip alone: its last frames, every_ms apart (nearest frame)
+  const bool html = format == FigureFormat::Html;
+  if (model_spec.empty()) {  // the clip alone: one row of its last frames, every_ms apart (nearest frame); the page plays it all
+    const std::string rate = std::to_string(clip.frames) + " frames at " + viz::rate_text(clip.fps) + " Hz";
+    if (html) {
+      viz::Animation a;
+      a.title = file + " (" + rate + ")";
+      a.fps = clip.fps;
+      a.zero_frame = 0;
+      a.observed_label = "the clip";
+      for (int64_t f = 0; f < clip.frames; ++f) a.observed.push_back(clip_pose(clip, f));
+      return viz::render_animation_html(clip.skeleton, a);
+    }
     for (int m = std::max(observed, 1) - 1; m >= 0; --m) {
       const int64_t back = static_cast<int64_t>(std::llround(m * every_ms * clip.fps / 1000.0));
       if (back >= clip.frames) continue;
@@ -52,9 +64,9 @@ std::string render_bvh(const std::string& path, const std::string& model_spec, i
       c.label = ms_label(-m * every_ms);
       columns.push_back(std::move(c));
     }
-    options.title = file + ": the last frames of the clip (" + std::to_string(clip.frames) + " frames at " +
-                    core::shortest_text(clip.fps) + " Hz)";
-    return html ? viz::render_sequences_html(clip.skeleton, columns, options) : viz::render_sequences(clip.skeleton, columns, options);
+    options.title = file + ": the last frames of the clip (" + rate + ")";
+    options.truth_label = "the clip, 0 ms = its last frame";
+    return svg_document(viz::render_sequences(clip.skeleton, columns, options));
   }
   motion::DatasetId dataset = motion::DatasetId::h36m;
   if (clip.skeleton.names == motion::h36m_skeleton().names) dataset = motion::DatasetId::h36m;
@@ -68,6 +80,8 @@ std::string render_bvh(const std::string& path, const std::string& model_spec, i
   auto predictor = eval::make_predictor(model_spec, dataset);
   const int64_t n_obs = predictor->observed_frames() > 0 ? predictor->observed_frames() : 25;
   const ClipForecast fc = forecast_clip(*predictor, clip, target, n_obs, 25, path);
+  const std::string title = file + ": the second after the clip, " + predictor->name().substr(0, predictor->name().find(" ["));
+  if (html) return forecast_figure(fc, nullptr, title, format);
   const int64_t step = every_ms / 40;
   for (int m = observed - 1; m >= 0; --m) {
     const int64_t f = fc.observed.frames - 1 - m * step;
@@ -87,8 +101,8 @@ std::string render_bvh(const std::string& path, const std::string& model_spec, i
     columns.push_back(std::move(c));
   }
   options.truth_label = "last observed frame (no ground truth after the clip)";
-  options.title = file + ": the second after the clip, " + predictor->name().substr(0, predictor->name().find(" ["));
-  return html ? viz::render_sequences_html(clip.skeleton, columns, options) : viz::render_sequences(clip.skeleton, columns, options);
+  options.title = title;
+  return svg_document(viz::render_sequences(clip.skeleton, columns, options));
 }
 
 }  // namespace
@@ -104,16 +118,16 @@ int cmd_render(const Args& args) {
             "or none with --bvh", "");
   flags.add("every-ms", "spacing of the shown frames (multiple of 40)", "160");
   flags.add("observed", "observed frames shown before the prediction", "3");
-  flags.add("out", "output file (.svg, or .html for a page with the SVG inline)");
+  flags.add("out", "output file: .svg (still figure) or .html (animated page playing every frame)");
   add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string out = flags.str("out");
-  const bool html = out.size() >= 5 && out.substr(out.size() - 5) == ".html";
+  const FigureFormat format = figure_format(out, "--out");
   if (flags.has("bvh")) {
     const std::string doc = render_bvh(flags.str("bvh"), flags.str("model"), static_cast<int>(flags.integer("every-ms", 1, 1 << 20)),
-                                       static_cast<int>(flags.integer("observed", 0, 1 << 20)), html);
-    io::write_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
+                                       static_cast<int>(flags.integer("observed", 0, 1 << 20)), format);
+    io::write_file_atomic(out, doc);
     std::cout << "wrote " << out << "\n";
     return 0;
   }
@@ -127,8 +141,8 @@ int cmd_render(const Args& args) {
   spec.observed_columns = static_cast<int>(flags.integer("observed", 0, 1 << 20));
   const std::string model = flags.str("model").empty() ? std::string("zero-velocity") : flags.str("model");
   auto predictor = eval::make_predictor(model, spec.dataset);
-  const std::string doc = viz::render_srnn8_figure(spec, *predictor, html);
-  io::write_file_atomic(out, html ? doc : "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + doc);
+  const std::string doc = viz::render_srnn8_figure(spec, *predictor, format == FigureFormat::Html);
+  io::write_file_atomic(out, format == FigureFormat::Html ? doc : svg_document(doc));
   std::cout << "wrote " << out << "\n";
   return 0;
 }

@@ -26,7 +26,8 @@ struct Srnn8FigureSpec {
 // rc::Error for an action that is skipped (reason given), a sequence outside 0..7, or bad spacing.
 std::vector<FigureColumn> srnn8_figure_columns(const Srnn8FigureSpec& spec, eval::Predictor& predictor,
                                                std::string* title = nullptr);
-// render_sequences() of those columns with the title and the dataset's skeleton.
+// render_sequences() of those columns with the title and the dataset's skeleton; with `html` the
+// animated page (skeleton_animation.hpp) of every observed and future frame of the window.
 std::string render_srnn8_figure(const Srnn8FigureSpec& spec, eval::Predictor& predictor, bool html = false);
 
 }  // namespace rc::viz

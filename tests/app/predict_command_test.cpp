@@ -152,8 +152,10 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   r = run_reschunk(dir, {"render", "--bvh", dir.file("clip.bvh"), "--model", ckpt + ":deterministic", "--out", dir.file("pred.html")});
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string page = read_all(dir.file("pred.html"));
-  EXPECT_NE(page.find("data-phase=\"future\""), std::string::npos);
-  EXPECT_NE(page.find("last observed frame"), std::string::npos);
+  // The animated page: the observed second and the predicted one, 25 frames each at 25 Hz.
+  EXPECT_NE(page.find("{\"fps\":25.0,\"zero\":24,\"frames\":50,"), std::string::npos);
+  EXPECT_NE(page.find("<figcaption>observed, then its last frame (no ground truth after the clip)</figcaption>"), std::string::npos);
+  EXPECT_NE(page.find("<figcaption>prediction</figcaption>"), std::string::npos);
   r = run_reschunk(dir, {"render", "--bvh", other, "--model", ckpt, "--out", dir.file("bad.svg")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("neither the H3.6M (32 joints) nor the CMU"), std::string::npos) << r.output;

@@ -14,7 +14,7 @@ size_t count(const std::string& s, const std::string& what) {
   return n;
 }
 
-TEST(RenderCommand, BvhClipOfAnySkeleton) {
+TEST(RenderCommand, BvhClipOfAnySkeletonAndFigureFormats) {
   RC_REQUIRE_BINARY();
   const std::string in = shared_dir() + "/data/bvh/sample.bvh";  // 19 joints, 30 Hz
   RC_REQUIRE_PATH(in);
@@ -23,9 +23,15 @@ TEST(RenderCommand, BvhClipOfAnySkeleton) {
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string svg = read_all(t.file("s.svg"));
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
-  // Four observed columns, each drawn in both rows; no future column without a model.
-  EXPECT_EQ(count(svg, "data-phase=\"observed\""), 8u) << svg.substr(0, 400);
+  // Four observed columns in one row named for what it shows; no future column, no legend entry
+  // for colours that are not drawn.
+  EXPECT_EQ(count(svg, "data-phase=\"observed\""), 4u) << svg.substr(0, 400);
   EXPECT_EQ(count(svg, "data-phase=\"future\""), 0u);
+  EXPECT_EQ(count(svg, "class=\"row-label\""), 1u);
+  EXPECT_NE(svg.find(">the clip, 0 ms = its last frame<"), std::string::npos);
+  EXPECT_EQ(svg.find(">prediction<"), std::string::npos);
+  EXPECT_EQ(svg.find(">ground truth<"), std::string::npos);
+  EXPECT_NE(svg.find(">darker: right side, lighter: left side<"), std::string::npos);
   EXPECT_NE(svg.find("-480 ms"), std::string::npos);
   EXPECT_NE(svg.find("sample.bvh: the last frames of the clip (743 frames at"), std::string::npos);
   // Refusals leave no file.
@@ -37,6 +43,26 @@ TEST(RenderCommand, BvhClipOfAnySkeleton) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find(broken + ":5:1: expected a finite number (OFFSET component), found '}'"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(t.file("bad.svg")));
+  // The animated page plays every frame of the clip at its rate.
+  r = run_reschunk(t, {"render", "--bvh", in, "--out", t.file("s.html")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string page = read_all(t.file("s.html"));
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(page.find("\"frames\":743,"), std::string::npos);
+  EXPECT_NE(page.find("<figcaption>the clip</figcaption>"), std::string::npos);
+  // The output's extension picks the format; any other is refused before any work, and a raster
+  // name says how to get one.
+  r = run_reschunk(t, {"render", "--bvh", in, "--out", t.file("s.png")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("a figure is written as .svg (still) or .html (animated page)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rsvg-convert -f png -o " + t.file("s.png") + " " + t.file("s.svg")), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("s.png")));
+  r = run_reschunk(t, {"render", "--bvh", t.file("missing.bvh"), "--out", t.file("s.dat")});  // refused before the input is read
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--out " + t.file("s.dat") + ": a figure is written as .svg"), std::string::npos) << r.output;
+  r = run_reschunk(t, {"render", "--bvh", in, "--out", t.file("upper.SVG")});
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_all(t.file("upper.SVG")).rfind("<?xml", 0), 0u);
 }
 
 }  // namespace

@@ -112,9 +112,106 @@ TEST(SkeletonFigure, StructureAndLabels) {
   for (const char* label : {">-40 ms<", ">0 ms<", ">80 ms<", ">160 ms<", ">ground truth<", ">prediction<", ">observed<"})
     EXPECT_NE(svg.find(label), std::string::npos) << label;
   EXPECT_EQ(count(svg, "class=\"separator\""), 1u);
-  const std::string html = render_sequences_html(sk, cols, o);
-  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
-  EXPECT_EQ(xml_problem(html.substr(html.find("<svg"), html.find("</svg>") + 6 - html.find("<svg"))), "");
+  EXPECT_NE(svg.find(">darker: right side, lighter: left side<"), std::string::npos);
+}
+
+// Columns of the rest pose (observed first) for layout tests.
+std::vector<FigureColumn> rest_columns(size_t observed, size_t future) {
+  const motion::Skeleton& sk = motion::cmu_skeleton();
+  std::vector<double> rot(117, 0.0);
+  const Pose rest = motion::fk_expmap(sk, rot.data());
+  std::vector<FigureColumn> cols;
+  for (size_t c = 0; c < observed + future; ++c) cols.push_back({rest, c < observed ? Pose{} : rest, "-1000 ms", c < observed});
+  return cols;
+}
+
+std::string describe(const Box& b) {
+  return b.what + " [" + std::to_string(b.x) + ", " + std::to_string(b.y) + ", " + std::to_string(b.w) + " x " + std::to_string(b.h) + "]";
+}
+
+// Labels and legend never overlap a drawing cell or each other, and everything lies inside the
+// figure, at any skeleton count, with or without future columns, with the longest labels the
+// commands use.
+TEST(SkeletonFigure, LayoutBoxesNeverOverlap) {
+  EXPECT_TRUE(overlap({0, 0, 10, 10, "a"}, {9, 9, 10, 10, "b"}));
+  EXPECT_FALSE(overlap({0, 0, 10, 10, "a"}, {10, 0, 10, 10, "b"}));  // touching edges
+  size_t layouts = 0;
+  for (size_t observed = 0; observed <= 4; ++observed)
+    for (size_t future = 0; future <= 13; ++future) {
+      if (observed + future == 0) continue;
+      for (int labels = 0; labels < 2; ++labels) {
+        FigureOptions o;
+        o.title = labels ? "cmu_walking_recorded_at_home.bvh: the held-out second after frame 1234, ground truth vs "
+                           "a_long_checkpoint_name.ckpt (checkpoint)"
+                         : "x";
+        if (labels) o.truth_label = "last observed frame (no ground truth after the clip)";
+        const std::vector<FigureColumn> cols = rest_columns(observed, future);
+        const FigureLayout L = layout_figure(cols, o);
+        ++layouts;
+        ASSERT_EQ(L.cells.size(), future ? 2u : 1u);
+        ASSERT_EQ(L.row_labels.size(), L.cells.size());
+        ASSERT_EQ(L.legend.size(), figure_legend(cols, o).size());
+        std::vector<Box> text = {L.title};
+        text.insert(text.end(), L.column_labels.begin(), L.column_labels.end());
+        text.insert(text.end(), L.row_labels.begin(), L.row_labels.end());
+        text.insert(text.end(), L.legend.begin(), L.legend.end());
+        std::vector<Box> cells;
+        for (const auto& row : L.cells) cells.insert(cells.end(), row.begin(), row.end());
+        std::vector<Box> all = text;
+        all.insert(all.end(), cells.begin(), cells.end());
+        for (const Box& b : all) {
+          EXPECT_TRUE(b.w > 0 && b.h > 0) << describe(b);
+          EXPECT_TRUE(b.x >= 0 && b.y >= 0 && b.x + b.w <= L.width && b.y + b.h <= L.height)
+              << describe(b) << " outside " << L.width << " x " << L.height;
+        }
+        for (size_t i = 0; i < all.size(); ++i)
+          for (size_t j = i + 1; j < all.size(); ++j)
+            EXPECT_FALSE(overlap(all[i], all[j])) << describe(all[i]) << " overlaps " << describe(all[j]) << " (" << observed
+                                                  << " observed, " << future << " future columns)";
+      }
+    }
+  EXPECT_EQ(layouts, 2u * (5u * 14u - 1u));
+}
+
+// The drawing follows the layout: every bone of a skeleton group lies inside that group's cell,
+// and every text sits on its layout box's baseline.
+TEST(SkeletonFigure, SvgGeometryFollowsTheLayout) {
+  const motion::Skeleton& sk = motion::cmu_skeleton();
+  std::vector<double> rot(117, 0.0);
+  rot[3 * 2] = 1.2;  // a leg swung forward, so the poses' extent differs between columns
+  std::vector<FigureColumn> cols = rest_columns(2, 3);
+  cols[3].prediction = motion::fk_expmap(sk, rot.data());
+  FigureOptions o;
+  o.title = "geometry";
+  o.truth_label = "last observed frame (no ground truth after the clip)";
+  const std::string svg = render_sequences(sk, cols, o);
+  const FigureLayout L = layout_figure(cols, o);
+  auto attr = [](const std::string& tag, const std::string& name) {
+    const size_t p = tag.find(" " + name + "=\"");
+    EXPECT_NE(p, std::string::npos) << name << " in " << tag;
+    return p == std::string::npos ? 0.0 : std::stod(tag.substr(p + name.size() + 3));
+  };
+  size_t lines = 0;
+  for (size_t g = svg.find("<g class=\"skeleton\""); g != std::string::npos; g = svg.find("<g class=\"skeleton\"", g + 1)) {
+    const std::string head = svg.substr(g, svg.find('>', g) - g);
+    const size_t row = head.find("data-row=\"truth\"") != std::string::npos ? 0 : 1;
+    const size_t col = static_cast<size_t>(attr(head, "data-column"));
+    const Box& cell = L.cells.at(row).at(col);
+    const size_t end = svg.find("</g>", g);
+    for (size_t l = svg.find("<line ", g); l < end; l = svg.find("<line ", l + 1)) {
+      const std::string tag = svg.substr(l, svg.find("/>", l) - l);
+      for (const char* x : {"x1", "x2"}) EXPECT_TRUE(attr(tag, x) >= cell.x && attr(tag, x) <= cell.x + cell.w) << tag << " " << describe(cell);
+      for (const char* y : {"y1", "y2"}) EXPECT_TRUE(attr(tag, y) >= cell.y && attr(tag, y) <= cell.y + cell.h) << tag << " " << describe(cell);
+      ++lines;
+    }
+  }
+  EXPECT_EQ(lines, 2u * 5u * drawn_bones(sk).size());  // observed columns are drawn in both rows
+  const size_t row_label = svg.find("<text class=\"row-label\"");
+  ASSERT_NE(row_label, std::string::npos);
+  const std::string tag = svg.substr(row_label, svg.find('>', row_label) - row_label);
+  EXPECT_DOUBLE_EQ(attr(tag, "x"), std::stod(px(L.row_labels[0].x)));
+  EXPECT_DOUBLE_EQ(attr(tag, "y"), std::stod(px(L.text_baseline(L.row_labels[0]))));
+  EXPECT_LT(L.text_baseline(L.row_labels[0]), L.cells[0][0].y);  // the label's baseline is above the drawing
 }
 
 TEST(SkeletonFigure, BadInputIsAnError) {
