@@ -14,8 +14,9 @@
 namespace rc::app {
 
 // A figure file's format, from its name: .svg (the still figure) or .html (the animated page,
-// viz/skeleton_animation.hpp), any letter case. rc::Error naming `flag` (e.g.
-// --figure") for any other name (the program prefixes the command); a .png (or other raster) name says how to make one from the SVG.
+// viz/skeleton_animation.hpp), any letter case. rc::Error naming `flag` (e.g. "--figure"; the
+// program prefixes the command) for any other name; a .png (or other raster) name says how to
+// make one from the SVG.
 enum class FigureFormat { Svg, Html };
 FigureFormat figure_format(const std::string& path, const std::string& flag);
 // The document text of a figure: the XML declaration and the SVG, or the HTML page.
