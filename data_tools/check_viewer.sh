@@ -17,7 +17,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 need_reschunk check_viewer.sh
-[ $# -eq 1 ] || { echo "usage: data_tools/check_viewer.sh OUT_DIR" >&2; exit 2; }
+check_args data_tools/check_viewer.sh $# 1 1 OUT_DIR
 OUT=$1
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
