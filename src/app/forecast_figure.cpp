@@ -30,10 +30,13 @@ FigureFormat figure_format(const std::string& path, const std::string& flag) {
   if (ext == ".svg") return FigureFormat::Svg;
   if (ext == ".html") return FigureFormat::Html;
   std::string msg = flag + " " + core::shown_path(path) + ": a figure is written as .svg (still) or .html (animated page)";
-  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pdf") {
-    const std::filesystem::path svg = std::filesystem::path(path).replace_extension(".svg");
-    msg += "; for " + ext.substr(1) + " write the SVG and convert it, e.g. rsvg-convert -f " + (ext == ".pdf" ? "pdf" : "png") + " -o " +
-           core::shown_path(path) + " " + core::shown_path(svg.string()) + " (Debian package librsvg2-bin)";
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pdf") {  // rsvg-convert writes PNG and PDF, not JPEG
+    std::filesystem::path target(path), svg(path);
+    svg.replace_extension(".svg");
+    if (ext != ".pdf") target.replace_extension(".png");
+    msg += "; for " + std::string(ext == ".pdf" ? "a PDF" : "a raster image") + " write the SVG and convert it, e.g. rsvg-convert -f " +
+           (ext == ".pdf" ? "pdf" : "png") + " -o " + core::shown_path(target.string()) + " " + core::shown_path(svg.string()) +
+           " (Debian package librsvg2-bin)";
   }
   fail(msg);
 }
