@@ -24,23 +24,12 @@ namespace {
 
 constexpr uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
 
-const char* const kGcRole[3] = {"weight", "att", "bias"};
-const char* const kBnRole[4] = {"weight", "bias", "running_mean", "running_var"};
-const char* const kFoldedRole[2] = {"scale", "shift"};
-
+// The layer table's shape of (layer, role) for a configuration with n chunks.
 struct Layout {
-  uint32_t K, F, Tin, T, n;
+  TrunkDims dims;
   bool folded;
-  uint32_t in(uint32_t layer) const { return layer == 0 ? Tin : F; }
-  uint32_t out(uint32_t layer) const { return layer == out_layer(n) ? T : F; }
-  void dims(uint32_t layer, uint32_t role, uint32_t* d0, uint32_t* d1) const {
-    *d1 = 1;
-    if (role == kWeight) *d0 = in(layer), *d1 = out(layer);
-    else if (role == kAtt) *d0 = K, *d1 = K;
-    else if (role == kBias) *d0 = out(layer);
-    else *d0 = K * out(layer);
-  }
-  uint32_t roles(uint32_t layer) const { return layer == out_layer(n) ? kOutRoles : layer_roles(folded); }
+  uint32_t roles(uint32_t layer) const { return layer_roles(dims.n_chunks, layer, folded); }
+  Shape2 shape(uint32_t layer, uint32_t role) const { return tensor_shape(dims, layer, role); }
 };
 
 std::string fmt_bytes(uint64_t b) {
@@ -52,30 +41,9 @@ std::string fmt_bytes(uint64_t b) {
 }  // namespace
 
 std::string blob_tensor_name(uint32_t n, uint32_t layer, uint32_t role, bool folded) {
-  // Appends only: GCC 12 -O3 warns falsely (-Wrestrict) on "literal" + std::string.
-  std::string name;
-  const bool bn = role >= kBnWeight;
-  if (layer == 0) {
-    name = bn ? "start_gcn.bn1d." : "start_gcn.gcn.";
-  } else if (layer == out_layer(n)) {
-    name = "end_gcn_1.3.gcn.";
-  } else {
-    const bool decoder = layer >= decoder_layer(n, 0);
-    const uint32_t i = decoder ? layer - decoder_layer(n, 0) : (layer - 1) % 6;
-    if (decoder) {
-      name = "end_gcn_1.";
-    } else {
-      name = "gc_block_";
-      name += std::to_string((layer - 1) / 6 + 1);
-      name += '.';
-    }
-    name += std::to_string(i / 2);
-    name += bn ? ".bn" : ".gc";
-    name += std::to_string(i % 2 + 1);
-    name += '.';
-  }
-  name += !bn ? kGcRole[role] : folded ? kFoldedRole[role - kBnScale] : kBnRole[role - kBnWeight];
-  return name;
+  char name[96];  // the longest name, "gc_block_4096.2.bn2.running_mean", is 32 characters
+  const size_t length = tensor_name(n, layer, role, folded, name, sizeof name);
+  return std::string(name, length);
 }
 
 namespace {
@@ -126,9 +94,9 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   const std::vector<int> lengths = cfg.chunk_lengths();
   const uint32_t n = uint32_t(lengths.size());
   const bool folded = bn == BatchNormStorage::fold;
-  const Layout lay{uint32_t(cfg.nodes()), uint32_t(cfg.hidden), uint32_t(cfg.t_in), uint32_t(cfg.t_out), n, folded};
+  const Layout lay{{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), n}, folded};
   const bool chunk_level = cfg.one_chunk_global_residual || cfg.residual_mode == model::ResidualMode::ChunkLevel;
-  if (uint32_t(cfg.num_joints) > kMaxJoints || lay.Tin > kMaxFrames || lay.T > kMaxFrames || lay.F > kMaxHidden)
+  if (uint32_t(cfg.num_joints) > kMaxJoints || lay.dims.t_in > kMaxFrames || lay.dims.t_out > kMaxFrames || lay.dims.hidden > kMaxHidden)
     rc::fail("blob: the configuration exceeds the inference core's limits (joints <= 1024, frames <= 4096, hidden <= 8192)");
   const uint32_t count = tensor_count(n, folded);
 
@@ -139,10 +107,9 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   uint64_t at = data;
   for (uint32_t layer = 0; layer < layer_count(n); ++layer)
     for (uint32_t role = 0; role < lay.roles(layer); ++role) {
-      uint32_t d0, d1;
-      lay.dims(layer, role, &d0, &d1);
+      const Shape2 shape = lay.shape(layer, role);
       offsets.push_back(at);
-      at = align16(at + 4ull * d0 * d1);
+      at = align16(at + 4ull * shape.d0 * shape.d1);
     }
   const uint64_t total = at + kTrailerBytes;  // at is 16-aligned, so total - 8 is a multiple of 8
   std::vector<unsigned char> blob(size_t(total), 0);
@@ -154,10 +121,10 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   store_u32(p + hdr::bom, kByteOrderMark);
   store_u64(p + hdr::total_bytes, total);
   store_u32(p + hdr::joints, uint32_t(cfg.num_joints));
-  store_u32(p + hdr::nodes, lay.K);
-  store_u32(p + hdr::t_in, lay.Tin);
-  store_u32(p + hdr::t_out, lay.T);
-  store_u32(p + hdr::hidden, lay.F);
+  store_u32(p + hdr::nodes, lay.dims.nodes);
+  store_u32(p + hdr::t_in, lay.dims.t_in);
+  store_u32(p + hdr::t_out, lay.dims.t_out);
+  store_u32(p + hdr::hidden, lay.dims.hidden);
   store_u32(p + hdr::n_chunks, n);
   store_u32(p + hdr::flags, (cfg.use_pono ? kFlagPono : 0u) | (chunk_level ? kFlagChunkLevel : 0u) |
                                 (folded ? kFlagBnFolded : 0u));
@@ -174,8 +141,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   std::vector<float> scale, shift;
   for (uint32_t layer = 0; layer < layer_count(n); ++layer)
     for (uint32_t role = 0; role < lay.roles(layer); ++role, ++idx) {
-      uint32_t d0, d1;
-      lay.dims(layer, role, &d0, &d1);
+      const uint32_t d0 = lay.shape(layer, role).d0, d1 = lay.shape(layer, role).d1;
       unsigned char* e = p + dir + kDirEntryBytes * idx;
       store_u32(e, layer);
       store_u32(e + 4, role);

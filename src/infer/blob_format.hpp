@@ -43,7 +43,46 @@ inline constexpr uint32_t kKnownFlagsV2 = kKnownFlagsV1 | kFlagBnFolded;
 // computation inside 32 bits on 32-bit targets).
 inline constexpr uint32_t kMaxJoints = 1024, kMaxFrames = 4096, kMaxHidden = 8192;
 
-// Tensor roles within a layer (a GraphConv + its BatchNorm); end_gcn_1.3 has no BatchNorm.
+// ---- The layer table: every tensor of pred_1's trunk, in canonical (blob directory) order ----
+// The trunk (paper Sec. 3.2) is a stem layer, one stack of GC blocks per chunk, the shared
+// decoder's stack and its output GraphConv. A stack has kStackBlocks GC blocks (z = L2(L1(h)) + h),
+// a block kBlockLayers GC layers (GraphConv + BatchNorm + tanh); the output layer has no BatchNorm.
+// The writer, the reader, the core's forward and ResChunk's state visit all walk the trunk through
+// these functions, so the wiring is written down here once.
+inline constexpr uint32_t kStackBlocks = 3;  // gc_block_c.0..2, end_gcn_1.0..2
+inline constexpr uint32_t kBlockLayers = 2;  // .gc1/.bn1, .gc2/.bn2
+inline constexpr uint32_t kStackLayers = kStackBlocks * kBlockLayers;
+
+// Where a layer sits in the trunk.
+enum class Place : uint32_t { kStem, kChunk, kDecoder, kOut };
+struct LayerPlace {
+  Place place = Place::kStem;
+  uint32_t chunk = 0, block = 0, layer = 0;  // chunk: kChunk only; block, layer: kChunk and kDecoder
+};
+
+// Layers in canonical order: start_gcn; gc_block_{c+1}.b.gc{l+1} for each chunk c; the decoder's
+// end_gcn_1.b.gc{l+1}; end_gcn_1.{kStackBlocks}.gcn last.
+constexpr uint32_t stem_layer() { return 0; }
+constexpr uint32_t chunk_layer(uint32_t c, uint32_t b, uint32_t l) { return 1 + kStackLayers * c + kBlockLayers * b + l; }
+constexpr uint32_t decoder_layer(uint32_t n_chunks, uint32_t b, uint32_t l) { return chunk_layer(n_chunks, b, l); }
+constexpr uint32_t out_layer(uint32_t n_chunks) { return chunk_layer(n_chunks + 1, 0, 0); }
+constexpr uint32_t layer_count(uint32_t n_chunks) { return out_layer(n_chunks) + 1; }
+constexpr LayerPlace layer_place(uint32_t n_chunks, uint32_t layer) {
+  LayerPlace p;
+  if (layer == stem_layer()) return p;
+  if (layer == out_layer(n_chunks)) {
+    p.place = Place::kOut;
+    return p;
+  }
+  const uint32_t stack = (layer - 1) / kStackLayers, i = (layer - 1) % kStackLayers;
+  p.place = stack < n_chunks ? Place::kChunk : Place::kDecoder;
+  p.chunk = stack < n_chunks ? stack : 0;
+  p.block = i / kBlockLayers;
+  p.layer = i % kBlockLayers;
+  return p;
+}
+
+// Tensor roles within a layer (a GraphConv + its BatchNorm); the output layer has the first three.
 // Unfolded: 7 roles; folded (kFlagBnFolded): roles 3 and 4 are scale and shift, 5 roles.
 enum Role : uint32_t { kWeight = 0, kAtt = 1, kBias = 2, kBnWeight = 3, kBnBias = 4, kBnMean = 5, kBnVar = 6 };
 enum FoldedRole : uint32_t { kBnScale = 3, kBnShift = 4 };
@@ -51,18 +90,80 @@ inline constexpr uint32_t kRoles = 7;
 inline constexpr uint32_t kFoldedRoles = 5;
 inline constexpr uint32_t kOutRoles = 3;
 constexpr uint32_t layer_roles(bool folded) { return folded ? kFoldedRoles : kRoles; }
-
-// Layers in canonical order: 0 start_gcn; 1 + 6c + 2b + l for chunk block gc_block_{c+1}.b.gc{l+1}
-// (c < n, b < 3, l < 2); decoder end_gcn_1.b.gc{l+1} at 1 + 6n + 2b + l; end_gcn_1.3 last.
-constexpr uint32_t layer_count(uint32_t n_chunks) { return 6 * n_chunks + 8; }
-constexpr uint32_t decoder_layer(uint32_t n_chunks, uint32_t i) { return 1 + 6 * n_chunks + i; }
-constexpr uint32_t out_layer(uint32_t n_chunks) { return 7 + 6 * n_chunks; }
+constexpr uint32_t layer_roles(uint32_t n_chunks, uint32_t layer, bool folded) {
+  return layer == out_layer(n_chunks) ? kOutRoles : layer_roles(folded);
+}
 constexpr uint32_t tensor_count(uint32_t n_chunks, bool folded = false) {
   return layer_roles(folded) * (layer_count(n_chunks) - 1) + kOutRoles;
 }
 // Directory index of (layer, role): every layer but the last has 7 entries (5 when folded).
 constexpr uint32_t tensor_index(uint32_t layer, uint32_t role, bool folded = false) {
   return layer_roles(folded) * layer + role;
+}
+
+// The sizes a tensor's shape depends on.
+struct TrunkDims {
+  uint32_t nodes = 0, t_in = 0, t_out = 0, hidden = 0, n_chunks = 0;
+};
+struct Shape2 {
+  uint32_t d0 = 0, d1 = 1;  // d1 = 1 for vectors
+};
+// Shape of tensor (layer, role): GraphConv weight [in, out], att [K, K], bias [out]; BatchNorm
+// (or its scale and shift) over the K*out (node, feature) columns. in = t_in for the stem, out =
+// t_out for the output layer, hidden otherwise.
+constexpr Shape2 tensor_shape(const TrunkDims& d, uint32_t layer, uint32_t role) {
+  const uint32_t in = layer == stem_layer() ? d.t_in : d.hidden, out = layer == out_layer(d.n_chunks) ? d.t_out : d.hidden;
+  switch (role) {
+    case kWeight: return {in, out};
+    case kAtt: return {d.nodes, d.nodes};
+    case kBias: return {out, 1};
+    default: return {d.nodes * out, 1};
+  }
+}
+
+// State-dict names: module, then the tensor within it.
+inline constexpr const char* kStemModule = "start_gcn";   // .gcn.*, .bn1d.*
+inline constexpr const char* kChunkModule = "gc_block_";  // + chunk number from 1
+inline constexpr const char* kDecoderModule = "end_gcn_1";
+inline constexpr const char* kGraphConvRole[kOutRoles] = {"weight", "att", "bias"};
+inline constexpr const char* kBatchNormRole[kRoles - kOutRoles] = {"weight", "bias", "running_mean", "running_var"};
+inline constexpr const char* kFoldedRole[kFoldedRoles - kOutRoles] = {"scale", "shift"};
+
+// The state-dict name of tensor (layer, role), e.g. "gc_block_3.1.bn2.running_var" (folded roles
+// 3, 4: "...bn2.scale", "...bn2.shift", named after their BatchNorm), into out[0..cap) with a
+// NUL; returns its length, or 0 if it does not fit.
+inline size_t tensor_name(uint32_t n_chunks, uint32_t layer, uint32_t role, bool folded, char* out, size_t cap) {
+  size_t at = 0;
+  bool fits = true;
+  auto put = [&](const char* s) {
+    for (; *s; ++s) {
+      if (at + 1 >= cap) fits = false;
+      else out[at++] = *s;
+    }
+  };
+  auto put_number = [&](uint32_t v) {
+    char digits[10];
+    int k = 0;
+    do digits[k++] = char('0' + v % 10), v /= 10;
+    while (v);
+    char one[2] = {0, 0};
+    while (k) one[0] = digits[--k], put(one);
+  };
+  const bool bn = role >= kBnWeight;
+  const LayerPlace p = layer_place(n_chunks, layer);
+  switch (p.place) {
+    case Place::kStem: put(kStemModule), put(bn ? ".bn1d." : ".gcn."); break;
+    case Place::kOut: put(kDecoderModule), put("."), put_number(kStackBlocks), put(".gcn."); break;
+    case Place::kChunk:
+    case Place::kDecoder:
+      if (p.place == Place::kChunk) put(kChunkModule), put_number(p.chunk + 1);
+      else put(kDecoderModule);
+      put("."), put_number(p.block), put(bn ? ".bn" : ".gc"), put_number(p.layer + 1), put(".");
+      break;
+  }
+  put(!bn ? kGraphConvRole[role] : folded ? kFoldedRole[role - kBnScale] : kBatchNormRole[role - kBnWeight]);
+  if (cap > 0) out[at] = '\0';
+  return fits && cap > 0 ? at : 0;
 }
 
 // Little-endian field access, the same on every host (big-endian hosts swap here).

@@ -14,27 +14,13 @@ namespace {
 
 constexpr uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
 
-// Expected shape of (layer, role) for a configuration: {dim0, dim1}.
-void expected_dims(const BlobView& v, uint32_t layer, uint32_t role, uint32_t* d0, uint32_t* d1) {
-  const uint32_t K = v.nodes, F = v.hidden;
-  const bool first = layer == 0, last = layer == out_layer(v.n_chunks);
-  const uint32_t in = first ? v.t_in : F, out = last ? v.t_out : F;
-  *d1 = 1;
-  switch (role) {
-    case kWeight: *d0 = in, *d1 = out; break;
-    case kAtt: *d0 = K, *d1 = K; break;
-    case kBias: *d0 = out; break;
-    default: *d0 = K * out; break;  // BatchNorm (or its scale/shift) over the K*out (node, feature) columns
-  }
-}
-
 bool finite_positive(double d) { return std::isfinite(d) && d > 0.0; }
 
 }  // namespace
 
 bool BlobView::folded() const { return (flags & kFlagBnFolded) != 0; }
 
-uint32_t BlobView::roles(uint32_t layer) const { return layer == out_layer(n_chunks) ? kOutRoles : layer_roles(folded()); }
+uint32_t BlobView::roles(uint32_t layer) const { return layer_roles(n_chunks, layer, folded()); }
 
 uint32_t BlobView::chunk_length(uint32_t c) const { return load_u32(base + kHeaderBytes + 4 * c); }
 
@@ -103,8 +89,8 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
   if (!finite_positive(v.bn_eps) || !finite_positive(v.pono_eps))
     return malformed("bn_eps or pono_eps (offsets 56, 64) not finite and positive");
   if (load_u32(p + hdr::n_tensors) != tensor_count(v.n_chunks, v.folded()))
-    return malformed(v.folded() ? "tensor count (offset 52) is not 5 (6n + 7) + 3 for a folded blob"
-                                : "tensor count (offset 52) is not 7 (6n + 7) + 3");
+    return malformed(v.folded() ? "tensor count (offset 52) is not the layer table's for a folded blob (5 per layer, 3 for the last)"
+                                : "tensor count (offset 52) is not the layer table's (7 per layer, 3 for the last)");
 
   // Chunk lengths: >= 1 each, summing to t_out; chunk-level residuals read L frames back.
   const uint64_t dir = align16(kHeaderBytes + 4ull * v.n_chunks);
@@ -127,11 +113,12 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
   const uint64_t end = total - kTrailerBytes;
   uint64_t next = data;
   const uint32_t layers = layer_count(v.n_chunks);
+  const TrunkDims dims{v.nodes, v.t_in, v.t_out, v.hidden, v.n_chunks};
   for (uint32_t layer = 0; layer < layers; ++layer) {
     for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const unsigned char* e = p + dir + kDirEntryBytes * tensor_index(layer, role, v.folded());
-      uint32_t d0 = 0, d1 = 0;
-      expected_dims(v, layer, role, &d0, &d1);
+      const Shape2 shape = tensor_shape(dims, layer, role);
+      const uint32_t d0 = shape.d0, d1 = shape.d1;
       if (load_u32(e) != layer || load_u32(e + 4) != role)
         return malformed("a directory entry's layer or role is not the canonical order's");
       if (load_u32(e + 8) != d0 || load_u32(e + 12) != d1)

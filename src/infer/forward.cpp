@@ -55,13 +55,19 @@ struct Net {
     kernels::gc_layer_forward(ex, in, B, K, a, F, w, /*training=*/false, /*mask=*/nullptr, prod, xhat,
                               /*invstd=*/nullptr, out, out);
   }
-  // Three GC blocks from layer l0: out = stack(in), z = z + L2(L1(z)); `in` is kept.
-  void stack(uint32_t l0, const float* in, float* out, float* t1, float* t2) const {
+  // The GC blocks of stack `c` (chunk c's gc_block, or the decoder's for c = n):
+  // out = stack(in), each block z = z + L_last(...L_1(z)); `in` is kept.
+  void stack(uint32_t c, const float* in, float* out, float* t1, float* t2) const {
+    const uint32_t n = v.n_chunks;
     const float* z = in;
-    for (uint32_t b = 0; b < 3; ++b) {
-      layer(l0 + 2 * b, z, F, t1);
-      layer(l0 + 2 * b + 1, t1, F, t2);
-      kernels::add_forward(ex, t2, z, out, B * K * F);  // identity skip every two layers
+    for (uint32_t b = 0; b < kStackBlocks; ++b) {
+      const float* h = z;
+      for (uint32_t l = 0; l < kBlockLayers; ++l) {
+        float* o = l % 2 == 0 ? t1 : t2;
+        layer(c < n ? chunk_layer(c, b, l) : decoder_layer(n, b, l), h, F, o);
+        h = o;
+      }
+      kernels::add_forward(ex, h, z, out, B * K * F);  // the block's identity skip
       z = out;
     }
   }
@@ -81,10 +87,10 @@ void predict_pass(const kernels::Exec& ex, const BlobView& v, const unsigned cha
   int* lengths = reinterpret_cast<int*>(arena + plan.lengths);
   int* owner = reinterpret_cast<int*>(arena + plan.owner);
 
-  net.layer(0, x, Tin, h);  // start_gcn
+  net.layer(stem_layer(), x, Tin, h);  // start_gcn
   const uint32_t lo = out_layer(uint32_t(n));
   for (int64_t c = 0; c < n; ++c) {
-    net.stack(uint32_t(1 + 6 * c), h, z, t1, t2);  // gc_block_{c+1}
+    net.stack(uint32_t(c), h, z, t1, t2);  // gc_block_{c+1}
     if (v.flags & kFlagPono) {                    // Eq. 2: P(block(h), h)
       kernels::pono_forward(ex, z, h, B, K, F, v.pono_eps, t1, nullptr, nullptr, nullptr, stats);
     } else {
@@ -93,8 +99,8 @@ void predict_pass(const kernels::Exec& ex, const BlobView& v, const unsigned cha
     float* tmp = h;  // h <- gate output
     h = t1;
     t1 = tmp;
-    // shared decoder end_gcn_1: 3 GC blocks + GraphConv F -> T (no BatchNorm)
-    net.stack(decoder_layer(uint32_t(n), 0), h, z, t1, t2);
+    // shared decoder end_gcn_1: its GC blocks + GraphConv F -> T (no BatchNorm)
+    net.stack(uint32_t(n), h, z, t1, t2);
     float* o = arena + plan.chunks + size_t(c) * plan.chunk_floats;
     kernels::graph_conv_forward(ex, z, B, K, F, T, net.t(lo, kWeight), net.t(lo, kAtt), net.t(lo, kBias),
                                 net.prod, o);

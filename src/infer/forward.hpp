@@ -2,7 +2,8 @@
 //   h = tanh(BN(GC_start(x)))                                     start_gcn (Eq. 1)
 //   for chunk c = 1..n:  h = P(S_c(h), h)                         gc_block_c, PONO gate (Eq. 2)
 //                        o = E(h); frames of chunk c from o        shared decoder end_gcn_1, Eq. 3
-// S_c and the first part of E are 3 GC blocks z = z + L2(L1(z)), L = tanh(BN(GraphConv)).
+// S_c and the first part of E are GC blocks z = z + L2(L1(z)), L = tanh(BN(GraphConv)), as many
+// and wired as blob_format.hpp's layer table says.
 // The encoder, Gumbel sample, clustering and coarse branch do not influence pred_1 in eval mode
 // (no dropout, BatchNorm from running statistics), so they are not here (docs/inference.md).
 #pragma once

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/quote.hpp"
+#include "infer/blob_format.hpp"
 #include "model/edge_sampling.hpp"
 #include "model/grouping.hpp"
 #include "model/losses.hpp"
@@ -22,6 +23,8 @@
 #include "nn/pono.hpp"
 
 namespace rc::model {
+
+static_assert(infer::kBlockLayers == 2, "nn::GCBlock holds the layer table's GC layers: gc1/bn1, gc2/bn2");
 
 struct ResChunk::Impl {
   Config cfg;
@@ -46,8 +49,9 @@ struct ResChunk::Impl {
     if (has_coarse() && cfg.fixed_labels.empty()) encoder = std::make_unique<RelationEncoder>(cfg);
     start_gcn = nn::GCIn(cfg.t_in, F, K, cfg.bn_eps, mom);
     const int stacks = chunks() + (has_coarse() ? 1 : 0);
-    for (int s = 0; s < stacks; ++s) gc_blocks.emplace_back(F, K, cfg.bn_eps, mom);
-    end_stack = nn::GCStack(F, K, cfg.bn_eps, mom);
+    const int blocks = int(infer::kStackBlocks);
+    for (int s = 0; s < stacks; ++s) gc_blocks.emplace_back(F, K, cfg.bn_eps, mom, blocks);
+    end_stack = nn::GCStack(F, K, cfg.bn_eps, mom, blocks);
     end_out = nn::GraphConv(F, T, K);
     if (has_coarse()) end2 = std::make_unique<nn::GraphConv>(F, T, K);
   }
@@ -62,12 +66,17 @@ struct ResChunk::Impl {
   }
 
   // State-dict order: a module's own tensors before its children, children in registration order.
+  // The trunk's modules under the layer table's names (infer/blob_format.hpp).
   void visit(nn::StateVisitor& v) {
     if (encoder) encoder->visit(v, "joint_grouping.");
-    start_gcn.visit(v, "start_gcn.");
-    for (size_t s = 0; s < gc_blocks.size(); ++s) gc_blocks[s].visit(v, "gc_block_" + std::to_string(s + 1) + ".");
-    end_stack.visit(v, "end_gcn_1.");
-    end_out.visit(v, "end_gcn_1." + std::to_string(end_stack.blocks.size()) + ".gcn.");
+    start_gcn.visit(v, std::string(infer::kStemModule) + ".");
+    for (size_t s = 0; s < gc_blocks.size(); ++s) gc_blocks[s].visit(v, infer::kChunkModule + std::to_string(s + 1) + ".");
+    end_stack.visit(v, std::string(infer::kDecoderModule) + ".");
+    std::string out = infer::kDecoderModule;  // appends only (GCC 12 -Wrestrict false positive on "x" + string)
+    out += '.';
+    out += std::to_string(infer::kStackBlocks);
+    out += ".gcn.";
+    end_out.visit(v, out);
     if (end2) end2->visit(v, "end_gcn_2.gcn.");
   }
 

@@ -48,8 +48,8 @@ TEST(BlobWriter, NamesEveryTrunkTensorOfTheStateDictOnce) {
       EXPECT_TRUE(used.insert(name).second) << name << " used twice";
     }
   EXPECT_EQ(used.size(), size_t(infer::tensor_count(n)));
-  EXPECT_EQ(blob_tensor_name(n, 1 + 6 * 2 + 3, infer::kBnVar), "gc_block_3.1.bn2.running_var");
-  EXPECT_EQ(blob_tensor_name(n, infer::decoder_layer(n, 4), infer::kAtt), "end_gcn_1.2.gc1.att");
+  EXPECT_EQ(blob_tensor_name(n, infer::chunk_layer(2, 1, 1), infer::kBnVar), "gc_block_3.1.bn2.running_var");
+  EXPECT_EQ(blob_tensor_name(n, infer::decoder_layer(n, 2, 0), infer::kAtt), "end_gcn_1.2.gc1.att");
   // Nothing of the encoder or the coarse branch.
   for (const std::string& u : used) {
     EXPECT_EQ(u.find("joint_grouping"), std::string::npos);

@@ -83,7 +83,7 @@ TEST(FoldedBlob, WriterFoldsInDoubleAndRoundsOnce) {
   // The trained golden state has running statistics away from the initial (0, 1).
   EXPECT_NE(g.state.f32(deploy::blob_tensor_name(n, 1, kBnMean))[0], 0.0f);
   EXPECT_EQ(deploy::blob_tensor_name(n, 0, kBnShift, true), "start_gcn.bn1d.shift");
-  EXPECT_EQ(deploy::blob_tensor_name(n, decoder_layer(n, 5), kBnScale, true), "end_gcn_1.2.bn2.scale");
+  EXPECT_EQ(deploy::blob_tensor_name(n, decoder_layer(n, 2, 1), kBnScale, true), "end_gcn_1.2.bn2.scale");
 }
 
 TEST(FoldedBlob, StoresTwoTensorsPerBatchNormInsteadOfFour) {
@@ -171,8 +171,8 @@ TEST(FoldedBlob, MalformedVersion2HeadersAreRefusedNamingTheField) {
       {&folded, hdr::version, 3, RC_ERR_VERSION, "neither 1 nor 2"},
       {&folded, hdr::version, 0, RC_ERR_VERSION, "neither 1 nor 2"},
       {&folded, hdr::flags, flags | 8u, RC_ERR_MALFORMED, "bits above 2 are set"},
-      {&folded, hdr::flags, flags & ~kFlagBnFolded, RC_ERR_MALFORMED, "tensor count (offset 52) is not 7 (6n + 7) + 3"},
-      {&folded, hdr::n_tensors, tensor_count(3), RC_ERR_MALFORMED, "is not 5 (6n + 7) + 3 for a folded blob"},
+      {&folded, hdr::flags, flags & ~kFlagBnFolded, RC_ERR_MALFORMED, "tensor count (offset 52) is not the layer table's (7 per layer"},
+      {&folded, hdr::n_tensors, tensor_count(3), RC_ERR_MALFORMED, "for a folded blob (5 per layer"},
       {&kept, hdr::flags, load_u32(kept.data() + hdr::flags) | kFlagBnFolded, RC_ERR_MALFORMED, "a version-1 blob may set bits 0-1 only"},
       {&folded, hdr::data_offset, load_u32(folded.data() + hdr::data_offset) + 16, RC_ERR_MALFORMED, "data offset (offset 76)"},
   };
