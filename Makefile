@@ -159,7 +159,7 @@ ifneq ($(ARCH),)
   GTEST_LIBS    := $(GTEST_LIB)
 endif
 
-.PHONY: all test demo demo-train npz-check viewer-check clean bench cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke \
+.PHONY: all test demo demo-train npz-check viewer-check clean bench infer-cost cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke \
         firmware firmware-tools firmware-test
 all: $(APP) $(INFER_LIB)
 
@@ -188,6 +188,17 @@ $(INFER_LIB): $(INFER_OBJECTS)
 $(INFER_EXAMPLE): docs/examples/infer_example.c src/infer/reschunk_infer.h $(INFER_LIB)
 	$(CC) -std=c99 -Wall -Wextra -Wpedantic $(if $(filter 1,$(WERROR)),-Werror,) -O2 $(ARCH_FLAGS) -Isrc/infer \
 	  docs/examples/infer_example.c $(INFER_LIB) $(LDFLAGS) -lm -o $@
+
+# Instructions of one call of each C API entry point (rc_predict, rc_model_init,
+# rc_model_predict) at batch 1 on MODEL (default: the paper CMU model), counted by callgrind.
+# Needs valgrind, so it is not part of `make test` (docs/inference.md quotes its figures).
+INFER_COST := $(BUILD)/infer_cost
+$(INFER_COST): docs/examples/infer_cost.c src/infer/reschunk_infer.h $(INFER_LIB)
+	$(CC) -std=c99 -Wall -Wextra -Wpedantic -O2 $(ARCH_FLAGS) -Isrc/infer docs/examples/infer_cost.c $(INFER_LIB) \
+	  $(LDFLAGS) -lm -o $@
+infer-cost: $(INFER_COST)
+	valgrind --tool=callgrind --callgrind-out-file=$(BUILD)/infer_cost.callgrind $(INFER_COST) $(or $(MODEL),docs/models/cmu.rcb)
+	callgrind_annotate --inclusive=yes $(BUILD)/infer_cost.callgrind | grep -E '(rc_predict|rc_model_init|rc_model_predict) '
 
 $(APP): $(APP_OBJECTS) $(LIB) $(INFER_LIB)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)

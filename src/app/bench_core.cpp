@@ -1,8 +1,11 @@
 // `reschunk bench infer --engine core`: the inference core (src/infer) on the blob exported from
 // the benchmark's model (BatchNorm folded, as `reschunk export` writes it, unless --batchnorm keep),
 // one thread, the caller's arena allocated once outside the timing.
-// Each timed call is a whole rc_predict: argument and blob validation (checksum included) and
-// the forward. Prints `infer engine=core batch=N threads=1 ms=X` (median of --reps calls).
+// Times both entry points (median of --reps calls each): rc_predict, a whole call (argument and
+// blob validation, checksum included, and the forward), printed as
+// `infer engine=core batch=N threads=1 ms=X`; then rc_model_predict on a handle validated once
+// by rc_model_init (argument checks and the forward), printed as
+// `infer engine=core api=rc_model_predict batch=N threads=1 ms=X`.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -32,18 +35,27 @@ int bench_infer_core(const model::ResChunk& model, const core::Tensor& x, int64_
   unsigned char* arena = reinterpret_cast<unsigned char*>(arena_words.data());
   arena += (16 - reinterpret_cast<uintptr_t>(arena) % 16) % 16;
   std::vector<float> y(size_t(batch) * size_t(model.config().nodes()) * size_t(model.config().t_out));
-  std::vector<double> ms;
-  for (int64_t i = 0; i < warmup + reps; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const int rc = rc_predict(blob, bytes.size(), arena, arena_bytes, x.data(), batch, y.data());
-    const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (rc != RC_OK) rc::fail(std::string("bench infer: rc_predict: ") + rc_error_string(rc));
-    if (i >= warmup) ms.push_back(t);
-  }
-  std::sort(ms.begin(), ms.end());
-  const size_t n = ms.size();
-  const double med = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-  std::printf("infer engine=core batch=%d threads=1 ms=%.2f\n", batch, med);
+  rc_model handle;
+  const int init = rc_model_init(&handle, blob, bytes.size());
+  if (init != RC_OK) rc::fail(std::string("bench infer: rc_model_init: ") + rc_error_string(init));
+  // Median milliseconds of `reps` calls of `call` after `warmup` untimed ones.
+  auto median_ms = [&](const char* what, auto&& call) {
+    std::vector<double> ms;
+    for (int64_t i = 0; i < warmup + reps; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const int rc = call();
+      const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (rc != RC_OK) rc::fail(std::string("bench infer: ") + what + ": " + rc_error_string(rc));
+      if (i >= warmup) ms.push_back(t);
+    }
+    std::sort(ms.begin(), ms.end());
+    const size_t n = ms.size();
+    return n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+  };
+  const double whole = median_ms("rc_predict", [&] { return rc_predict(blob, bytes.size(), arena, arena_bytes, x.data(), batch, y.data()); });
+  std::printf("infer engine=core batch=%d threads=1 ms=%.2f\n", batch, whole);
+  const double validated = median_ms("rc_model_predict", [&] { return rc_model_predict(&handle, arena, arena_bytes, x.data(), batch, y.data()); });
+  std::printf("infer engine=core api=rc_model_predict batch=%d threads=1 ms=%.2f\n", batch, validated);
   return 0;
 }
 

@@ -25,7 +25,7 @@
  * Checks. Every call validates its arguments and the whole blob (magic, version, byte-order mark,
  * sizes, directory, alignment of every tensor, checksum of every byte) before it computes, and
  * returns a code (RC_OK = 0) instead of crashing; x must be finite. On any error y is not
- * written. Cost of the checks: one pass of additions over the blob (about 1-2 ms for the
+ * written. rc_model_init / rc_model_predict (below) validate the blob once instead of per call. Cost of the checks: one pass of additions over the blob (about 1-2 ms for the
  * 17 MB paper model, BatchNorm folded, on a desktop core).
  *
  * Byte order. Blobs are little-endian on every host. On a big-endian host rc_arena_bytes()
@@ -70,19 +70,54 @@ enum {
   RC_ERR_ARENA_SMALL = 10,  /* arena_bytes < rc_arena_bytes(blob, blob_bytes, batch) */
   RC_ERR_INPUT = 11,        /* x holds NaN or infinity */
   RC_ERR_OVERLAP = 12,      /* two of x, y, the arena and the blob share a byte */
-  RC_ERR_COUNT = 13
+  RC_ERR_MODEL = 13,        /* an rc_model handle that rc_model_init did not fill */
+  RC_ERR_COUNT = 14
 };
 
 /* Validates the blob and fills *info. 0 = ok, else an error code (info untouched). */
 int rc_blob_info(const void* blob, size_t blob_bytes, rc_info* info);
 
 /* Arena bytes rc_predict needs for `batch` samples; 0 if the blob is invalid or batch < 1
- * (or the size does not fit in size_t). Grows linearly with batch. */
+ * (or the size does not fit in size_t). Grows with batch up to 8 samples, then stays. */
 size_t rc_arena_bytes(const void* blob, size_t blob_bytes, int batch);
 
 /* pred_1 for `batch` samples: x [batch, nodes, t_in] -> y [batch, nodes, t_out]. 0 = ok. */
 int rc_predict(const void* blob, size_t blob_bytes, void* arena, size_t arena_bytes, const float* x, int batch,
                float* y);
+
+/* ---- Validate once, predict many times ------------------------------------------------------
+ * rc_predict validates the whole blob on every call (one pass of additions over every byte for
+ * the checksum, and the directory), which a firmware that predicts in a loop pays each time.
+ * rc_model_init does that validation once and records the result in a small caller-owned
+ * handle; rc_model_predict then checks only its own arguments (pointers, alignment, batch, arena
+ * size, overlaps, finite x) and computes, with the same numbers as rc_predict.
+ *
+ * What the handle assumes: the blob's bytes stay at the same address and are not modified while
+ * the handle is used (the handle points at them and does not look at them again). A blob that
+ * may change (reloaded, updated over the air) needs a new rc_model_init. The handle holds no
+ * pointer into itself: it may be copied or moved with memcpy. Its fields are private.
+ *
+ * Per-call cost (`valgrind --tool=callgrind`, docs/inference.md gives the figures and the
+ * command): rc_predict = validation (O(blob bytes)) + forward; rc_model_predict = O(1) argument
+ * checks + a pass over x (finite) + forward; rc_model_init = the validation once. */
+typedef struct rc_model {
+  unsigned long long private_words[16]; /* private: the validated view of the blob */
+} rc_model;
+
+/* Validates the blob (everything rc_blob_info checks) and fills *model. 0 = ok, else an error
+ * code (the handle is then marked invalid: rc_model_predict and rc_model_info on it return
+ * RC_ERR_MODEL, rc_model_arena_bytes 0). */
+int rc_model_init(rc_model* model, const void* blob, size_t blob_bytes);
+
+/* What the blob describes (as rc_blob_info). 0 = ok. */
+int rc_model_info(const rc_model* model, rc_info* info);
+
+/* Arena bytes rc_model_predict needs for `batch` samples (the same as rc_arena_bytes); 0 if the
+ * handle is not initialised or batch < 1 (or the size does not fit in size_t). */
+size_t rc_model_arena_bytes(const rc_model* model, int batch);
+
+/* pred_1 for `batch` samples, as rc_predict, without validating the blob again. 0 = ok. */
+int rc_model_predict(const rc_model* model, void* arena, size_t arena_bytes, const float* x, int batch, float* y);
 
 /* A static one-line description of a code ("unknown error code" for others). Never NULL. */
 const char* rc_error_string(int code);
