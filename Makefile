@@ -198,7 +198,7 @@ $(INFER_COST): docs/examples/infer_cost.c src/infer/reschunk_infer.h $(INFER_LIB
 	  $(LDFLAGS) -lm -o $@
 infer-cost: $(INFER_COST)
 	valgrind --tool=callgrind --callgrind-out-file=$(BUILD)/infer_cost.callgrind $(INFER_COST) $(or $(MODEL),docs/models/cmu.rcb)
-	callgrind_annotate --inclusive=yes $(BUILD)/infer_cost.callgrind | grep -E '(rc_predict|rc_model_init|rc_model_predict) '
+	callgrind_annotate --inclusive=yes --threshold=100 $(BUILD)/infer_cost.callgrind | grep -E '(rc_predict|rc_model_init|rc_model_predict) '
 
 $(APP): $(APP_OBJECTS) $(LIB) $(INFER_LIB)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
