@@ -82,6 +82,19 @@ ClipForecast forecast_clip(eval::Predictor& predictor, const motion::Clip& clip,
   const core::Tensor pred = predictor.predict(x, future_frames);  // [1, C, future]
   if (pred.numel() != C * future_frames)
     fail(predictor.name() + ": returned " + std::to_string(pred.numel()) + " values, expected " + std::to_string(C * future_frames));
+  // The clip's values are finite (its reader checks), so a non-finite prediction comes from the
+  // model (NaN / inf weights, or weights so large that float32 overflows), unless an observed value
+  // is itself beyond float32's range (the data).
+  for (int64_t i = 0; i < pred.numel(); ++i) {
+    if (std::isfinite(pred[i])) continue;
+    for (int64_t k = 0; k < x.numel(); ++k)
+      if (!std::isfinite(x[k]))
+        fail(core::shown_path(clip_path) + ": observed value " + std::to_string(k / T) + " of frame " + std::to_string(k % T) +
+             " of the model's input is beyond float32's range (the model computes in float32); the data, not the model, is the cause");
+    fail(predictor.name() + ": the prediction (value " + std::to_string(i / future_frames) + " of predicted frame " +
+         std::to_string(i % future_frames) + ") is not finite for finite input: the model's weights hold NaN, inf or values that "
+         "overflow float32; the model, not the clip " + core::shown_path(clip_path) + ", is the cause");
+  }
 
   motion::Clip& p = out.predicted;
   p = clip;

@@ -3,6 +3,7 @@
 // and the wall time; --json writes the section-7 object (a list when several metrics are given).
 //   reschunk eval --dataset h36m --data DIR --protocol srnn8 --metric euler --model zero-velocity
 // --metric takes a comma list (e.g. euler,mpjpe_mm); the files are then read once.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/quote.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/predictor_factory.hpp"
 #include "eval/report.hpp"
@@ -19,12 +21,17 @@ namespace rc::app {
 
 namespace {
 
-std::vector<std::string> split_commas(const std::string& s) {
+// The items of a comma list; one named twice is refused (an action would be averaged twice).
+std::vector<std::string> split_commas(const Flags& flags, const std::string& flag) {
   std::vector<std::string> out;
-  std::stringstream in(s);
+  std::stringstream in(flags.str(flag));
   std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) out.push_back(item);
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    if (std::find(out.begin(), out.end(), item) != out.end())
+      fail("--" + flag + " names " + core::quote_untrusted(item) + " twice");
+    out.push_back(item);
+  }
   return out;
 }
 
@@ -39,7 +46,7 @@ int cmd_eval(const Args& args) {
   flags.add("model", "zero-velocity, a checkpoint FILE[:deterministic|:seed=N], or a weights blob M.rcb run by the inference core (docs/training.md)", "zero-velocity");
   flags.add("actions", "comma list of actions (default: all of the dataset)", "");
   flags.add("batch", "windows per predictor call (0 = the model's preference)", "0");
-  flags.add("json", "write the results as JSON to this file", "");
+  flags.add_output("json", "write the results as JSON to this file", "");
   add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
@@ -48,17 +55,18 @@ int cmd_eval(const Args& args) {
   const motion::DatasetId dataset = motion::parse_dataset(flags.str("dataset"), "--dataset");
   const eval::Protocol protocol = eval::parse_protocol(flags.str("protocol"));
   std::vector<eval::Metric> metrics;
-  for (const auto& m : split_commas(flags.str("metric"))) {
+  for (const auto& m : split_commas(flags, "metric")) {
     metrics.push_back(eval::parse_metric(m));
     eval::check_protocol_metric(protocol, metrics.back());
   }
   if (metrics.empty()) fail("--metric is empty");
+  const std::vector<std::string> actions = split_commas(flags, "actions");
   const int64_t batch = flags.integer("batch");
   if (batch < 0 || batch > 4096) fail("--batch must be in [0, 4096], got " + std::to_string(batch));
   auto predictor = eval::make_predictor(flags.str("model"), dataset);
 
   const std::string dir = eval::resolve_data_dir(flags.str("data"), dataset);
-  const eval::ProtocolWindows windows = eval::build_protocol(dataset, protocol, dir, split_commas(flags.str("actions")));
+  const eval::ProtocolWindows windows = eval::build_protocol(dataset, protocol, dir, actions);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::vector<eval::EvalResult> results;

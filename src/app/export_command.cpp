@@ -31,7 +31,7 @@ namespace rc::app {
 int cmd_export(const Args& args) {
   Flags flags("reschunk export");
   flags.add("checkpoint", "a checkpoint (training or model)");
-  flags.add("out", "file to write");
+  flags.add_output("out", "file to write");
   flags.add("format", "tns (state dict under the reference names), npz (the same state dict as float32 / int64 arrays "
                       "for numpy.load; no configuration), blob (weights blob for the inference core) or c-array (the blob's "
                       "bytes as C source, and beside it a header with its length and arena size: model.c -> model.h)",
@@ -46,6 +46,7 @@ int cmd_export(const Args& args) {
     fail("--format must be tns, npz, blob or c-array, got " + core::quote_untrusted(format));
   const std::string bn = flags.str("batchnorm");
   if (bn != "fold" && bn != "keep") fail("--batchnorm must be fold or keep, got " + core::quote_untrusted(bn));
+  if (format == "c-array") deploy::check_c_identifier(flags.str("symbol"));
   const core::Bundle ckpt = io::read_checkpoint_file(flags.str("checkpoint"));
   if (format == "blob" || format == "c-array") {
     const std::unique_ptr<model::ResChunk> m = run::load_model(ckpt);
@@ -86,7 +87,7 @@ int cmd_import(const Args& args) {
   flags.add("npz", "or an .npz (numpy.savez) holding it, float32 / int64 arrays under the reference names", "");
   flags.add("config", "key = value model configuration (needed unless the tns carries one)", "");
   flags.add("prefix", "name prefix of the state inside the tns (e.g. after. in an oracle bundle)", "");
-  flags.add("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
+  flags.add_output("out", "checkpoint to write (kind model: usable by predict / eval / export, not resumable)");
   if (!flags.parse(args)) return 0;
   const std::string tns = flags.str("tns"), npz = flags.str("npz");
   if (tns.empty() == npz.empty()) fail("pass one of --tns FILE or --npz FILE");

@@ -14,7 +14,7 @@ namespace rc::app {
 int cmd_fk(const Args& args) {
   Flags flags("reschunk fk", Flags::Model::none);
   flags.add("bvh", "BVH file to read");
-  flags.add("out", "CSV file to write: header frame,joint,x,y,z; one row per frame and joint (default: the CSV on stdout)", "");
+  flags.add_output("out", "CSV file to write: header frame,joint,x,y,z; one row per frame and joint (default: the CSV on stdout)", "");
   if (!flags.parse(args)) return 0;
   const std::string in = flags.str("bvh"), out = flags.str("out");
   const motion::BvhFile bvh = motion::read_bvh(in);

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/quote.hpp"
 #include "core/thread_pool.hpp"
+#include "io/atomic_file.hpp"
 #include "model/resources.hpp"
 
 namespace rc::app {
@@ -72,6 +73,12 @@ void Flags::add_bool(const std::string& name, const std::string& help) {
   order_.push_back(name);
 }
 
+void Flags::add_output(const std::string& name, const std::string& help, std::optional<std::string> def) {
+  add(name, help + " (- or /dev/stdout = standard output; a symbolic link is written through; a folder, FIFO or socket is refused)",
+      std::move(def));
+  outputs_.push_back(name);
+}
+
 void Flags::add_positional(const std::string& name, const std::string& help, bool required) {
   positional_.emplace_back(name, required);
   positional_help_[name] = help;
@@ -124,6 +131,15 @@ bool Flags::parse(const std::vector<std::string>& args) {
       fail("--memory-limit " + core::quote_untrusted(values_["memory-limit"]) +
            " GiB is below one byte; expected 0 (no limit) or at least 1 byte (9.32e-10 GiB)");
     model::set_memory_limit(static_cast<uint64_t>(bytes));
+  }
+  for (const std::string& name : outputs_) {
+    auto it = values_.find(name);
+    if (it == values_.end() || it->second.empty()) continue;
+    try {
+      io::check_output_path(it->second);
+    } catch (const Error& e) {
+      fail("--" + name + " " + e.what());
+    }
   }
   return true;
 }

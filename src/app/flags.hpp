@@ -26,6 +26,9 @@ class Flags {
   // Declarations: name without dashes, help text, default (empty = required/absent).
   void add(const std::string& name, const std::string& help, std::optional<std::string> def = std::nullopt);
   void add_bool(const std::string& name, const std::string& help);
+  // An output file flag: parse() checks a given (non-empty) value with io::check_output_path, so
+  // a folder, a FIFO or a missing folder is refused before the command computes anything.
+  void add_output(const std::string& name, const std::string& help, std::optional<std::string> def = std::nullopt);
   // Positional arguments (in order), for commands like `crosscheck BUNDLE`.
   void add_positional(const std::string& name, const std::string& help, bool required = true);
 
@@ -54,6 +57,7 @@ class Flags {
   std::string command_;
   std::map<std::string, Spec> specs_;
   std::vector<std::string> order_;
+  std::vector<std::string> outputs_;
   std::vector<std::pair<std::string, bool>> positional_;   // name, required
   std::map<std::string, std::string> positional_help_;
   std::map<std::string, std::string> values_;

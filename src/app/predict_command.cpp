@@ -6,7 +6,8 @@
 // joints the model does not predict) copied from the clip's last frame, as the evaluator does.
 // Input: expmap text (.txt, 50 Hz unless --fps), BVH (its Frame Time), CSV (.csv, 50 Hz unless
 // --fps); output: expmap text for .txt, BVH for .bvh (the observed second at 25 Hz, then the
-// predicted second, with the input's skeleton: the transition is visible in a viewer), else CSV;
+// predicted second, with the input's skeleton: the transition is visible in a viewer), CSV for
+// .csv and standard output, another extension refused (app/motion_output.hpp);
 // no --out = CSV on stdout. The model: a checkpoint (the full model) or a weights blob (.rcb, run
 // by the inference core). --hold-out keeps the clip's last second as ground truth and prints the
 // mpjpe of the prediction against it (and of zero velocity); --figure draws the stick figures
@@ -23,6 +24,7 @@
 #include "app/forecast_figure.hpp"
 #include "app/commands.hpp"
 #include "app/flags.hpp"
+#include "app/motion_output.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
@@ -99,13 +101,13 @@ int cmd_predict(const Args& args) {
   flags.add("checkpoint", "the model: a checkpoint from reschunk train / import, or a weights blob (.rcb, reschunk export --format blob; "
                           "run by the inference core)");
   flags.add("input", "the observed clip: expmap text (.txt), BVH (.bvh) or CSV (.csv)");
-  flags.add("out", "output file: .bvh = BVH (observed + predicted second), .txt = expmap text, anything else CSV (default: CSV on stdout, "
-                   "none with --hold-out)", "");
+  flags.add_output("out", "output file: .bvh = BVH (observed + predicted second), .txt = expmap text, .csv = CSV, another extension "
+                          "is refused (default: CSV on stdout, none with --hold-out)", "");
   flags.add("fps", "frame rate of a .txt / .csv input (25 or 50; BVH files carry their own; default: the rate a .txt states in "
                    "its '# frame rate' line, else 50)", "");
   flags.add_bool("hold-out", "keep the clip's last second as ground truth: observe the second before it, predict, and print the "
                              "mpjpe of the prediction and of zero velocity against the held-out second");
-  flags.add("figure", "also write a figure: .svg = the last observed frames, then prediction vs ground truth (--hold-out) "
+  flags.add_output("figure", "also write a figure: .svg = the last observed frames, then prediction vs ground truth (--hold-out) "
                       "or vs the last observed pose at 80 ... 1000 ms; .html = an animated page playing every frame", "");
   add_thread_flag(flags);
   flags.add_bool("deterministic", "checkpoint: skip the encoder / Gumbel noise / grouping (same pred_1, faster); a blob always runs "
@@ -113,7 +115,8 @@ int cmd_predict(const Args& args) {
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);
   const std::string ckpt_path = flags.str("checkpoint"), in_path = flags.str("input");
-  const std::string figure_path = flags.str("figure");
+  const std::string out_path = flags.str("out"), figure_path = flags.str("figure");
+  const MotionFormat out_format = out_path.empty() ? MotionFormat::csv : motion_output_format(out_path, "", false);
   const FigureFormat figure_kind = figure_path.empty() ? FigureFormat::Svg : figure_format(figure_path, "--figure");
   const eval::LoadedModel model =
       eval::load_model_file(ckpt_path, flags.flag("deterministic") ? eval::NoisePath::Deterministic : eval::NoisePath::SeededGumbel);
@@ -131,7 +134,6 @@ int cmd_predict(const Args& args) {
   const motion::Clip& observed_clip = hold_out ? split.observed_part : clip;
   const ClipForecast fc = forecast_clip(*model.predictor, observed_clip, target, model.t_in, model.t_out, in_path);
   const motion::Clip& out = fc.predicted;
-  const std::string out_path = flags.str("out");
   const int64_t step = std::abs(clip.fps - 50.0) < 1e-6 ? 2 : 1;
   const int64_t last = observed_clip.frames - 1, first = last - (model.t_in - 1) * step;
   std::cerr << "predict: observed " << (hold_out ? "the second before the held-out last second" : "the last second") << " of "
@@ -156,13 +158,13 @@ int cmd_predict(const Args& args) {
   }
   if (out_path.empty()) {
     if (!hold_out) std::cout << motion::format_csv_motion(motion::clip_to_csv(out));
-  } else if (lower_extension(out_path) == ".bvh") {
+  } else if (out_format == MotionFormat::bvh) {
     const motion::Clip both = join_clips(fc.observed, fc.predicted);
     motion::write_bvh(out_path, motion::bvh_from_clip(both, out_path));
     std::cerr << "wrote " << core::shown_path(out_path) << " (BVH, 25 Hz, " << both.frames << " frames): frames 1-" << fc.observed.frames
               << (hold_out ? " are the observed second (before the held-out one) of " : " are the observed last second of ") << in_path << ", frame " << fc.observed.frames + 1 << " (t = "
               << static_cast<double>(fc.observed.frames) / 25.0 << " s; 1-based, as viewers count) is the first predicted frame\n";
-  } else if (lower_extension(out_path) == ".txt") {
+  } else if (out_format == MotionFormat::expmap) {
     motion::write_expmap_text(out_path, motion::clip_to_expmap(out));
     std::cerr << "wrote " << core::shown_path(out_path) << " (expmap text, 25 Hz)\n";
   } else {

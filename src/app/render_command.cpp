@@ -118,7 +118,7 @@ int cmd_render(const Args& args) {
             "or none with --bvh", "");
   flags.add("every-ms", "spacing of the shown frames (multiple of 40)", "160");
   flags.add("observed", "observed frames shown before the prediction", "3");
-  flags.add("out", "output file: .svg (still figure) or .html (animated page playing every frame)");
+  flags.add_output("out", "output file: .svg (still figure) or .html (animated page playing every frame)");
   add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
   apply_thread_flag(flags);

@@ -169,7 +169,19 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
 void check_c_identifier(const std::string& symbol) {
   bool ok = !symbol.empty() && !(symbol[0] >= '0' && symbol[0] <= '9');
   for (char c : symbol) ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_');
-  if (!ok) rc::fail("c-array: " + core::quote_untrusted(symbol, 80) + " is not a C identifier");
+  if (!ok) rc::fail("c-array: " + core::quote_untrusted(symbol, 80) + " is not a C identifier (letters, digits, _; not starting with a digit)");
+  // C23's keywords (a superset of C89-C17's) and the alternative spellings C17 still reserves.
+  static const char* const kKeywords[] = {
+      "alignas", "alignof", "auto", "bool", "break", "case", "char", "const", "constexpr", "continue", "default", "do",
+      "double", "else", "enum", "extern", "false", "float", "for", "goto", "if", "inline", "int", "long", "nullptr",
+      "register", "restrict", "return", "short", "signed", "sizeof", "static", "static_assert", "struct", "switch",
+      "thread_local", "true", "typedef", "typeof", "typeof_unqual", "union", "unsigned", "void", "volatile", "while",
+      "size_t"};  // size_t: the file's own #include <stddef.h> declares it
+  for (const char* k : kKeywords)
+    if (symbol == k) rc::fail("c-array: " + symbol + " is a C keyword (or a type the file uses), not usable as the array's name");
+  // C reserves names starting with _ and a capital or a second _ (C17 7.1.3).
+  if (symbol[0] == '_' && symbol.size() > 1 && (symbol[1] == '_' || (symbol[1] >= 'A' && symbol[1] <= 'Z')))
+    rc::fail("c-array: " + symbol + " is reserved to the C implementation (starts with _ and a capital or a second _)");
 }
 
 std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol) {

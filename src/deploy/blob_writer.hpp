@@ -36,7 +36,8 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
 // C source defining `const unsigned char SYMBOL[N]` (16-byte aligned, GCC/Clang attribute) and
 // `const size_t SYMBOL_bytes`, holding exactly the blob's bytes.
 std::string blob_c_array(const std::vector<unsigned char>& blob, const std::string& symbol);
-// rc::Error unless `symbol` is a C identifier (letters, digits, '_', not starting with a digit).
+// rc::Error unless `symbol` can name a C array: a C identifier (letters, digits, '_', not starting
+// with a digit), no C23 keyword or size_t, not reserved to the implementation (_X, __x).
 void check_c_identifier(const std::string& symbol);
 
 // Multi-line summary: configuration, chunk lengths, sizes, checksum, footprint (arena bytes

@@ -465,9 +465,12 @@ std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame, std::vector<Mat3>* w
 std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame) { return bvh_fk(bvh, frame, nullptr); }
 
 std::string format_bvh_positions_csv(const BvhFile& bvh, const std::string& what) {
-  for (const BvhJoint& j : bvh.joints)
-    if (j.name.find_first_of(",\"\n\r") != std::string::npos)
-      rc::fail(what + ": joint name " + core::quote_untrusted(j.name) + " contains a comma, quote or line break; cannot write CSV");
+  for (const BvhJoint& j : bvh.joints) {
+    bool plain = true;  // no comma, quote, control byte (NUL, line break, ...) or DEL: one CSV field as it is
+    for (unsigned char c : j.name) plain = plain && c >= 0x20 && c != 0x7f && c != ',' && c != '"';
+    if (!plain)
+      rc::fail(bvh.source + ": joint name " + core::quote_untrusted(j.name) + " holds a comma, quote or control byte; cannot write it as a CSV field of " + what);
+  }
   // A row is at most 20 digits of frame, the name, three numbers of at most 24 characters and
   // four separators; refuse a CSV the project's own readers would refuse before building it.
   uint64_t row_bytes = 0;
@@ -486,8 +489,12 @@ std::string format_bvh_positions_csv(const BvhFile& bvh, const std::string& what
       out += ',';
       out += bvh.joints[j].name;
       for (int k = 0; k < 3; ++k) {
+        const double v = p[j][static_cast<size_t>(k)];
+        if (!std::isfinite(v))
+          rc::fail(bvh.source + ": frame " + std::to_string(f) + ", joint " + core::quote_untrusted(bvh.joints[j].name) +
+                   ": the world position is not finite (the file's OFFSETs and position channels overflow double when summed)");
         out += ',';
-        out += core::shortest_text(p[j][static_cast<size_t>(k)]);
+        out += core::shortest_text(v);
       }
       out += '\n';
     }

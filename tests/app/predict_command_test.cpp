@@ -8,6 +8,8 @@
 #include <filesystem>
 
 #include "app/motion_cli.hpp"
+#include "infer/blob_format.hpp"
+#include "infer/checksum.hpp"
 #include "io/tns.hpp"
 #include "motion/clip.hpp"
 #include "motion/csv_motion.hpp"
@@ -232,6 +234,43 @@ TEST(PredictCommand, BlobRunsTheInferenceCoreAndHoldOutScoresTheLastSecond) {
     r = run_reschunk(dir, {"predict", "--checkpoint", shipped, "--input", clip});
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("is not the CMU skeleton"), std::string::npos) << r.output;
+  }
+}
+
+// A weights blob with NaN weights behind a valid checksum: the prediction is not finite, and
+// predict names the model as the cause (never the output file, never exit 0 printing nan), with
+// and without --hold-out, and writes nothing.
+TEST(PredictCommand, NonFinitePredictionBlamesTheModel) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string ckpt = write_small_h36m_checkpoint(dir, 3), blob = dir.file("m.rcb");
+  CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string bytes = read_all(blob);
+  std::vector<unsigned char> raw(bytes.begin(), bytes.end());
+  const uint32_t data_offset = raw[infer::hdr::data_offset] | raw[infer::hdr::data_offset + 1] << 8 |
+                               raw[infer::hdr::data_offset + 2] << 16 | static_cast<uint32_t>(raw[infer::hdr::data_offset + 3]) << 24;
+  ASSERT_LT(data_offset, raw.size());
+  for (size_t at = data_offset; at + 4 <= raw.size() - infer::kTrailerBytes; at += 4) {  // every weight NaN (little-endian)
+    raw[at] = 0x00;
+    raw[at + 1] = 0x00;
+    raw[at + 2] = 0xc0;
+    raw[at + 3] = 0x7f;
+  }
+  infer::store_u64(raw.data() + raw.size() - infer::kTrailerBytes, infer::blob_checksum(raw.data(), raw.size() - infer::kTrailerBytes));
+  const std::string nan_blob = dir.write("nan.rcb", std::string(raw.begin(), raw.end()));
+  const std::string clip = dir.write("clip.txt", expmap_clip(120, 99));
+  for (bool hold_out : {false, true}) {
+    std::vector<std::string> args = {"predict", "--checkpoint", nan_blob, "--input", clip, "--out", dir.file("p.csv")};
+    if (hold_out) args.push_back("--hold-out");
+    r = run_reschunk(dir, args);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("nan.rcb"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("is not finite for finite input: the model's weights hold NaN, inf or values that overflow float32"),
+              std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("nan mm"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("cannot write"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("p.csv")));
   }
 }
 

@@ -154,6 +154,14 @@ TEST(BlobWriter, CArrayHoldsTheBlobBytes) {
   EXPECT_THROW(blob_c_array(blob, "bad-name"), rc::Error);
 }
 
+// Names that would make the C file fail to compile are refused: keywords of any C standard, the
+// file's own size_t, and identifiers C reserves; ordinary names (a leading _ and lower case too) pass.
+TEST(BlobWriter, CArraySymbolMustCompile) {
+  for (const char* bad : {"int", "const", "while", "bool", "true", "nullptr", "_Bool", "__x", "size_t", "", "a b", "x\n"})
+    EXPECT_THROW(check_c_identifier(bad), rc::Error) << bad;
+  for (const char* good : {"model", "_model", "m1", "Int", "integer", "x"}) EXPECT_NO_THROW(check_c_identifier(good)) << good;
+}
+
 TEST(BlobCli, ExportBlobCArrayAndInspect) {
   RC_REQUIRE_BINARY();
   rc::testing::TempDir dir;
