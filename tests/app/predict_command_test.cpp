@@ -54,6 +54,14 @@ std::string write_small_h36m_checkpoint(TempDir& dir, uint64_t seed) {
   return ckpt;
 }
 
+// That checkpoint exported as a weights blob DIR/m.rcb (the checkpoint stays at DIR/m.ckpt); its path.
+std::string write_small_h36m_blob(TempDir& dir, uint64_t seed) {
+  const std::string ckpt = write_small_h36m_checkpoint(dir, seed), blob = dir.file("m.rcb");
+  const CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
+  EXPECT_EQ(r.status, 0) << r.output;
+  return blob;
+}
+
 TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   RC_REQUIRE_BINARY();
   TempDir dir;
@@ -177,9 +185,8 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
 TEST(PredictCommand, BlobRunsTheInferenceCoreAndHoldOutScoresTheLastSecond) {
   RC_REQUIRE_BINARY();
   TempDir dir;
-  const std::string ckpt = write_small_h36m_checkpoint(dir, 5), blob = dir.file("m.rcb");
-  CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
-  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string blob = write_small_h36m_blob(dir, 5), ckpt = dir.file("m.ckpt");
+  CliResult r;
   const std::string clip = dir.write("clip.txt", expmap_clip(120, 99));  // 120 frames at 50 Hz
   const std::string head = dir.write("head.txt", expmap_clip(70, 99));   // its first 70 frames
 
@@ -243,10 +250,8 @@ TEST(PredictCommand, BlobRunsTheInferenceCoreAndHoldOutScoresTheLastSecond) {
 TEST(PredictCommand, NonFinitePredictionBlamesTheModel) {
   RC_REQUIRE_BINARY();
   TempDir dir;
-  const std::string ckpt = write_small_h36m_checkpoint(dir, 3), blob = dir.file("m.rcb");
-  CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
-  ASSERT_EQ(r.status, 0) << r.output;
-  const std::string bytes = read_all(blob);
+  const std::string bytes = read_all(write_small_h36m_blob(dir, 3));
+  CliResult r;
   std::vector<unsigned char> raw(bytes.begin(), bytes.end());
   const uint32_t data_offset = raw[infer::hdr::data_offset] | raw[infer::hdr::data_offset + 1] << 8 |
                                raw[infer::hdr::data_offset + 2] << 16 | static_cast<uint32_t>(raw[infer::hdr::data_offset + 3]) << 24;
