@@ -19,7 +19,7 @@ namespace rc::app {
 int cmd_crosscheck(const Args& args) {
   Flags f("crosscheck");
   f.add_positional("bundle", "oracle crosscheck bundle (.tns)");
-  f.add("out", "write the computed quantities here under the bundle's names: tns, or an .npz for numpy.load");
+  f.add_output("out", "write the computed quantities here under the bundle's names: tns, or an .npz for numpy.load");
   add_thread_flag(f);
   f.add_bool("composite", "run the GC layers as separate ops instead of the fused kernel");
   if (!f.parse(args)) return 0;

@@ -2,7 +2,8 @@
 // ResChunk on procedurally generated periodic motion (train/synthetic_motion.hpp) for about a
 // minute on two cores, evaluates held-out sequences against zero velocity in mm (FK on the
 // synthetic stick figure), prints the tables and writes OUT/prediction.svg (ground truth vs
-// prediction), OUT/loss.svg and OUT/log.csv plus the checkpoints. The last line is
+// prediction), OUT/loss.svg and OUT/log.csv plus the checkpoints (a signal saves the step reached
+// and ends the demo as it ends `reschunk train`: app/interrupt_guard.hpp). The last line is
 //   demo model_mpjpe_mm=A zero_velocity_mpjpe_mm=Z    (means over 80 ... 1000 ms)
 #include <cstdio>
 #include <filesystem>
@@ -10,8 +11,10 @@
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
+#include "app/interrupt_guard.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/quote.hpp"
 #include "eval/report.hpp"
 #include "model/resources.hpp"
 #include "run/checkpoint.hpp"
@@ -96,7 +99,15 @@ int cmd_demo(const Args& args) {
   const train::TrainData data = train::load_train_data(cfg, "");
   std::cout << data.description << "\n";
   train::Trainer trainer(cfg, data);
-  const train::RunSummary run = train::run_training(trainer, out, std::cout, false);
+  const train::RunSummary run = [&] {
+    InterruptGuard guard;  // a signal saves the step reached, as in `reschunk train`
+    return train::run_training(trainer, out, std::cout, false, caught_signal);
+  }();
+  if (run.interrupted_by) {
+    std::cerr << "reschunk demo: interrupted by " << signal_name(run.interrupted_by) << " at step " << run.steps << "; saved "
+              << core::shown_path(run.last_checkpoint) << " (log.csv ends at the same step); no evaluation\n";
+    return 128 + run.interrupted_by;
+  }
 
   const std::string ckpt = run.best_checkpoint.empty() ? run.last_checkpoint : run.best_checkpoint;
   eval::CheckpointPredictor model(io::read_checkpoint_file(ckpt), eval::NoisePath::Deterministic);

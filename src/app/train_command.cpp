@@ -2,60 +2,32 @@
 // defaults for the dataset < --config FILE (key = value) < the flags below. Writes
 // RUN_DIR/log.csv, RUN_DIR/loss.svg, RUN_DIR/last.ckpt and RUN_DIR/best.ckpt; --resume continues
 // RUN_DIR/last.ckpt exactly where it stopped (only run-length flags may change then).
-// SIGINT / SIGTERM during training: the handler only records the signal; the training loop
-// sees it between steps, writes last.ckpt at the step reached and the command exits 130 / 143.
+// SIGINT / SIGTERM / SIGHUP / SIGPIPE during training: the handler only records the signal; the
+// training loop sees it between steps, writes last.ckpt at the step reached and the command exits
+// 128 + the signal (app/interrupt_guard.hpp). A refused command writes nothing: everything it
+// reads (checkpoint, config, log.csv) is validated before the first write.
 //   reschunk train --dataset cmu --data build/data --out runs/cmu
-#include <atomic>
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "app/heap_policy.hpp"
+#include "app/interrupt_guard.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
 #include "io/atomic_file.hpp"
-#include "run/checkpoint.hpp"
 #include "io/config_file.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run_config.hpp"
+#include "train/loss_log.hpp"
 #include "train/train_data.hpp"
 #include "train/trainer.hpp"
 
 namespace rc::app {
 
 namespace {
-
-// Set by the signal handler, read between training steps. A lock-free atomic is one of the few
-// things a signal handler may touch (C++17 [support.signal]); it may run on any thread.
-std::atomic<int> g_caught_signal{0};
-static_assert(std::atomic<int>::is_always_lock_free, "the signal flag must be lock-free");
-
-extern "C" void record_signal(int sig) { g_caught_signal.store(sig); }
-
-// Installs the handlers for the lifetime of the object and restores the previous ones after.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_caught_signal.store(0);
-    old_int_ = std::signal(SIGINT, record_signal);
-    old_term_ = std::signal(SIGTERM, record_signal);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, old_int_ == SIG_ERR ? SIG_DFL : old_int_);
-    std::signal(SIGTERM, old_term_ == SIG_ERR ? SIG_DFL : old_term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  void (*old_int_)(int) = SIG_DFL;
-  void (*old_term_)(int) = SIG_DFL;
-};
-
-const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
 // The dataset named by --dataset or, failing that, by the config file's `dataset` key.
 std::string dataset_of(const Flags& flags) {
@@ -140,19 +112,28 @@ int cmd_train(const Args& args) {
   const train::TrainData data = train::load_train_data(cfg, flags.str("data"));
   std::cout << data.description << "\n";
   train::Trainer trainer(cfg, data);
-  if (resume) trainer.load(ckpt);
+  if (resume) {
+    trainer.load(ckpt);
+    // The log is rewritten up to the checkpoint's step once training starts: read it now, so a
+    // malformed one is refused before anything in the run folder changes.
+    const std::string log = (std::filesystem::path(run_dir) / "log.csv").string();
+    if (std::filesystem::exists(log)) train::read_log(log);
+    for (const char* name : {"last.ckpt", "best.ckpt"})
+      if (const int n = io::remove_stale_temporaries((std::filesystem::path(run_dir) / name).string()))
+        std::cout << "removed " << n << " temporary file(s) of " << name << " that an earlier killed run left\n";
+  }
   std::filesystem::create_directories(run_dir);
   io::write_file_atomic((std::filesystem::path(run_dir) / "config.cfg").string(), run::format_run_config(cfg));
   // Handlers only from here: before training starts there is nothing to save, and a signal
   // keeps its default effect.
   InterruptGuard guard;
   const train::RunSummary s =
-      train::run_training(trainer, run_dir, std::cout, resume, [] { return g_caught_signal.load(); });
+      train::run_training(trainer, run_dir, std::cout, resume, caught_signal);
   if (s.interrupted_by) {
     std::cerr << "reschunk train: interrupted by " << signal_name(s.interrupted_by) << " at step " << s.steps << "; saved "
               << core::shown_path(s.last_checkpoint) << "; resume with: reschunk train --out " << core::shown_path(run_dir)
               << " --resume\n";
-    return 128 + s.interrupted_by;  // the shell's convention: 130 for SIGINT, 143 for SIGTERM
+    return 128 + s.interrupted_by;  // the shell's convention: 130 SIGINT, 143 SIGTERM, 129 SIGHUP, 141 SIGPIPE
   }
   return 0;
 }

@@ -189,8 +189,40 @@ core::Bundle Trainer::save() const {
   return f;
 }
 
+namespace {
+
+// The training state a crafted checkpoint could make absurd behind a valid CRC: every stored
+// weight, statistic and moment finite, variances and second moments non-negative, counters
+// non-negative. rc::Error names the entry.
+void check_training_state(const core::Bundle& f) {
+  auto ends_with = [](const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  for (const std::string& name : f.names()) {
+    const bool model = name.rfind("model/", 0) == 0, adam = name.rfind("adam/", 0) == 0;
+    if (!model && !adam) continue;
+    if (f.has_f32(name)) {
+      const bool non_negative = ends_with(name, "running_var") || name.rfind("adam/exp_avg_sq/", 0) == 0;
+      const core::Tensor& t = f.f32(name);
+      for (int64_t i = 0; i < t.numel(); ++i)
+        if (!std::isfinite(t[i]) || (non_negative && t[i] < 0))
+          rc::fail(f.source + ": inconsistent checkpoint: " + core::quote_untrusted(name, 120) + " element " + std::to_string(i) + " is " +
+                   std::to_string(t[i]) + ", expected a finite" + (non_negative ? " non-negative" : "") + " value");
+    } else if (f.has_i64(name)) {
+      const core::IntTensor& t = f.i64(name);
+      for (int64_t i = 0; i < t.numel(); ++i)
+        if (t[i] < 0)
+          rc::fail(f.source + ": inconsistent checkpoint: " + core::quote_untrusted(name, 120) + " element " + std::to_string(i) + " is " +
+                   std::to_string(t[i]) + ", expected a non-negative count");
+    }
+  }
+}
+
+}  // namespace
+
 void Trainer::load(const core::Bundle& f) {
   const std::string& src = f.source;
+  check_training_state(f);
   const run::RunConfig stored = run::checkpoint_config(f);
   if (f.text("kind") != run::kKindTraining)
     rc::fail(src + ": a weights-only checkpoint (kind " + core::quote_untrusted(f.text("kind")) + ") cannot be resumed; use it with predict / eval");
@@ -274,10 +306,22 @@ void Trainer::load(const core::Bundle& f) {
 
   const auto& el = f.u64("progress/elapsed_s");
   elapsed_s_ = el.size() == 1 ? std::bit_cast<double>(el[0]) : 0.0;
+  if (!std::isfinite(elapsed_s_) || elapsed_s_ < 0)
+    rc::fail(src + ": inconsistent checkpoint: progress/elapsed_s = " + std::to_string(elapsed_s_) + ", expected finite seconds >= 0");
   const auto& best = f.u64("early_stopping/best");
-  const int64_t bad = f.i64_scalar("early_stopping/bad_epochs");
-  if (best.size() != 1 || bad < 0) rc::fail(src + ": inconsistent checkpoint: early_stopping entries");
-  early_.restore(std::bit_cast<double>(best[0]), f.i64_scalar("early_stopping/best_epoch"), static_cast<int>(bad));
+  const int64_t bad = f.i64_scalar("early_stopping/bad_epochs"), best_epoch = f.i64_scalar("early_stopping/best_epoch");
+  const int64_t epochs_done = step / steps_per_epoch_;
+  if (best.size() != 1 || bad < 0 || bad > epochs_done)
+    rc::fail(src + ": inconsistent checkpoint: early_stopping/bad_epochs = " + std::to_string(bad) + ", expected 0 .. " +
+             std::to_string(epochs_done) + " (the epochs done)");
+  // Before the first validation the best is +inf at epoch -1; after it, a finite value at an epoch done.
+  const double best_value = std::bit_cast<double>(best[0]);
+  const bool none_yet = best_epoch == -1 && best_value == std::numeric_limits<double>::infinity();
+  if (!none_yet && (!std::isfinite(best_value) || best_epoch < 0 || best_epoch > epochs_done))
+    rc::fail(src + ": inconsistent checkpoint: early_stopping/best = " + std::to_string(best_value) + " at early_stopping/best_epoch = " +
+             std::to_string(best_epoch) + ", expected a finite value at an epoch in 0 .. " + std::to_string(epochs_done) +
+             " (or +inf at -1 before any validation)");
+  early_.restore(best_value, best_epoch, static_cast<int>(bad));
 }
 
 // ---- run loop ---------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-// SIGINT / SIGTERM during `reschunk train`, through the real program: the run is signalled at a
+// SIGINT / SIGTERM / SIGHUP / SIGPIPE during `reschunk train`, through the real program: the run is signalled at a
 // random point (after a random number of logged steps), must exit 130 / 143 with last.ckpt at
 // the step reached and a message saying how to resume; `--resume` then reaches the same final
 // state as an uninterrupted run of the same length: every checkpoint entry bit-identical
@@ -91,12 +91,17 @@ void expect_same_logs(const std::string& a_path, const std::string& b_path) {
   }
 }
 
+// A synthetic run small enough for a test: DIR/tiny.cfg, five steps per epoch; its path.
+std::string write_tiny_config(const TempDir& dir) {
+  return dir.write("tiny.cfg",
+                   "dataset = synthetic\nhidden = 8\nencoder_hidden = 8\nencoder_mlp_hidden = 8\n"
+                   "synthetic_train = 4\nsynthetic_val = 2\nsynthetic_frames = 80\nsteps_per_epoch = 5\n"
+                   "batch = 8\nlog_every = 1\npatience = 0\n");
+}
+
 void interrupt_and_resume(int sig) {
   TempDir dir;
-  const std::string cfg = dir.write("tiny.cfg",
-                                    "dataset = synthetic\nhidden = 8\nencoder_hidden = 8\nencoder_mlp_hidden = 8\n"
-                                    "synthetic_train = 4\nsynthetic_val = 2\nsynthetic_frames = 80\nsteps_per_epoch = 5\n"
-                                    "batch = 8\nlog_every = 1\npatience = 0\n");
+  const std::string cfg = write_tiny_config(dir);
   const int kSteps = 30;
   const std::vector<std::string> common = {"train", "--config", cfg, "--max-steps", std::to_string(kSteps), "--threads", "1"};
   auto with_out = [&](const std::string& out) {
@@ -135,7 +140,8 @@ void interrupt_and_resume(int sig) {
     EXPECT_EQ(status, 128 + sig) << output;
     EXPECT_GE(step, after) << output;
     EXPECT_LT(step, kSteps) << output;
-    EXPECT_NE(output.find("interrupted by " + std::string(sig == SIGINT ? "SIGINT" : "SIGTERM")), std::string::npos) << output;
+    const std::string name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+    EXPECT_NE(output.find("interrupted by " + name), std::string::npos) << output;
     EXPECT_NE(output.find("--resume"), std::string::npos) << output;
     EXPECT_NE(output.find("at step " + std::to_string(step)), std::string::npos) << output;
     CliResult ins = run_reschunk(dir, {"inspect", cut + "/last.ckpt"});
@@ -158,6 +164,58 @@ TEST(TrainInterrupt, SigintAtARandomStepThenResumeMatchesAStraightRun) {
 TEST(TrainInterrupt, SigtermAtARandomStepThenResumeMatchesAStraightRun) {
   RC_REQUIRE_BINARY();
   interrupt_and_resume(SIGTERM);
+}
+
+TEST(TrainInterrupt, SighupAtARandomStepThenResumeMatchesAStraightRun) {
+  RC_REQUIRE_BINARY();
+  interrupt_and_resume(SIGHUP);
+}
+
+// `reschunk train | head -1`: the reader leaves after one line, the next write raises SIGPIPE;
+// the run saves the step reached, says so on stderr and exits 141 instead of dying silently.
+TEST(TrainInterrupt, SigpipeSavesTheStepReached) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string cfg = write_tiny_config(dir);
+  const std::string run = dir.file("run"), status = dir.file("status"), err = dir.file("err");
+  const std::string cmd = "{ '" + bin_path() + "' train --config '" + cfg + "' --max-steps 100000 --threads 1 --out '" + run + "' 2> '" + err +
+                          "'; echo $? > '" + status + "'; } | head -1 > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(read_all(status), "141\n") << read_all(err);
+  EXPECT_NE(read_all(err).find("interrupted by SIGPIPE"), std::string::npos) << read_all(err);
+  const core::Bundle last = io::read_checkpoint_file(run + "/last.ckpt");
+  EXPECT_LT(last.i64_scalar("progress/step"), 100000);
+}
+
+// A refused --resume (malformed log.csv) changes nothing in the run folder; a good one removes the
+// temporary files a killed writer left (their own naming only).
+TEST(TrainInterrupt, RefusedResumeWritesNothingAndGoodResumeRemovesStaleTemporaries) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string cfg = write_tiny_config(dir);
+  const std::string run = dir.file("run");
+  CliResult r = run_reschunk(dir, {"train", "--config", cfg, "--max-steps", "2", "--threads", "1", "--out", run});
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string config = read_all(run + "/config.cfg"), log = read_all(run + "/log.csv");
+  const std::string marked = "# edited\n" + config;
+  std::ofstream(run + "/config.cfg", std::ios::binary) << marked;
+  const std::string bad_log = log.substr(0, log.find('\n') + 1) + "train,not,a,row\n" + log.substr(log.find('\n') + 1);
+  std::ofstream(run + "/log.csv", std::ios::binary) << bad_log;
+  std::ofstream(run + "/last.ckpt.tmp-0123456789abcdef") << "partial";
+  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "4", "--threads", "1"});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("log.csv:2"), std::string::npos) << r.output;
+  EXPECT_EQ(read_all(run + "/config.cfg"), marked);
+  EXPECT_EQ(read_all(run + "/log.csv"), bad_log);
+  EXPECT_TRUE(std::filesystem::exists(run + "/last.ckpt.tmp-0123456789abcdef"));
+
+  std::ofstream(run + "/log.csv", std::ios::binary) << log;
+  std::ofstream(run + "/last.ckpt.tmp-other") << "not ours";
+  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "4", "--threads", "1"});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(run + "/last.ckpt.tmp-0123456789abcdef"));
+  EXPECT_TRUE(std::filesystem::exists(run + "/last.ckpt.tmp-other"));
+  EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 4);
 }
 
 TEST(TrainInterrupt, InspectPrintsTheStepOfCheckpointsAndBundles) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -191,6 +193,42 @@ TEST(Trainer, RefusesCheckpointsThatDoNotFit) {
   longer.train.epochs = 7;  // run-length options may change on resume
   longer.train.max_steps = 99;
   EXPECT_EQ(load_error(longer, data, good), "");
+
+  // A crafted training state behind a valid CRC: each refused with the entry named.
+  auto with_double = [&](const std::string& entry, double v) {
+    core::Bundle b = good;
+    uint64_t bits = 0;
+    std::memcpy(&bits, &v, 8);
+    b.set_u64(entry, {bits});
+    return load_error(cfg, data, b);
+  };
+  for (double v : {std::nan(""), std::numeric_limits<double>::infinity(), -1e300})
+    EXPECT_NE(with_double("progress/elapsed_s", v).find("progress/elapsed_s"), std::string::npos) << v;
+  EXPECT_NE(with_double("early_stopping/best", std::nan("")).find("early_stopping/best"), std::string::npos);
+  core::Bundle best_epoch = good;
+  best_epoch.set_i64_scalar("early_stopping/best_epoch", -5);
+  EXPECT_NE(load_error(cfg, data, best_epoch).find("early_stopping/best_epoch = -5"), std::string::npos) << load_error(cfg, data, best_epoch);
+  int crafted = 0;
+  for (const std::string& name : good.names()) {
+    const bool var = name.size() > 11 && name.compare(name.size() - 11, 11, "running_var") == 0;
+    if (!(var || name.rfind("adam/exp_avg_sq/", 0) == 0) || crafted >= 2) continue;
+    core::Bundle b = good;
+    core::Tensor t = b.f32(name);
+    t[0] = -1.0f;
+    b.set(name, t);
+    EXPECT_NE(load_error(cfg, data, b).find(name + "' element 0 is -1"), std::string::npos) << load_error(cfg, data, b);
+    crafted += var ? 1 : 0;
+  }
+  EXPECT_GE(crafted, 1) << "no running_var entry in the checkpoint";
+  for (const std::string& name : good.names()) {
+    if (name.rfind("model/", 0) != 0 || !good.has_i64(name)) continue;
+    core::Bundle b = good;
+    core::IntTensor t = b.i64(name);
+    t[0] = -3;
+    b.set(name, t);
+    EXPECT_NE(load_error(cfg, data, b).find("expected a non-negative count"), std::string::npos) << name;
+    break;
+  }
 
   core::Bundle weights_only;
   weights_only.source = "w.ckpt";
