@@ -32,7 +32,9 @@ TEST(FlagsCli, HelpWithoutEmptyDefaultsAndMemoryLimitOnlyForModels) {
   TempDir t;
   const std::string predict = run_reschunk(t, {"predict", "--help"}).output;
   EXPECT_EQ(predict.find("(default: )"), std::string::npos) << predict;
-  EXPECT_NE(predict.find("none with --hold-out)\n"), std::string::npos) << predict;
+  // The default ends its own text; the output rule of every output flag follows (Flags::add_output).
+  EXPECT_NE(predict.find("none with --hold-out) (- or /dev/stdout = standard output; a symbolic link is written through; a folder, FIFO "
+                         "or socket is refused)\n"), std::string::npos) << predict;
   EXPECT_NE(predict.find("--memory-limit"), std::string::npos) << predict;
   for (const char* cmd : {"fk", "inspect", "convert"}) {
     const auto r = run_reschunk(t, {cmd, "--help"});
