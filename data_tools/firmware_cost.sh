@@ -8,8 +8,10 @@
 #   insns/predict instructions of one batch-1 rc_predict: a run predicting twice less a run
 #                 predicting once, counted by data_tools/qemu_insn_count.c. QEMU counts
 #                 instructions, not cycles.
-#   insns/validate rc_blob_info + rc_arena_bytes (the checks a prediction repeats): a run that
-#                 only validates less a run that does nothing
+#   insns/handle  instructions of one batch-1 rc_model_predict (the validate-once handle): a run
+#                 initialising once and predicting twice less one predicting once
+#   insns/init    one rc_model_init (the validation rc_predict repeats on every call): a run that
+#                 only initialises the handle less a run that does nothing
 #   sh data_tools/firmware_cost.sh        (after make firmware-test)
 set -eu
 cd "$(dirname "$0")/.."
@@ -37,7 +39,7 @@ insns() {  # qemu-command args...: instructions of the run
     awk '/^insns / { print $2 }'
 }
 
-echo "target model text rodata blob arena stack insns/predict insns/validate"
+echo "target model text rodata blob arena stack insns/predict insns/handle insns/init"
 for t in cortex-m4 cortex-m7 cortex-m55 cortex-a53; do
   elf=build-$t/firmware/test.elf
   [ -f "$elf" ] || { echo "$elf missing: run make firmware-test first" >&2; exit 2; }
@@ -52,13 +54,15 @@ for t in cortex-m4 cortex-m7 cortex-m55 cortex-a53; do
   rodata=$(core_bytes "build-$t/firmware/test.map" rodata)
   none=$(insns "$q" arg=none)
   for m in $models; do
-    line=$(eval "$q" -semihosting-config enable=on,target=native,arg=test,arg=$m,arg=1 2>&1 | grep "^$m: ")
+    line=$(eval "$q" -semihosting-config enable=on,target=native,arg=test,arg=$m,arg=1 2>&1 | grep "^$m (rc_predict): ")
     blob=$(echo "$line" | sed 's/.*blob \([0-9]*\) B.*/\1/')
     arena=$(echo "$line" | sed 's/.*arena \([0-9]*\) B.*/\1/')
     stack=$(echo "$line" | sed 's/.*stack \([0-9]*\) B.*/\1/')
     one=$(insns "$q" "arg=$m,arg=1")
     two=$(insns "$q" "arg=$m,arg=2")
-    zero=$(insns "$q" "arg=$m,arg=0")
-    echo "$t $m $text $rodata $blob $arena $stack $((two - one)) $((zero - none))"
+    handle_one=$(insns "$q" "arg=$m,arg=handle,arg=1")
+    handle_two=$(insns "$q" "arg=$m,arg=handle,arg=2")
+    init=$(insns "$q" "arg=$m,arg=handle,arg=0")
+    echo "$t $m $text $rodata $blob $arena $stack $((two - one)) $((handle_two - handle_one)) $((init - none))"
   done
 done

@@ -1,10 +1,17 @@
 /* The firmware test (make firmware-test, docs/inference.md "Porting"): for each embedded model,
- * rc_predict on the embedded input with a static arena, every output bit compared with the host's
+ * the one-shot rc_predict and the validate-once handle (rc_model_init, then rc_model_predict) on
+ * the embedded input with a static arena, every output bit of both compared with the host's
  * prediction of the same blob and input; exit status 0 only if all are equal.
  *
- *   semihosting command line: PROGRAM [MODEL [REPEAT]]   only MODEL, predicted REPEAT times (default: all
- *   models once); PROGRAM unaligned-load: one unaligned 4-byte load, which must fault on the A53. Instruction counts per prediction come from the difference of two runs
- *   (data_tools/qemu_insn_count.c).
+ *   semihosting command line:
+ *     PROGRAM                        every model, both entry points, once
+ *     PROGRAM MODEL REPEAT           only MODEL: REPEAT rc_predict calls (0: rc_blob_info and
+ *                                    rc_arena_bytes only)
+ *     PROGRAM MODEL handle REPEAT    only MODEL: one rc_model_init, then REPEAT rc_model_predict
+ *                                    calls (0: the rc_model_init alone)
+ *     PROGRAM unaligned-load         one unaligned 4-byte load, which must fault on the A53
+ *   Instruction counts come from the difference of two runs (data_tools/qemu_insn_count.c,
+ *   data_tools/firmware_cost.sh).
  *
  * Also printed per model: the arena rc_arena_bytes asks for and the peak stack of the call, from
  * painting the free stack with a pattern and finding the deepest word that changed. */
@@ -55,21 +62,39 @@ static unsigned bits(float f) {
   return u;
 }
 
-/* Predicts m's input from `blob` with the arena given: 0 if every output bit matches m's host
+static int report_error(const char* call, int rc) {
+  sh_puts(": ");
+  sh_puts(call);
+  sh_puts(": ");
+  sh_puts(rc_error_string(rc));
+  sh_puts("\n");
+  return 1;
+}
+
+/* Predicts m's input from `blob` with the arena given, through the one-shot rc_predict or (with
+ * `use_handle`) one rc_model_init and rc_model_predict: 0 if every output bit matches m's host
  * prediction, 1 otherwise (with the first differences printed). */
 static int run_model(const struct fw_model* m, const void* blob, size_t blob_bytes, unsigned char* work,
-                     size_t work_bytes, unsigned long repeat) {
+                     size_t work_bytes, int use_handle, unsigned long repeat) {
   rc_info info;
+  rc_model model;
   size_t need, i, differ = 0;
   unsigned long r;
-  int rc = rc_blob_info(blob, blob_bytes, &info);
-  if (rc != RC_OK) {
-    sh_puts(": rc_blob_info: ");
-    sh_puts(rc_error_string(rc));
-    sh_puts("\n");
-    return 1;
+  int rc;
+  if (use_handle) {
+    sh_puts(" (rc_model_predict)");
+    if ((rc = rc_model_init(&model, blob, blob_bytes)) != RC_OK) return report_error("rc_model_init", rc);
+    if (repeat == 0) { /* validation only: the one rc_model_init (data_tools/firmware_cost.sh) */
+      sh_puts("\n");
+      return 0;
+    }
+    if ((rc = rc_model_info(&model, &info)) != RC_OK) return report_error("rc_model_info", rc);
+    need = rc_model_arena_bytes(&model, 1);
+  } else {
+    sh_puts(" (rc_predict)");
+    if ((rc = rc_blob_info(blob, blob_bytes, &info)) != RC_OK) return report_error("rc_blob_info", rc);
+    need = rc_arena_bytes(blob, blob_bytes, 1);
   }
-  need = rc_arena_bytes(blob, blob_bytes, 1);
   sh_puts(": blob ");
   sh_put_uint(blob_bytes);
   sh_puts(" B, arena ");
@@ -85,13 +110,13 @@ static int run_model(const struct fw_model* m, const void* blob, size_t blob_byt
     return 0;
   }
   paint_stack();
+  memset(y, 0, sizeof y); /* so that a call that writes nothing cannot pass on an earlier call's y */
   for (r = 0; r < repeat; ++r) {
-    rc = rc_predict(blob, blob_bytes, work, work_bytes, m->x, 1, y);
-    if (rc != RC_OK) {
-      sh_puts(": rc_predict: ");
-      sh_puts(rc_error_string(rc));
-      sh_puts("\n");
-      return 1;
+    if (use_handle) {
+      if ((rc = rc_model_predict(&model, work, work_bytes, m->x, 1, y)) != RC_OK)
+        return report_error("rc_model_predict", rc);
+    } else if ((rc = rc_predict(blob, blob_bytes, work, work_bytes, m->x, 1, y)) != RC_OK) {
+      return report_error("rc_predict", rc);
     }
   }
   sh_puts(", stack ");
@@ -121,14 +146,20 @@ int main(void) {
   char only[64] = "";
   unsigned long repeat = 1;
   size_t i, n = 0, ran = 0;
-  int failed = 0;
-  /* "PROGRAM [MODEL [REPEAT]]" */
+  int failed = 0, both = 1, use_handle = 0;
+  /* "PROGRAM [MODEL [[handle] REPEAT]]" */
   while (*cmd && *cmd != ' ') ++cmd;
   while (*cmd == ' ') ++cmd;
   while (*cmd && *cmd != ' ' && n + 1 < sizeof only) only[n++] = *cmd++;
   only[n] = '\0';
   while (*cmd == ' ') ++cmd;
+  if (strncmp(cmd, "handle", 6) == 0) {
+    use_handle = 1;
+    cmd += 6;
+    while (*cmd == ' ') ++cmd;
+  }
   if (*cmd) {
+    both = 0;
     repeat = 0;
     while (*cmd >= '0' && *cmd <= '9') repeat = repeat * 10 + (unsigned long)(*cmd++ - '0');
   }
@@ -148,16 +179,19 @@ int main(void) {
   for (i = 0; i < fw_model_count; ++i) {
     const struct fw_model* m = &fw_models[i];
     if (only[0] && strcmp(only, m->name) != 0) continue;
-    sh_puts(m->name);
-    failed |= run_model(m, m->blob, m->blob_bytes, arena, sizeof arena, repeat);
-    ++ran;
-    if (!only[0] && strcmp(m->name, FW_C_ARRAY_MODEL) == 0) { /* the blob from model.c, model.h's arena */
+    int h;
+    for (h = both ? 0 : use_handle; h <= (both ? 1 : use_handle); ++h) {
       sh_puts(m->name);
-      sh_puts(" as model.c with model.h's arena (");
-      sh_put_uint(sizeof model_arena);
-      sh_puts(" B)");
-      failed |= run_model(m, reschunk_model, reschunk_model_bytes, model_arena, sizeof model_arena, repeat);
+      failed |= run_model(m, m->blob, m->blob_bytes, arena, sizeof arena, h, repeat);
+      if (!only[0] && strcmp(m->name, FW_C_ARRAY_MODEL) == 0) { /* the blob from model.c, model.h's arena */
+        sh_puts(m->name);
+        sh_puts(" as model.c with model.h's arena (");
+        sh_put_uint(sizeof model_arena);
+        sh_puts(" B)");
+        failed |= run_model(m, reschunk_model, reschunk_model_bytes, model_arena, sizeof model_arena, h, repeat);
+      }
     }
+    ++ran;
   }
   if (ran == 0) {
     sh_puts("no model named ");
