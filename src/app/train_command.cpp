@@ -118,7 +118,7 @@ int cmd_train(const Args& args) {
     // malformed one is refused before anything in the run folder changes.
     const std::string log = (std::filesystem::path(run_dir) / "log.csv").string();
     if (std::filesystem::exists(log)) train::read_log(log);
-    for (const char* name : {"last.ckpt", "best.ckpt"})
+    for (const char* name : {"last.ckpt", "best.ckpt", "log.csv", "loss.svg", "config.cfg"})  // what a run writes
       if (const int n = io::remove_stale_temporaries((std::filesystem::path(run_dir) / name).string()))
         std::cout << "removed " << n << " temporary file(s) of " << name << " that an earlier killed run left\n";
   }

@@ -202,18 +202,23 @@ TEST(TrainInterrupt, RefusedResumeWritesNothingAndGoodResumeRemovesStaleTemporar
   const std::string bad_log = log.substr(0, log.find('\n') + 1) + "train,not,a,row\n" + log.substr(log.find('\n') + 1);
   std::ofstream(run + "/log.csv", std::ios::binary) << bad_log;
   std::ofstream(run + "/last.ckpt.tmp-0123456789abcdef") << "partial";
+  std::ofstream(run + "/log.csv.tmp-fedcba9876543210") << "partial";
+  std::ofstream(run + "/loss.svg.tmp-00000000ffffffff") << "partial";
   r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "4", "--threads", "1"});
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("log.csv:2"), std::string::npos) << r.output;
   EXPECT_EQ(read_all(run + "/config.cfg"), marked);
   EXPECT_EQ(read_all(run + "/log.csv"), bad_log);
   EXPECT_TRUE(std::filesystem::exists(run + "/last.ckpt.tmp-0123456789abcdef"));
+  EXPECT_TRUE(std::filesystem::exists(run + "/log.csv.tmp-fedcba9876543210"));
 
   std::ofstream(run + "/log.csv", std::ios::binary) << log;
   std::ofstream(run + "/last.ckpt.tmp-other") << "not ours";
   r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "4", "--threads", "1"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(std::filesystem::exists(run + "/last.ckpt.tmp-0123456789abcdef"));
+  EXPECT_FALSE(std::filesystem::exists(run + "/log.csv.tmp-fedcba9876543210"));
+  EXPECT_FALSE(std::filesystem::exists(run + "/loss.svg.tmp-00000000ffffffff"));
   EXPECT_TRUE(std::filesystem::exists(run + "/last.ckpt.tmp-other"));
   EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 4);
 }
