@@ -151,6 +151,11 @@ APP   := $(BUILD)/reschunk
 TESTS := $(BUILD)/reschunk_tests
 
 GTEST_LIBS := -lgtest -lgtest_main
+ifeq ($(ARCH),)
+  # Native tests: GoogleTest from Debian's libgtest-dev, installed when missing (as root), so
+  # that `make test` alone sets up a fresh machine.
+  GTEST_TOOLS := gtest-tools
+endif
 ifneq ($(ARCH),)
   # GoogleTest from its Debian source package, compiled by the same cross compiler.
   GTEST_SRC     := /usr/src/googletest/googletest
@@ -160,7 +165,7 @@ ifneq ($(ARCH),)
 endif
 
 .PHONY: all test demo demo-train npz-check viewer-check clean bench infer-cost cross-test cross-build cross-run cross-tools fuzz fuzz-tools fuzz-smoke \
-        firmware firmware-tools firmware-test
+        firmware firmware-tools firmware-test gtest-tools
 all: $(APP) $(INFER_LIB)
 
 $(BUILD)/obj/%.o: %.cpp
@@ -202,6 +207,12 @@ infer-cost: $(INFER_COST)
 
 $(APP): $(APP_OBJECTS) $(LIB) $(INFER_LIB)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
+
+$(TEST_OBJECTS): | $(GTEST_TOOLS)
+gtest-tools:
+	@[ -f /usr/include/gtest/gtest.h ] || { [ "$$(id -u)" = 0 ] && apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libgtest-dev; } || \
+	  { echo "make test needs GoogleTest: apt-get install libgtest-dev (as root)" >&2; exit 2; }
 
 $(TESTS): $(TEST_OBJECTS) $(LIB) $(INFER_LIB) $(GTEST_LIB)
 	$(CXX) $(CXXFLAGS) $(LDFLAGS) $(TEST_OBJECTS) $(LIB) $(INFER_LIB) -o $@ $(GTEST_LIBS) $(LDLIBS)
