@@ -62,12 +62,14 @@ TEST(ModelHeader, ArenaMacroCoversRcArenaBytesForEveryBatch) {
 }
 
 // The arena is what the model needs: this 28 KB blob (9 nodes, hidden 6) needs a few KiB, not
-// the 128 KiB of GEMM packing a large product takes.
+// the 128 KiB of GEMM packing a large product takes. A big-endian host's arena also holds the
+// native-order copy of the weights (docs/inference.md), at most the blob's size.
 TEST(ModelHeader, SmallModelHasSmallArena) {
   const core::Bundle b = io::read_tns(rc::testing::golden_dir() + "/j3_t8_n3.tns");
   infer::testing::BundleModel bm(b, "after.", BatchNormStorage::fold);
   infer::testing::Aligned blob(bm.blob);
-  EXPECT_LT(rc_arena_bytes(blob.data(), blob.bytes, 1), size_t(16 * 1024));
+  const size_t weight_copy = std::endian::native == std::endian::big ? blob.bytes : 0;
+  EXPECT_LT(rc_arena_bytes(blob.data(), blob.bytes, 1), size_t(16 * 1024) + weight_copy);
   EXPECT_LT(arena_bytes_any_target(bm.blob, 1, false), size_t(16 * 1024));
 }
 
