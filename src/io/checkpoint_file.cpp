@@ -12,6 +12,7 @@
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
 #include "io/atomic_file.hpp"
+#include "io/little_endian.hpp"
 
 namespace rc::io {
 
@@ -24,9 +25,9 @@ constexpr int kMaxDims = 8;
 class Writer {
  public:
   void u8(uint8_t v) { out_.push_back(v); }
-  void u16(uint16_t v) { for (int i = 0; i < 2; ++i) out_.push_back(static_cast<uint8_t>(v >> (8 * i))); }
-  void u32(uint32_t v) { for (int i = 0; i < 4; ++i) out_.push_back(static_cast<uint8_t>(v >> (8 * i))); }
-  void u64(uint64_t v) { for (int i = 0; i < 8; ++i) out_.push_back(static_cast<uint8_t>(v >> (8 * i))); }
+  void u16(uint16_t v) { append_le(out_, v, 2); }
+  void u32(uint32_t v) { append_le(out_, v, 4); }
+  void u64(uint64_t v) { append_le(out_, v, 8); }
   void bytes(const void* p, size_t n) {
     const auto* b = static_cast<const uint8_t*>(p);
     out_.insert(out_.end(), b, b + n);
@@ -56,23 +57,17 @@ class Reader {
                " runs past the end of the entries");
   }
   uint8_t u8(const char* what) { need(1, what); return b_[pos_++]; }
-  uint16_t u16(const char* what) { need(2, what); uint16_t v = static_cast<uint16_t>(b_[pos_] | (b_[pos_ + 1] << 8)); pos_ += 2; return v; }
-  uint32_t u32(const char* what) {
-    need(4, what);
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b_[pos_ + i]) << (8 * i);
-    pos_ += 4;
-    return v;
-  }
-  uint64_t u64(const char* what) {
-    need(8, what);
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b_[pos_ + i]) << (8 * i);
-    pos_ += 8;
-    return v;
-  }
+  uint16_t u16(const char* what) { return static_cast<uint16_t>(next(2, what)); }
+  uint32_t u32(const char* what) { return static_cast<uint32_t>(next(4, what)); }
+  uint64_t u64(const char* what) { return next(8, what); }
   size_t pos() const { return pos_; }
   void skip(size_t n) { pos_ += n; }
+  uint64_t next(int bytes, const char* what) {
+    need(static_cast<uint64_t>(bytes), what);
+    const uint64_t v = load_le(b_.data() + pos_, bytes);
+    pos_ += static_cast<size_t>(bytes);
+    return v;
+  }
   const uint8_t* here() const { return b_.data() + pos_; }
 
  private:
@@ -149,17 +144,16 @@ std::vector<uint8_t> encode_checkpoint(const core::Bundle& file) {
   }
   auto& out = w.data();
   const uint64_t total = out.size() + kTrailerBytes;
-  for (int i = 0; i < 8; ++i) out[16 + i] = static_cast<uint8_t>(total >> (8 * i));
-  const uint32_t crc = crc32(out.data(), out.size());
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(crc >> (8 * i)));
+  for (int i = 0; i < 8; ++i) out[16 + i] = static_cast<uint8_t>(total >> (8 * i));  // the header's size field
+  append_le(out, crc32(out.data(), out.size()), 4);
   return std::move(out);
 }
 
 // ---- decode ---------------------------------------------------------------------------------
 
 core::Bundle decode_checkpoint(const std::vector<uint8_t>& b, const std::string& source) {
-  auto le32 = [&](size_t at) { uint32_t v = 0; for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b[at + i]) << (8 * i); return v; };
-  auto le64 = [&](size_t at) { uint64_t v = 0; for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b[at + i]) << (8 * i); return v; };
+  auto le32 = [&](size_t at) { return static_cast<uint32_t>(load_le(b.data() + at, 4)); };
+  auto le64 = [&](size_t at) { return load_le(b.data() + at, 8); };
 
   // The first 16 bytes (magic, version, byte-order mark) keep their meaning in every version.
   if (b.empty()) rc::fail(source + ": empty file, not a reschunk checkpoint");

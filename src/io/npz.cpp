@@ -11,6 +11,7 @@
 #include "core/quote.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
+#include "io/little_endian.hpp"
 
 namespace rc::io {
 
@@ -24,14 +25,8 @@ constexpr size_t kLocalBytes = 30, kCentralBytes = 46, kEndBytes = 22;
 constexpr uint16_t kZipVersion = 20;     // 2.0: what a reader needs for stored entries in folders
 constexpr uint16_t kDosDate1980 = 0x21;  // 1980-01-01, the earliest MS-DOS date (time 00:00)
 
-void put_le(std::string& out, uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) out += static_cast<char>((v >> (8 * i)) & 0xFFu);
-}
-
 uint64_t get_le(const std::string& b, size_t at, int bytes) {
-  uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(b[at + static_cast<size_t>(i)])) << (8 * i);
-  return v;
+  return load_le(reinterpret_cast<const unsigned char*>(b.data()) + at, bytes);
 }
 
 uint32_t crc_of(const std::string& b, size_t at, size_t n) {
@@ -62,7 +57,7 @@ std::string format_npy(const core::Bundle::Entry& entry, const std::string& name
   std::string out(kNpyMagic, sizeof kNpyMagic);
   out += '\x01';
   out += '\x00';
-  put_le(out, header.size(), 2);
+  append_le(out, header.size(), 2);
   out += header;
   if (f32) {
     const core::Tensor& t = std::get<core::Tensor>(entry);
@@ -70,12 +65,12 @@ std::string format_npy(const core::Bundle::Entry& entry, const std::string& name
     for (int64_t i = 0; i < t.numel(); ++i) {
       uint32_t bits;
       std::memcpy(&bits, t.data() + i, 4);
-      put_le(out, bits, 4);
+      append_le(out, bits, 4);
     }
   } else {
     const core::IntTensor& t = std::get<core::IntTensor>(entry);
     out.reserve(out.size() + 8 * static_cast<size_t>(t.numel()));
-    for (int64_t i = 0; i < t.numel(); ++i) put_le(out, static_cast<uint64_t>(t[i]), 8);
+    for (int64_t i = 0; i < t.numel(); ++i) append_le(out, static_cast<uint64_t>(t[i]), 8);
   }
   return out;
 }
@@ -92,50 +87,50 @@ std::string format_npz(const core::Bundle& bundle) {
     const uint32_t crc = crc_of(npy, 0, npy.size());
     const uint64_t offset = out.size();
     // Local file header, then the entry's bytes as they are (method 0: stored).
-    put_le(out, kLocalSig, 4);
-    put_le(out, kZipVersion, 2);
-    put_le(out, 0, 2);  // flags
-    put_le(out, 0, 2);  // method: stored
-    put_le(out, 0, 2);  // time
-    put_le(out, kDosDate1980, 2);
-    put_le(out, crc, 4);
-    put_le(out, npy.size(), 4);
-    put_le(out, npy.size(), 4);
-    put_le(out, file.size(), 2);
-    put_le(out, 0, 2);  // extra field length
+    append_le(out, kLocalSig, 4);
+    append_le(out, kZipVersion, 2);
+    append_le(out, 0, 2);  // flags
+    append_le(out, 0, 2);  // method: stored
+    append_le(out, 0, 2);  // time
+    append_le(out, kDosDate1980, 2);
+    append_le(out, crc, 4);
+    append_le(out, npy.size(), 4);
+    append_le(out, npy.size(), 4);
+    append_le(out, file.size(), 2);
+    append_le(out, 0, 2);  // extra field length
     out += file;
     out += npy;
     // Its central directory record.
-    put_le(central, kCentralSig, 4);
-    put_le(central, kZipVersion, 2);  // made by (MS-DOS attributes)
-    put_le(central, kZipVersion, 2);  // needed
-    put_le(central, 0, 2);
-    put_le(central, 0, 2);
-    put_le(central, 0, 2);
-    put_le(central, kDosDate1980, 2);
-    put_le(central, crc, 4);
-    put_le(central, npy.size(), 4);
-    put_le(central, npy.size(), 4);
-    put_le(central, file.size(), 2);
-    put_le(central, 0, 2);  // extra
-    put_le(central, 0, 2);  // comment
-    put_le(central, 0, 2);  // disk
-    put_le(central, 0, 2);  // internal attributes
-    put_le(central, 0, 4);  // external attributes
-    put_le(central, offset, 4);
+    append_le(central, kCentralSig, 4);
+    append_le(central, kZipVersion, 2);  // made by (MS-DOS attributes)
+    append_le(central, kZipVersion, 2);  // needed
+    append_le(central, 0, 2);
+    append_le(central, 0, 2);
+    append_le(central, 0, 2);
+    append_le(central, kDosDate1980, 2);
+    append_le(central, crc, 4);
+    append_le(central, npy.size(), 4);
+    append_le(central, npy.size(), 4);
+    append_le(central, file.size(), 2);
+    append_le(central, 0, 2);  // extra
+    append_le(central, 0, 2);  // comment
+    append_le(central, 0, 2);  // disk
+    append_le(central, 0, 2);  // internal attributes
+    append_le(central, 0, 4);  // external attributes
+    append_le(central, offset, 4);
     central += file;
   }
   if (out.size() + central.size() > 0xFFFFFFFFu) fail("npz: the archive would exceed 4 GiB, which needs zip64 (not written)");
   const uint64_t central_at = out.size();
   out += central;
-  put_le(out, kEndSig, 4);
-  put_le(out, 0, 2);  // this disk
-  put_le(out, 0, 2);  // disk of the central directory
-  put_le(out, names.size(), 2);
-  put_le(out, names.size(), 2);
-  put_le(out, central.size(), 4);
-  put_le(out, central_at, 4);
-  put_le(out, 0, 2);  // archive comment length
+  append_le(out, kEndSig, 4);
+  append_le(out, 0, 2);  // this disk
+  append_le(out, 0, 2);  // disk of the central directory
+  append_le(out, names.size(), 2);
+  append_le(out, names.size(), 2);
+  append_le(out, central.size(), 4);
+  append_le(out, central_at, 4);
+  append_le(out, 0, 2);  // archive comment length
   return out;
 }
 
