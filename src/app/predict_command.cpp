@@ -13,7 +13,6 @@
 // mpjpe of the prediction against it (and of zero velocity); --figure draws the stick figures
 // (.svg still, .html animated).
 // The forecast itself is app/clip_forecast.hpp, the figure app/forecast_figure.hpp.
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
