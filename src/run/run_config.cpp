@@ -3,6 +3,10 @@
 
 #include <limits>
 #include <sstream>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/quote.hpp"
@@ -15,6 +19,188 @@ namespace rc::run {
 namespace {
 
 constexpr int64_t kBig = std::numeric_limits<int32_t>::max();
+constexpr int64_t kAny = std::numeric_limits<int64_t>::max();
+
+// One key of the config format: the member of TrainOptions or model::Config it sets, and what
+// it accepts. apply_config reads and format_run_config writes the keys in table order, so the
+// file's key order and the first error reported both follow the table.
+template <typename C>
+struct Field {
+  using Member = std::variant<int C::*, int64_t C::*, uint64_t C::*, double C::*, float C::*, bool C::*, std::string C::*,
+                              model::ResidualMode C::*, model::GroupingMode C::*, model::InferenceNoise C::*>;
+  std::string key;
+  Member member;
+  int64_t min = 0, max = 0;            // integers
+  double real_min = 0, real_max = 0;   // double and float
+  std::vector<std::string> choices;    // strings and enums: the accepted values, in message order
+  std::vector<int> enum_values;        // enums: the enumerator each choice stands for
+};
+
+template <typename C, typename T>
+  requires std::is_integral_v<T>
+Field<C> integer(std::string key, T C::*member, int64_t min, int64_t max) {
+  return {std::move(key), member, min, max, 0, 0, {}, {}};
+}
+template <typename C, typename T>
+  requires std::is_floating_point_v<T>
+Field<C> real(std::string key, T C::*member, double min, double max) {
+  return {std::move(key), member, 0, 0, min, max, {}, {}};
+}
+template <typename C>
+Field<C> flag(std::string key, bool C::*member) {
+  return {std::move(key), member, 0, 0, 0, 0, {}, {}};
+}
+template <typename C>
+Field<C> choice(std::string key, std::string C::*member, std::vector<std::string> allowed) {
+  return {std::move(key), member, 0, 0, 0, 0, std::move(allowed), {}};
+}
+template <typename C, typename E>
+  requires std::is_enum_v<E>
+Field<C> enumerated(std::string key, E C::*member, std::vector<std::pair<std::string, E>> names) {
+  Field<C> f{std::move(key), member, 0, 0, 0, 0, {}, {}};
+  for (const auto& [name, value] : names) {
+    f.choices.push_back(name);
+    f.enum_values.push_back(static_cast<int>(value));
+  }
+  return f;
+}
+
+// Training options.
+const std::vector<Field<TrainOptions>>& train_fields() {
+  using T = TrainOptions;
+  static const std::vector<Field<T>> fields = {
+      choice("dataset", &T::dataset, {"h36m", "cmu", "synthetic"}),
+      choice("protocol", &T::protocol, {"paper", "authors"}),
+      integer("epochs", &T::epochs, 1, kBig),
+      integer("batch", &T::batch, 2, model::kMaxBatch),
+      real("lr", &T::lr, 1e-12, 10),
+      real("beta1", &T::beta1, 0, 0.999999999),
+      real("beta2", &T::beta2, 0, 0.999999999),
+      real("adam_eps", &T::adam_eps, 0, 1),
+      real("weight_decay", &T::weight_decay, 0, 1),
+      real("grad_clip_value", &T::grad_clip_value, 0, 1e30),
+      integer("seed", &T::seed, 0, kAny),
+      integer("patience", &T::patience, 0, 1 << 20),
+      integer("max_steps", &T::max_steps, 0, kAny),
+      integer("steps_per_epoch", &T::steps_per_epoch, 0, kAny),
+      integer("val_samples", &T::val_samples, 0, kAny),
+      real("time_limit_s", &T::time_limit_s, 0, 1e12),
+      integer("checkpoint_every", &T::checkpoint_every, 0, kAny),
+      integer("log_every", &T::log_every, 1, kAny),
+      integer("synthetic_train", &T::synthetic_train, 1, 1 << 20),
+      integer("synthetic_val", &T::synthetic_val, 1, 1 << 20),
+      integer("synthetic_test", &T::synthetic_test, 1, 1 << 20),
+      integer("synthetic_frames", &T::synthetic_frames, 50, kMaxSyntheticFrames),
+  };
+  return fields;
+}
+
+// Model (model/config.hpp; the limits are model/resources.hpp, checked again by validate()).
+// fixed_labels, which also takes a symbolic value, is read and written by hand after these.
+const std::vector<Field<model::Config>>& model_fields() {
+  using M = model::Config;
+  using model::ResidualMode, model::GroupingMode, model::InferenceNoise;
+  static const std::vector<Field<M>> fields = {
+      integer("num_joints", &M::num_joints, 2, model::kMaxJoints),
+      integer("t_in", &M::t_in, 1, model::kMaxFrames),
+      integer("t_out", &M::t_out, 1, model::kMaxFrames),
+      integer("hidden", &M::hidden, 1, model::kMaxWidth),
+      integer("encoder_hidden", &M::encoder_hidden, 1, model::kMaxWidth),
+      integer("encoder_mlp_hidden", &M::encoder_mlp_hidden, 1, model::kMaxWidth),
+      integer("encoder_mlp_num_layers", &M::encoder_mlp_num_layers, 1, model::kMaxMlpLayers),
+      integer("num_edge_types", &M::num_edge_types, 2, model::kMaxEdgeTypes),
+      integer("n_chunks", &M::n_chunks, 1, model::kMaxFrames),
+      integer("n_groups", &M::n_groups, 1, model::kMaxJoints),
+      real("distance_threshold", &M::distance_threshold, 0, 1e30),
+      real("gumbel_tau", &M::gumbel_tau, 1e-6, 1e6),
+      real("no_edge_prior", &M::no_edge_prior, 1e-6, 1 - 1e-6),
+      real("encoder_dropout", &M::encoder_dropout, 0, 0.99),
+      real("gcn_dropout", &M::gcn_dropout, 0, 0.99),
+      real("nll_variance", &M::nll_variance, 1e-30, 1e30),
+      real("kl_eps", &M::kl_eps, 0, 1),
+      real("gumbel_eps", &M::gumbel_eps, 0, 1),
+      real("pono_eps", &M::pono_eps, 0, 1),
+      real("bn_eps", &M::bn_eps, 0, 1),
+      real("bn_momentum", &M::bn_momentum, 0, 1),
+      enumerated("residual_mode", &M::residual_mode,
+                 {{"frame_cumulative", ResidualMode::FrameCumulative}, {"chunk_level", ResidualMode::ChunkLevel}}),
+      enumerated("grouping", &M::grouping,
+                 {{"n_clusters", GroupingMode::NClusters}, {"distance_threshold", GroupingMode::DistanceThreshold}}),
+      enumerated("inference_noise", &M::inference_noise,
+                 {{"gumbel", InferenceNoise::Gumbel}, {"noise_free", InferenceNoise::NoiseFree}}),
+      flag("eval_skip_unused", &M::eval_skip_unused),
+      flag("single_scale", &M::single_scale),
+      flag("one_chunk_global_residual", &M::one_chunk_global_residual),
+      flag("use_pono", &M::use_pono),
+  };
+  return fields;
+}
+
+// Reading one key into its member (left unchanged when the key is absent).
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, int& v) {
+  r.get_int(f.key, v, static_cast<int>(f.min), static_cast<int>(f.max));
+}
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, int64_t& v) {
+  r.get_int(f.key, v, f.min, f.max);
+}
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, uint64_t& v) {
+  int64_t x = static_cast<int64_t>(v);
+  if (r.get_int(f.key, x, f.min, f.max)) v = static_cast<uint64_t>(x);
+}
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, double& v) {
+  r.get_double(f.key, v, f.real_min, f.real_max);
+}
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, float& v) {
+  r.get_float(f.key, v, f.real_min, f.real_max);
+}
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, bool& v) {
+  r.get_bool(f.key, v);
+}
+template <typename C>
+void read_value(io::KeyValueReader& r, const Field<C>& f, std::string& v) {
+  r.get_choice(f.key, v, f.choices);
+}
+template <typename C, typename E>
+  requires std::is_enum_v<E>
+void read_value(io::KeyValueReader& r, const Field<C>& f, E& v) {
+  std::string s;
+  if (!r.get_choice(f.key, s, f.choices)) return;
+  for (size_t i = 0; i < f.choices.size(); ++i)
+    if (f.choices[i] == s) v = static_cast<E>(f.enum_values[i]);
+}
+
+template <typename C>
+void read_field(io::KeyValueReader& r, const Field<C>& f, C& owner) {
+  std::visit([&](auto member) { read_value(r, f, owner.*member); }, f.member);
+}
+
+// Writing one member as the text its key reads back exactly.
+template <typename C, typename T>
+void write_value(std::ostream& o, const Field<C>& f, const T& v) {
+  if constexpr (std::is_same_v<T, bool>) {
+    o << (v ? "true" : "false");
+  } else if constexpr (std::is_floating_point_v<T>) {
+    o << core::shortest_text(v);
+  } else if constexpr (std::is_enum_v<T>) {
+    for (size_t i = 0; i < f.choices.size(); ++i)
+      if (f.enum_values[i] == static_cast<int>(v)) o << f.choices[i];
+  } else {
+    o << v;
+  }
+}
+
+template <typename C>
+void write_field(std::ostream& o, const Field<C>& f, const C& owner) {
+  o << f.key << " = ";
+  std::visit([&](auto member) { write_value(o, f, owner.*member); }, f.member);
+  o << "\n";
+}
 
 }  // namespace
 
@@ -53,63 +239,8 @@ void validate_train_options(const TrainOptions& t, const std::string& where) {
 void apply_config(io::KeyValueReader& r, RunConfig& cfg) {
   model::Config& m = cfg.model;
   TrainOptions& t = cfg.train;
-  // Training options.
-  r.get_choice("dataset", t.dataset, {"h36m", "cmu", "synthetic"});
-  r.get_choice("protocol", t.protocol, {"paper", "authors"});
-  r.get_int("epochs", t.epochs, 1, kBig);
-  r.get_int("batch", t.batch, 2, model::kMaxBatch);
-  r.get_double("lr", t.lr, 1e-12, 10);
-  r.get_double("beta1", t.beta1, 0, 0.999999999);
-  r.get_double("beta2", t.beta2, 0, 0.999999999);
-  r.get_double("adam_eps", t.adam_eps, 0, 1);
-  r.get_double("weight_decay", t.weight_decay, 0, 1);
-  r.get_double("grad_clip_value", t.grad_clip_value, 0, 1e30);
-  int64_t seed = static_cast<int64_t>(t.seed);
-  if (r.get_int("seed", seed, 0, std::numeric_limits<int64_t>::max())) t.seed = static_cast<uint64_t>(seed);
-  r.get_int("patience", t.patience, 0, 1 << 20);
-  r.get_int("max_steps", t.max_steps, 0, std::numeric_limits<int64_t>::max());
-  r.get_int("steps_per_epoch", t.steps_per_epoch, 0, std::numeric_limits<int64_t>::max());
-  r.get_int("val_samples", t.val_samples, 0, std::numeric_limits<int64_t>::max());
-  r.get_double("time_limit_s", t.time_limit_s, 0, 1e12);
-  r.get_int("checkpoint_every", t.checkpoint_every, 0, std::numeric_limits<int64_t>::max());
-  r.get_int("log_every", t.log_every, 1, std::numeric_limits<int64_t>::max());
-  r.get_int("synthetic_train", t.synthetic_train, 1, 1 << 20);
-  r.get_int("synthetic_val", t.synthetic_val, 1, 1 << 20);
-  r.get_int("synthetic_test", t.synthetic_test, 1, 1 << 20);
-  r.get_int("synthetic_frames", t.synthetic_frames, 50, kMaxSyntheticFrames);
-  // Model (model/config.hpp; the limits are model/resources.hpp, checked again by validate()).
-  r.get_int("num_joints", m.num_joints, 2, model::kMaxJoints);
-  r.get_int("t_in", m.t_in, 1, model::kMaxFrames);
-  r.get_int("t_out", m.t_out, 1, model::kMaxFrames);
-  r.get_int("hidden", m.hidden, 1, model::kMaxWidth);
-  r.get_int("encoder_hidden", m.encoder_hidden, 1, model::kMaxWidth);
-  r.get_int("encoder_mlp_hidden", m.encoder_mlp_hidden, 1, model::kMaxWidth);
-  r.get_int("encoder_mlp_num_layers", m.encoder_mlp_num_layers, 1, model::kMaxMlpLayers);
-  r.get_int("num_edge_types", m.num_edge_types, 2, model::kMaxEdgeTypes);
-  r.get_int("n_chunks", m.n_chunks, 1, model::kMaxFrames);
-  r.get_int("n_groups", m.n_groups, 1, model::kMaxJoints);
-  r.get_double("distance_threshold", m.distance_threshold, 0, 1e30);
-  r.get_float("gumbel_tau", m.gumbel_tau, 1e-6, 1e6);
-  r.get_float("no_edge_prior", m.no_edge_prior, 1e-6, 1 - 1e-6);
-  r.get_float("encoder_dropout", m.encoder_dropout, 0, 0.99);
-  r.get_float("gcn_dropout", m.gcn_dropout, 0, 0.99);
-  r.get_float("nll_variance", m.nll_variance, 1e-30, 1e30);
-  r.get_float("kl_eps", m.kl_eps, 0, 1);
-  r.get_float("gumbel_eps", m.gumbel_eps, 0, 1);
-  r.get_float("pono_eps", m.pono_eps, 0, 1);
-  r.get_float("bn_eps", m.bn_eps, 0, 1);
-  r.get_float("bn_momentum", m.bn_momentum, 0, 1);
-  std::string s;
-  if (r.get_choice("residual_mode", s, {"frame_cumulative", "chunk_level"}))
-    m.residual_mode = s == "chunk_level" ? model::ResidualMode::ChunkLevel : model::ResidualMode::FrameCumulative;
-  if (r.get_choice("grouping", s, {"n_clusters", "distance_threshold"}))
-    m.grouping = s == "distance_threshold" ? model::GroupingMode::DistanceThreshold : model::GroupingMode::NClusters;
-  if (r.get_choice("inference_noise", s, {"gumbel", "noise_free"}))
-    m.inference_noise = s == "noise_free" ? model::InferenceNoise::NoiseFree : model::InferenceNoise::Gumbel;
-  r.get_bool("eval_skip_unused", m.eval_skip_unused);
-  r.get_bool("single_scale", m.single_scale);
-  r.get_bool("one_chunk_global_residual", m.one_chunk_global_residual);
-  r.get_bool("use_pono", m.use_pono);
+  for (const Field<TrainOptions>& f : train_fields()) read_field(r, f, t);
+  for (const Field<model::Config>& f : model_fields()) read_field(r, f, m);
   std::string where_labels = r.where("fixed_labels");
   std::string labels_text;
   bool symbolic = false;
@@ -143,61 +274,12 @@ void apply_config_file(const std::string& path, RunConfig& cfg) {
 
 std::string format_run_config(const RunConfig& cfg) {
   const model::Config& m = cfg.model;
-  const TrainOptions& t = cfg.train;
   std::ostringstream o;
-  o << "# training\n"
-    << "dataset = " << t.dataset << "\n"
-    << "protocol = " << t.protocol << "\n"
-    << "epochs = " << t.epochs << "\n"
-    << "batch = " << t.batch << "\n"
-    << "lr = " << core::shortest_text(t.lr) << "\n"
-    << "beta1 = " << core::shortest_text(t.beta1) << "\n"
-    << "beta2 = " << core::shortest_text(t.beta2) << "\n"
-    << "adam_eps = " << core::shortest_text(t.adam_eps) << "\n"
-    << "weight_decay = " << core::shortest_text(t.weight_decay) << "\n"
-    << "grad_clip_value = " << core::shortest_text(t.grad_clip_value) << "\n"
-    << "seed = " << t.seed << "\n"
-    << "patience = " << t.patience << "\n"
-    << "max_steps = " << t.max_steps << "\n"
-    << "steps_per_epoch = " << t.steps_per_epoch << "\n"
-    << "val_samples = " << t.val_samples << "\n"
-    << "time_limit_s = " << core::shortest_text(t.time_limit_s) << "\n"
-    << "checkpoint_every = " << t.checkpoint_every << "\n"
-    << "log_every = " << t.log_every << "\n"
-    << "synthetic_train = " << t.synthetic_train << "\n"
-    << "synthetic_val = " << t.synthetic_val << "\n"
-    << "synthetic_test = " << t.synthetic_test << "\n"
-    << "synthetic_frames = " << t.synthetic_frames << "\n"
-    << "# model\n"
-    << "num_joints = " << m.num_joints << "\n"
-    << "t_in = " << m.t_in << "\n"
-    << "t_out = " << m.t_out << "\n"
-    << "hidden = " << m.hidden << "\n"
-    << "encoder_hidden = " << m.encoder_hidden << "\n"
-    << "encoder_mlp_hidden = " << m.encoder_mlp_hidden << "\n"
-    << "encoder_mlp_num_layers = " << m.encoder_mlp_num_layers << "\n"
-    << "num_edge_types = " << m.num_edge_types << "\n"
-    << "n_chunks = " << m.n_chunks << "\n"
-    << "n_groups = " << m.n_groups << "\n"
-    << "distance_threshold = " << core::shortest_text(m.distance_threshold) << "\n"
-    << "gumbel_tau = " << core::shortest_text(m.gumbel_tau) << "\n"
-    << "no_edge_prior = " << core::shortest_text(m.no_edge_prior) << "\n"
-    << "encoder_dropout = " << core::shortest_text(m.encoder_dropout) << "\n"
-    << "gcn_dropout = " << core::shortest_text(m.gcn_dropout) << "\n"
-    << "nll_variance = " << core::shortest_text(m.nll_variance) << "\n"
-    << "kl_eps = " << core::shortest_text(m.kl_eps) << "\n"
-    << "gumbel_eps = " << core::shortest_text(m.gumbel_eps) << "\n"
-    << "pono_eps = " << core::shortest_text(m.pono_eps) << "\n"
-    << "bn_eps = " << core::shortest_text(m.bn_eps) << "\n"
-    << "bn_momentum = " << core::shortest_text(m.bn_momentum) << "\n"
-    << "residual_mode = " << (m.residual_mode == model::ResidualMode::ChunkLevel ? "chunk_level" : "frame_cumulative") << "\n"
-    << "grouping = " << (m.grouping == model::GroupingMode::DistanceThreshold ? "distance_threshold" : "n_clusters") << "\n"
-    << "inference_noise = " << (m.inference_noise == model::InferenceNoise::NoiseFree ? "noise_free" : "gumbel") << "\n"
-    << "eval_skip_unused = " << (m.eval_skip_unused ? "true" : "false") << "\n"
-    << "single_scale = " << (m.single_scale ? "true" : "false") << "\n"
-    << "one_chunk_global_residual = " << (m.one_chunk_global_residual ? "true" : "false") << "\n"
-    << "use_pono = " << (m.use_pono ? "true" : "false") << "\n"
-    << "fixed_labels = ";
+  o << "# training\n";
+  for (const Field<TrainOptions>& f : train_fields()) write_field(o, f, cfg.train);
+  o << "# model\n";
+  for (const Field<model::Config>& f : model_fields()) write_field(o, f, m);
+  o << "fixed_labels = ";
   if (m.fixed_labels.empty()) {
     o << "none";
   } else {
