@@ -1,6 +1,8 @@
 // core::Bundle accessors and setters (contract: bundle.hpp).
 #include "core/bundle.hpp"
 
+#include <cmath>
+
 #include "core/error.hpp"
 #include "core/quote.hpp"
 
@@ -113,6 +115,21 @@ void Bundle::erase(const std::string& name) {
       break;
     }
   }
+}
+
+void require_state_entry(const Bundle& b, const std::string& name, const std::string& user) {
+  if (!b.has(name)) fail(b.source + ": state entry " + quote_untrusted(name, 80) + " is missing (needed for " + user + ")");
+}
+
+const Tensor& state_f32(const Bundle& b, const std::string& name, const Shape& want, const std::string& user) {
+  require_state_entry(b, name, user);
+  const Tensor& t = b.f32(name);
+  if (t.shape() != want)
+    fail(b.source + ": state entry " + quote_untrusted(name, 80) + " has shape " + shape_str(t.shape()) + ", " + user + " needs " +
+         shape_str(want));
+  for (int64_t i = 0; i < t.numel(); ++i)
+    if (!std::isfinite(t[i])) fail(b.source + ": state entry " + quote_untrusted(name, 80) + " holds a non-finite value");
+  return t;
 }
 
 }  // namespace rc::core

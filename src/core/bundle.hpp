@@ -69,4 +69,12 @@ class Bundle {
   std::map<std::string, Entry> entries_;
 };
 
+// A model's state entries (parameters, buffers, step counts) read from a file are checked by
+// these, so a bad state dict is refused in one wording wherever it is used. `user` names what
+// needs the entry ("the model", "the blob"). rc::Error "<source>: state entry 'name' is missing
+// (needed for <user>)"; state_f32 also requires a float32 tensor of shape `want` ("... has shape
+// [a], <user> needs [b]") holding only finite values ("... holds a non-finite value").
+void require_state_entry(const Bundle& b, const std::string& name, const std::string& user);
+const Tensor& state_f32(const Bundle& b, const std::string& name, const Shape& want, const std::string& user);
+
 }  // namespace rc::core

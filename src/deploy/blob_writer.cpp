@@ -50,14 +50,7 @@ namespace {
 
 // A state entry the blob needs, checked: present, shaped `want`, finite.
 const core::Tensor& state_entry(const core::Bundle& state, const std::string& name, const core::Shape& want) {
-  if (!state.has_f32(name)) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " is missing (needed for the blob)");
-  const core::Tensor& t = state.f32(name);
-  if (t.shape() != want)
-    rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " has shape " + core::shape_str(t.shape()) +
-             ", the blob needs " + core::shape_str(want));
-  for (int64_t i = 0; i < t.numel(); ++i)
-    if (!std::isfinite(t[i])) rc::fail(state.source + ": state entry " + core::quote_untrusted(name, 80) + " holds a non-finite value");
-  return t;
+  return core::state_f32(state, name, want, "the blob");
 }
 
 // Eval-mode BatchNorm of one layer folded into y = z * scale + shift:

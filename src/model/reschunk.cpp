@@ -143,17 +143,7 @@ struct Loader : nn::StateVisitor {
   const core::Bundle& b;
   std::string prefix;
   Loader(const core::Bundle& bb, std::string p) : b(bb), prefix(std::move(p)) {}
-  const core::Tensor& get(const std::string& n, const core::Shape& want) {
-    const std::string full = prefix + n;
-    if (!b.has(full)) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " is missing");
-    const core::Tensor& t = b.f32(full);
-    if (t.shape() != want)
-      rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " has shape " + core::shape_str(t.shape()) + ", the model needs " +
-               core::shape_str(want));
-    for (int64_t i = 0; i < t.numel(); ++i)
-      if (!std::isfinite(t[i])) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " holds a non-finite value");
-    return t;
-  }
+  const core::Tensor& get(const std::string& n, const core::Shape& want) { return core::state_f32(b, prefix + n, want, "the model"); }
   void param(const std::string& n, ad::Var& p) override { p.mutable_value() = get(n, p.shape()); }
   void buffer(const std::string& n, core::Tensor& t) override {
     const core::Tensor& src = get(n, t.shape());
@@ -166,7 +156,7 @@ struct Loader : nn::StateVisitor {
   }
   void count(const std::string& n, int64_t& c) override {
     const std::string full = prefix + n;
-    if (!b.has(full)) rc::fail(b.source + ": state entry " + core::quote_untrusted(full, 80) + " is missing");
+    core::require_state_entry(b, full, "the model");
     c = b.i64_scalar(full);
     if (c < 0) rc::fail(b.source + ": " + core::quote_untrusted(full, 80) + " must be >= 0");
   }

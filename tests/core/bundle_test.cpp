@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
 
 #include "core/error.hpp"
 #include "io/checkpoint_file.hpp"
@@ -43,6 +44,25 @@ TEST(Bundle, TypedEntriesInInsertionOrder) {
   b.erase("absent");
   EXPECT_EQ(b.names(), (std::vector<std::string>{"w", "rng/state", "kind"}));
   EXPECT_FALSE(b.has("step"));
+}
+
+TEST(Bundle, StateEntriesAreCheckedInOneWording) {
+  Bundle b;
+  b.source = "state.tns";
+  b.set("w", Tensor(Shape{2, 3}, 0.5f));
+  b.set("bad", Tensor(Shape{2}, std::vector<float>{1.0f, std::numeric_limits<float>::quiet_NaN()}));
+  b.set_i64_scalar("steps", 3);
+  EXPECT_EQ(state_f32(b, "w", Shape{2, 3}, "the model").shape(), (Shape{2, 3}));
+  EXPECT_EQ(error_of([&] { state_f32(b, "v", Shape{2, 3}, "the blob"); }),
+            "state.tns: state entry 'v' is missing (needed for the blob)");
+  EXPECT_EQ(error_of([&] { state_f32(b, "w", Shape{3, 2}, "the model"); }),
+            "state.tns: state entry 'w' has shape [2, 3], the model needs [3, 2]");
+  EXPECT_EQ(error_of([&] { state_f32(b, "bad", Shape{2}, "the model"); }), "state.tns: state entry 'bad' holds a non-finite value");
+  EXPECT_NE(error_of([&] { state_f32(b, "steps", Shape{}, "the model"); }).find("entry 'steps' is i64, expected f32"),
+            std::string::npos);
+  EXPECT_EQ(error_of([&] { require_state_entry(b, "steps", "the model"); }), "");
+  EXPECT_EQ(error_of([&] { require_state_entry(b, "count", "the model"); }),
+            "state.tns: state entry 'count' is missing (needed for the model)");
 }
 
 TEST(Bundle, NamesAreRestricted) {
