@@ -6,7 +6,8 @@
 // BVH -> BVH writes the file's own hierarchy and channels back (same numbers); every other input
 // goes through a Clip (BVH Euler channels become row-vector expmaps, exp(r) = R_local^T) and a
 // Clip becomes BVH in the writer's fixed layout (bvh_writer.hpp). Expmap text and CSV hold no
-// offsets and no frame rate; a BVH written from them takes the H3.6M / CMU offsets and --fps.
+// offsets, and a frame rate only in a '# frame rate' line (the datasets' files have none): a BVH
+// written from them takes the H3.6M / CMU offsets and the stated rate, else --fps (default 50).
 #include <cctype>
 #include <filesystem>
 #include <iostream>
@@ -28,8 +29,8 @@ int cmd_convert(const Args& args) {
   flags.add("in", "input clip: .txt (expmap text, 99 or 117 values), .bvh or .csv");
   flags.add_output("out", "output file: .bvh, .txt (expmap text) or .csv; the extension picks the format");
   flags.add("to", "output format bvh, expmap or csv, for an --out name without one of those extensions", std::string());
-  flags.add("fps", "frame rate of a .txt / .csv input (BVH files carry their own; default: the rate a .txt states in its "
-                   "'# frame rate' line, else 50); BVH and expmap text outputs store it", "");
+  flags.add("fps", "frame rate of a .txt / .csv input (BVH files carry their own; default: the rate a .txt or .csv states "
+                   "in its '# frame rate' line, else 50); every output states it", "");
   if (!flags.parse(args)) return 0;
   const std::string in = flags.str("in"), out = flags.str("out");
   const std::string to = motion_format_name(motion_output_format(out, flags.str("to"), true));

@@ -16,6 +16,7 @@
 #include <new>
 #include <iostream>
 #include <limits>
+#include <sstream>
 
 #include "app/clip_forecast.hpp"
 #include "app/commands.hpp"
@@ -99,6 +100,14 @@ std::string blob_skeleton_line(const std::string& bytes, const std::string& path
   return line + ")\n";
 }
 
+// "frame rate: ..., duration ..." of a text file that may state its rate (fps > 0) or not (50 Hz, the datasets' rate).
+std::string frame_rate_text(double fps, int64_t frames) {
+  std::ostringstream o;
+  o << "frame rate: " << (fps > 0.0 ? core::shortest_text(fps) + " Hz (stated in the file)" : std::string("50 Hz assumed (the file does not say)"))
+    << ", duration " << static_cast<double>(frames) / (fps > 0.0 ? fps : 50.0) << " s";
+  return o.str();
+}
+
 int inspect_bvh(const std::string& path) {
   const motion::BvhFile b = motion::parse_bvh(motion::read_text_file(path), core::shown_path(path), true);
   int64_t nonfinite = 0;
@@ -145,9 +154,8 @@ int inspect_expmap(const std::string& path) {
   int64_t nonfinite = 0;
   for (double x : s.data) nonfinite += std::isfinite(x) ? 0 : 1;
   std::cout << "file: " << core::shown_path(path) << "\nformat: expmap text (" << (v == 99 ? "H3.6M, 32 joints" : v == 117 ? "CMU, 38 joints" : "unknown skeleton")
-            << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\nframe rate: "
-            << (s.fps > 0.0 ? core::shortest_text(s.fps) + " Hz (stated in the file)" : std::string("50 Hz assumed (the file does not say)"))
-            << ", duration " << static_cast<double>(s.frames) / (s.fps > 0.0 ? s.fps : 50.0) << " s\nnon-finite values: " << nonfinite << "\n\n";
+            << ")\nvalues per frame: " << v << "\nframes: " << s.frames << "\n" << frame_rate_text(s.fps, s.frames)
+            << "\nnon-finite values: " << nonfinite << "\n\n";
   std::vector<std::vector<std::string>> table = {{"group", "columns", "component range", "max |r| (rad)"}};
   int64_t constant = 0;
   for (int64_t g = 0; 3 * g + 2 < v; ++g) {
@@ -175,7 +183,7 @@ int inspect_csv(const std::string& path) {
   int64_t nonfinite = 0;
   for (double x : t.data) nonfinite += std::isfinite(x) ? 0 : 1;
   std::cout << "file: " << core::shown_path(path) << "\nformat: CSV motion table\ncolumns: " << t.columns.size() << "\nrows (frames): " << t.rows
-            << "\nnon-finite values: " << nonfinite << "\n\n";
+            << "\n" << frame_rate_text(t.fps, t.rows) << "\nnon-finite values: " << nonfinite << "\n\n";
   std::vector<std::vector<std::string>> table = {{"column", "range"}};
   for (size_t c = 0; c < t.columns.size(); ++c) {
     Range r;

@@ -96,8 +96,8 @@ int cmd_predict(const Args& args) {
   flags.add("input", "the observed clip: expmap text (.txt), BVH (.bvh) or CSV (.csv)");
   flags.add_output("out", "output file: .bvh = BVH (observed + predicted second), .txt = expmap text, .csv = CSV, another extension "
                           "is refused (default: CSV on stdout, none with --hold-out)", "");
-  flags.add("fps", "frame rate of a .txt / .csv input (25 or 50; BVH files carry their own; default: the rate a .txt states in "
-                   "its '# frame rate' line, else 50)", "");
+  flags.add("fps", "frame rate of a .txt / .csv input (25 or 50; BVH files carry their own; default: the rate a .txt or .csv "
+                   "states in its '# frame rate' line, else 50)", "");
   flags.add_bool("hold-out", "keep the clip's last second as ground truth: observe the second before it, predict, and print the "
                              "mpjpe of the prediction and of zero velocity against the held-out second");
   flags.add_output("figure", "also write a figure: .svg = the last observed frames, then prediction vs ground truth (--hold-out) "

@@ -480,7 +480,7 @@ std::string format_bvh_positions_csv(const BvhFile& bvh, const std::string& what
     rc::fail(what + ": " + std::to_string(bvh.frames) + " frames of " + std::to_string(bvh.joints.size()) +
              " joints would make a CSV of up to " + std::to_string(frames) + " x " + std::to_string(row_bytes) +
              " bytes, more than the " + std::to_string(core::kMaxInputFileBytes) + " bytes the readers accept");
-  std::string out = "frame,joint,x,y,z\n";
+  std::string out = frame_rate_line(1.0 / bvh.frame_time) + "frame,joint,x,y,z\n";  // the rate, as the clip writers state it
   out.reserve(static_cast<size_t>(frames * row_bytes / 2));
   for (int64_t f = 0; f < bvh.frames; ++f) {
     const std::vector<Vec3> p = bvh_fk(bvh, f);

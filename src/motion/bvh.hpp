@@ -81,8 +81,8 @@ std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame);
 // Same, also returning world rotations (one per joint).
 std::vector<Vec3> bvh_fk(const BvhFile& bvh, int64_t frame, std::vector<Mat3>* world_rotations);
 
-// `reschunk fk --bvh`: CSV with header frame,joint,x,y,z, one row per frame and joint (joint =
-// joint name), shortest exact numbers, written to a temporary file renamed into place.
+// `reschunk fk --bvh`: CSV with a first line "# frame rate: R Hz" (R = 1 / Frame Time), the header
+// frame,joint,x,y,z, one row per frame and joint (joint = joint name), shortest exact numbers, written to a temporary file renamed into place.
 void write_bvh_positions_csv(const BvhFile& bvh, const std::string& out_path);
 // The same CSV text (`what` names the output in errors), for stdout.
 std::string format_bvh_positions_csv(const BvhFile& bvh, const std::string& what);

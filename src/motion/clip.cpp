@@ -255,7 +255,10 @@ Clip load_clip(const std::string& path, ClipFormat format, std::string* note) {
     case ClipFormat::Bvh: return clip_from_bvh(read_bvh(path), note);
     case ClipFormat::Csv: {
       try {
-        return clip_from_csv(read_csv_motion(path));
+        const CsvTable t = read_csv_motion(path);
+        Clip c = clip_from_csv(t, t.fps > 0.0 ? t.fps : 50.0);  // the stated rate, else 50 Hz as for the datasets' text
+        c.fps_stated = t.fps > 0.0;
+        return c;
       } catch (const rc::Error& e) {
         const std::string msg = e.what();
         if (msg.rfind(core::shown_path(path), 0) == 0) throw;
@@ -303,6 +306,7 @@ CsvTable clip_to_csv(const Clip& clip) {
   const ExpmapSequence s = clip_to_expmap(clip);
   t.rows = s.frames;
   t.data = s.data;
+  t.fps = clip.fps;  // written as the file's "# frame rate" line
   return t;
 }
 

@@ -23,7 +23,7 @@ struct Clip {
   int64_t frames = 0;
   std::vector<Vec3> root_position;  // frames
   std::vector<Vec3> rotations;      // frames x num_joints, expmap of joint j at [f*J + j]
-  bool fps_stated = false;          // the file gave fps (BVH Frame Time, expmap "# frame rate")
+  bool fps_stated = false;          // the file gave fps (BVH Frame Time, expmap text's or CSV's "# frame rate")
 
   int num_joints() const { return skeleton.num_joints(); }
   const Vec3& rotation(int64_t frame, int joint) const;

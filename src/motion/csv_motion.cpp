@@ -1,5 +1,7 @@
-// CSV motion tables (see csv_motion.hpp): header of names, then rows of numbers in their shortest exact form.
-// Strict: every row has the header's field count, every field a finite number.
+// CSV motion tables (see csv_motion.hpp): '#' comment lines (the frame rate), header of names,
+// then rows of numbers in their shortest exact form.
+// Strict: every row has the header's field count, every field a finite number; '#' lines only
+// before the header.
 #include "motion/csv_motion.hpp"
 
 #include <cctype>
@@ -62,6 +64,10 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
     ++line_no;
     const std::string where = name + ":" + std::to_string(line_no);
     if (trim_blanks(line).empty()) rc::fail(where + ": empty line, expected " + (header ? "a header of column names" : "a row of numbers"));
+    if (header && trim_blanks(line).front() == '#') {  // a comment line before the header
+      read_frame_rate_line(trim_blanks(line), where, &t.fps);
+      continue;
+    }
     const std::vector<std::string_view> fields = split(line);
     if (header) {
       for (size_t i = 0; i < fields.size(); ++i) {
@@ -87,7 +93,7 @@ CsvTable parse_csv_motion(const std::string& text, const std::string& name, bool
     }
     ++t.rows;
   }
-  if (header) rc::fail(name + ": empty file, expected a header row of column names");
+  if (header) rc::fail(name + ": " + (line_no == 0 ? "empty file" : "no header") + ", expected a header row of column names");
   return t;
 }
 
@@ -101,7 +107,7 @@ std::string format_csv_motion(const CsvTable& t) {
     rc::fail("csv: " + std::to_string(t.data.size()) + " values for " + std::to_string(t.rows) + " rows x " +
              std::to_string(t.columns.size()) + " columns");
   std::set<std::string> seen;
-  std::string out;
+  std::string out = t.fps > 0.0 && std::isfinite(t.fps) ? frame_rate_line(t.fps) : std::string();
   for (size_t i = 0; i < t.columns.size(); ++i) {
     if (!valid_name(t.columns[i])) rc::fail("csv: invalid column name " + core::quote_untrusted(t.columns[i]));
     if (!seen.insert(t.columns[i]).second) rc::fail("csv: duplicate column name " + core::quote_untrusted(t.columns[i]));

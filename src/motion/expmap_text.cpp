@@ -19,19 +19,6 @@ namespace {
 
 std::string show(std::string_view tok) { return core::quote_untrusted(tok); }
 
-constexpr std::string_view kRatePrefix = "# frame rate: ";
-
-// "# frame rate: R Hz" states the rate; other '#' lines before the first frame are comments.
-void read_header_line(std::string_view line, const std::string& where, ExpmapSequence* seq) {
-  if (line.substr(0, kRatePrefix.size()) != kRatePrefix) return;
-  std::string_view rest = line.substr(kRatePrefix.size());
-  double hz = 0.0;
-  if (rest.size() < 3 || rest.substr(rest.size() - 3) != " Hz" || !parse_finite_double(trim_blanks(rest.substr(0, rest.size() - 3)), &hz) ||
-      !(hz > 0.0))
-    rc::fail(where + ": header " + show(line) + ", expected '# frame rate: R Hz' with R a finite number > 0");
-  seq->fps = hz;
-}
-
 ExpmapSequence parse(const std::string& text, const std::string& path, int64_t expected_values,
                      bool allow_nonfinite) {
   if (expected_values < 0) rc::fail(path + ": expected value count must be >= 0");
@@ -50,7 +37,7 @@ ExpmapSequence parse(const std::string& text, const std::string& path, int64_t e
     ++line_no;
     const std::string where = path + ":" + std::to_string(line_no);
     if (seq.frames == 0 && !trim_blanks(line).empty() && trim_blanks(line).front() == '#') {  // a header line
-      read_header_line(trim_blanks(line), where, &seq);
+      read_frame_rate_line(trim_blanks(line), where, &seq.fps);  // other '#' lines are comments
       continue;
     }
     if (trim_blanks(line).empty()) rc::fail(where + ": empty line, expected " + (seq.values_per_frame > 0 ? std::to_string(seq.values_per_frame) : std::string("comma-separated")) + " values");
@@ -115,11 +102,7 @@ std::string format_expmap_text(const ExpmapSequence& seq, const std::string& pat
              std::to_string(seq.frames) + " frames x " + std::to_string(seq.values_per_frame));
   std::string out;
   out.reserve(static_cast<size_t>(seq.data.size()) * 24 + 32);
-  if (seq.fps > 0.0 && std::isfinite(seq.fps)) {
-    out += kRatePrefix;
-    out += core::shortest_text(seq.fps);
-    out += " Hz\n";
-  }
+  if (seq.fps > 0.0 && std::isfinite(seq.fps)) out += frame_rate_line(seq.fps);
   for (int64_t f = 0; f < seq.frames; ++f) {
     for (int64_t k = 0; k < seq.values_per_frame; ++k) {
       const double v = seq.data[static_cast<size_t>(f * seq.values_per_frame + k)];

@@ -10,6 +10,8 @@
 
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/number_text.hpp"
+#include "core/quote.hpp"
 
 namespace rc::motion {
 
@@ -46,6 +48,25 @@ std::string_view trim_blanks(std::string_view s) {
   while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
   while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
   return s.substr(b, e - b);
+}
+
+namespace {
+constexpr std::string_view kRateStart = "# frame rate", kRatePrefix = "# frame rate: ", kRateUnit = " Hz";
+}  // namespace
+
+std::string frame_rate_line(double fps) { return std::string(kRatePrefix) + core::shortest_text(fps) + std::string(kRateUnit) + "\n"; }
+
+bool read_frame_rate_line(std::string_view line, const std::string& where, double* fps) {
+  if (line.substr(0, kRateStart.size()) != kRateStart) return false;
+  double hz = 0.0;
+  const bool framed = line.size() >= kRatePrefix.size() + kRateUnit.size() && line.substr(0, kRatePrefix.size()) == kRatePrefix &&
+                      line.substr(line.size() - kRateUnit.size()) == kRateUnit;
+  if (!framed || !parse_finite_double(trim_blanks(line.substr(kRatePrefix.size(), line.size() - kRatePrefix.size() - kRateUnit.size())), &hz) ||
+      !(hz > 0.0))
+    rc::fail(where + ": header " + core::quote_untrusted(line) + ", expected '# frame rate: R Hz' with R a finite number > 0");
+  if (*fps > 0.0) rc::fail(where + ": header " + core::quote_untrusted(line) + " states the frame rate a second time, expected one '# frame rate: R Hz' line");
+  *fps = hz;
+  return true;
 }
 
 }  // namespace rc::motion

@@ -21,4 +21,13 @@ bool parse_any_double(std::string_view token, double* out);
 // `s` without leading and trailing blanks (space, tab, carriage return).
 std::string_view trim_blanks(std::string_view s);
 
+// The header line with which the text files written here (expmap text, CSV) state their frame
+// rate: "# frame rate: R Hz\n", R as the shortest text that reads back to `fps`.
+std::string frame_rate_line(double fps);
+// A '#' header line (blanks trimmed) of such a file: sets *fps and returns true for the rate line,
+// returns false for any other comment. A line that starts "# frame rate" but is not
+// "# frame rate: R Hz" with R finite and > 0, or a second rate line (*fps already > 0), is an
+// rc::Error starting with `where` (FILE:LINE).
+bool read_frame_rate_line(std::string_view line, const std::string& where, double* fps);
+
 }  // namespace rc::motion

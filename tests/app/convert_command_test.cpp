@@ -223,5 +223,65 @@ TEST(InspectCommand, PredictedTextStatesItsRate) {
   EXPECT_NE(r.output.find("--fps 50 but the file states 25 Hz"), std::string::npos) << r.output;
 }
 
+// CSV written by predict and convert states its rate in a first '# frame rate' line, and inspect,
+// convert and predict use it; a CSV without the line reads as before (50 Hz assumed); a malformed
+// rate line is refused naming file:line and the form expected.
+TEST(InspectCommand, WrittenCsvStatesItsRate) {
+  RC_REQUIRE_BINARY();
+  TempDir t;
+  const std::string model = rc::testing::source_dir() + "/docs/models/cmu.rcb";
+  const std::string walk = rc::testing::source_dir() + "/docs/examples/cmu_walking.txt";
+  const std::string pred = t.file("pred.csv"), conv = t.file("conv.csv");
+  auto r = rc::testing::run_reschunk(t, {"predict", "--checkpoint", model, "--input", walk, "--out", pred});
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", walk, "--fps", "25", "--out", conv});
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const std::string& csv : {pred, conv}) {
+    const std::string text = rc::testing::read_all(csv);
+    EXPECT_EQ(text.rfind("# frame rate: 25 Hz\nroot_x,root_y,root_z,", 0), 0u) << text.substr(0, 80);
+    EXPECT_EQ(read_csv_motion(csv).fps, 25.0);
+    r = rc::testing::run_reschunk(t, {"inspect", csv});
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("\nframe rate: 25 Hz (stated in the file), duration "), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("assumed"), std::string::npos) << r.output;
+  }
+  r = rc::testing::run_reschunk(t, {"inspect", pred});
+  EXPECT_NE(r.output.find("frame rate: 25 Hz (stated in the file), duration 1 s"), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", conv, "--out", t.file("c.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(" at 25 Hz"), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", conv, "--fps", "50", "--out", t.file("d.bvh")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--fps 50 but the file states 25 Hz"), std::string::npos) << r.output;
+
+  // Without the line: the file reads as before, at the assumed 50 Hz.
+  const std::string written = rc::testing::read_all(conv);
+  const std::string body = written.substr(written.find('\n') + 1);
+  const std::string old = t.write("old.csv", body);
+  EXPECT_EQ(read_csv_motion(old).data, read_csv_motion(conv).data);
+  EXPECT_EQ(read_csv_motion(old).fps, 0.0);
+  r = rc::testing::run_reschunk(t, {"inspect", old});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nframe rate: 50 Hz assumed (the file does not say)"), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", old, "--out", t.file("o.bvh")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(" at 50 Hz"), std::string::npos) << r.output;
+
+  // A malformed rate line: every reader refuses it, naming file and line, and writes nothing.
+  const std::string bad = t.write("bad.csv", "# written by hand\n# frame rate: 25\n" + body);
+  const std::string want = bad + ":2: header '# frame rate: 25', expected '# frame rate: R Hz' with R a finite number > 0";
+  r = rc::testing::run_reschunk(t, {"inspect", bad});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
+  r = rc::testing::run_reschunk(t, {"convert", "--in", bad, "--out", t.file("b.bvh")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("b.bvh")));
+  r = rc::testing::run_reschunk(t, {"predict", "--checkpoint", model, "--input", bad, "--out", t.file("b.csv")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(t.file("b.csv")));
+}
+
 }  // namespace
 }  // namespace rc::motion

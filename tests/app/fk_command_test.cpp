@@ -30,7 +30,7 @@ TEST(FkCommand, WritesTheLibraryCsv) {
   // Hand check: frame 1 turns the root 90 degrees about z, so the spine (0,1,0) ends at (1-1, 2, 3).
   EXPECT_NE(got.find("1,Hips,1,2,3\n"), std::string::npos) << got;
   EXPECT_NE(got.find("1,Spine,0,2,3\n"), std::string::npos) << got;
-  EXPECT_EQ(got.substr(0, 18), "frame,joint,x,y,z\n");
+  EXPECT_EQ(got.rfind("# frame rate: 2 Hz\nframe,joint,x,y,z\n", 0), 0u) << got;  // kTiny's Frame Time is 0.5 s
 }
 
 TEST(FkCommand, RealFileRowCount) {
@@ -42,7 +42,7 @@ TEST(FkCommand, RealFileRowCount) {
   const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string text = rc::testing::read_all(out);
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 994 * 31);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2 + 994 * 31);  // the rate line, the header, the rows
 }
 
 // docs/skeletons.md "BVH skeletons", Check, through the program: frame 0 of sample.bvh has the hips

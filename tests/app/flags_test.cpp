@@ -54,7 +54,7 @@ TEST(FlagsCli, FkWritesTheCsvToStdoutWithoutOut) {
                                   "  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n1 2 3\n");
   const auto fk = run_reschunk(t, {"fk", "--bvh", bvh});
   EXPECT_EQ(fk.status, 0) << fk.output;
-  EXPECT_EQ(fk.output, "frame,joint,x,y,z\n0,Hips,1,2,3\n");
+  EXPECT_EQ(fk.output, "# frame rate: 2 Hz\nframe,joint,x,y,z\n0,Hips,1,2,3\n");
 }
 
 }  // namespace

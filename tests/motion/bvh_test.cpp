@@ -547,11 +547,12 @@ TEST(Bvh, PositionsCsv) {
   std::string line;
   std::vector<std::string> lines;
   while (std::getline(ss, line)) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 1u + 2 * 4);
-  EXPECT_EQ(lines[0], "frame,joint,x,y,z");
-  EXPECT_EQ(lines[1], "0,Hips,0,0,0");  // the root channels (0,0,0) replace its OFFSET (1,2,3)
-  EXPECT_EQ(lines[4], "0,Leg,2,0,0");
-  EXPECT_EQ(lines[5].substr(0, 7), "1,Hips,");
+  ASSERT_EQ(lines.size(), 2u + 2 * 4);
+  EXPECT_EQ(lines[0], "# frame rate: 25 Hz");  // 1 / Frame Time 0.04
+  EXPECT_EQ(lines[1], "frame,joint,x,y,z");
+  EXPECT_EQ(lines[2], "0,Hips,0,0,0");  // the root channels (0,0,0) replace its OFFSET (1,2,3)
+  EXPECT_EQ(lines[5], "0,Leg,2,0,0");
+  EXPECT_EQ(lines[6].substr(0, 7), "1,Hips,");
   EXPECT_THROW(write_bvh_positions_csv(b, t.file("missing_dir/p.csv")), rc::Error);
 }
 

@@ -72,5 +72,36 @@ TEST(CsvMotion, Errors) {
   EXPECT_THROW(write_csv_motion(p, bad), rc::Error);
 }
 
+// The writer states a known rate in a first '# frame rate' line, which the reader returns; a
+// table without it reads as before (fps 0); '#' lines are comments only before the header; a
+// malformed or second rate line is refused naming file and line.
+TEST(CsvMotion, FrameRateLine) {
+  CsvTable a;
+  a.columns = {"a", "b"};
+  a.rows = 2;
+  a.data = {1, 2, 3, 4.5};
+  EXPECT_EQ(format_csv_motion(a), "a,b\n1,2\n3,4.5\n");
+  a.fps = 12.5;
+  const std::string text = format_csv_motion(a);
+  EXPECT_EQ(text, "# frame rate: 12.5 Hz\na,b\n1,2\n3,4.5\n");
+  const CsvTable b = parse_csv_motion(text, "x.csv");
+  EXPECT_EQ(b.fps, 12.5);
+  EXPECT_EQ(b.columns, a.columns);
+  EXPECT_EQ(b.data, a.data);
+  EXPECT_EQ(parse_csv_motion("a,b\n1,2\n", "x.csv").fps, 0.0);
+  const CsvTable c = parse_csv_motion("# by hand\r\n# frame rate: 25 Hz\r\na\r\n7\r\n", "c.csv");
+  EXPECT_EQ(c.fps, 25.0);
+  EXPECT_EQ(c.rows, 1);
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("# frame rate: fast Hz\na\n1\n", "f.csv"); },
+                         {"f.csv:1: header '# frame rate: fast Hz', expected '# frame rate: R Hz' with R a finite number > 0"}));
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("# frame rate: 0 Hz\na\n1\n", "f.csv"); }, {"f.csv:1:", "> 0"}));
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("# frame rate: inf Hz\na\n1\n", "f.csv"); }, {"f.csv:1:", "finite"}));
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("# x\n# frame rate = 25\na\n1\n", "f.csv"); }, {"f.csv:2:", "'# frame rate = 25'"}));
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("# frame rate: 25 Hz\n# frame rate: 25 Hz\na\n1\n", "f.csv"); },
+                         {"f.csv:2:", "a second time"}));
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("a\n# frame rate: 25 Hz\n1\n", "f.csv"); }, {"f.csv:2:", "expected a finite number"}));
+  EXPECT_TRUE(fails_with([] { parse_csv_motion("# frame rate: 25 Hz\n", "f.csv"); }, {"f.csv: no header"}));
+}
+
 }  // namespace
 }  // namespace rc::motion
