@@ -3,7 +3,7 @@
 // widths 256, 6 chunks, dropout 0.3), on smooth synthetic input (speed does not depend on it).
 //   train: zero_grad, train-mode forward (Gumbel noise drawn, per-sample clustering), backward,
 //          clip_grad_value 0.25, Adam step -- the step docs/model.md "Training step" states.
-//   infer: --engine model (default): ResChunk::predict, the planned trunk-only path;
+//   infer: --engine model (default): ResChunk::predict, the core's trunk over the model's tensors;
 //          --engine reference: the full eval-mode forward without a tape (as the authors' code:
 //          encoder, hard sample, clustering and coarse branch included unless --skip-unused).
 // Prints the median over --reps timed calls after --warmup untimed ones.
@@ -102,7 +102,7 @@ int bench_train(const Args& args) {
 int bench_infer(const Args& args) {
   Flags f("bench infer");
   declare_common(f, "30");
-  f.add("engine", "model: ResChunk::predict, the planned trunk-only path; reference: the full eval forward; "
+  f.add("engine", "model: ResChunk::predict, the core's trunk over the model's tensors; reference: the full eval forward; "
                   "core: the inference core (src/infer) on the exported blob, one thread", "model");
   f.add_bool("skip-unused", "reference engine: leave out the encoder, clustering and coarse branch (same prediction)");
   f.add("batchnorm", "core engine: fold (the blob stores BatchNorm as scale and shift, export's default) or keep "

@@ -88,7 +88,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   const uint32_t n = uint32_t(lengths.size());
   const bool folded = bn == BatchNormStorage::fold;
   const Layout lay{{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), n}, folded};
-  const bool chunk_level = cfg.one_chunk_global_residual || cfg.residual_mode == model::ResidualMode::ChunkLevel;
+  const bool chunk_level = cfg.effective_residual_mode() == model::ResidualMode::ChunkLevel;
   if (uint32_t(cfg.num_joints) > kMaxJoints || lay.dims.t_in > kMaxFrames || lay.dims.t_out > kMaxFrames || lay.dims.hidden > kMaxHidden)
     rc::fail("blob: the configuration exceeds the inference core's limits (joints <= 1024, frames <= 4096, hidden <= 8192)");
   const uint32_t count = tensor_count(n, folded);

@@ -103,7 +103,10 @@ int predict_validated(const BlobView& v, void* arena, size_t arena_bytes, const 
     }
     weights = w;
   }
-  rc::infer::predict_pred1(v, weights, p, a, x, batch, y);
+  const rc::infer::BlobWeights source{&v, weights};
+  const rc::infer::Trunk trunk = rc::infer::blob_trunk(&source);
+  rc::infer::ArenaScratch scratch{a + p.gemm, p.gemm_floats};
+  rc::infer::predict_pred1(rc::infer::arena_exec(&scratch), trunk, p, a, x, batch, y);
   return RC_OK;
 }
 

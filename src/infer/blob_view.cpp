@@ -113,7 +113,7 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
   const uint64_t end = total - kTrailerBytes;
   uint64_t next = data;
   const uint32_t layers = layer_count(v.n_chunks);
-  const TrunkDims dims{v.nodes, v.t_in, v.t_out, v.hidden, v.n_chunks};
+  const TrunkDims dims = v.dims();
   for (uint32_t layer = 0; layer < layers; ++layer) {
     for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const unsigned char* e = p + dir + kDirEntryBytes * tensor_index(layer, role, v.folded());

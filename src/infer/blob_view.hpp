@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "infer/blob_format.hpp"
+
 namespace rc::infer {
 
 struct BlobView {
@@ -25,6 +27,7 @@ struct BlobView {
   // Byte offset (from the blob start) and element count of tensor (layer, role).
   uint64_t tensor_offset(uint32_t layer, uint32_t role) const;
   uint32_t tensor_dim(uint32_t layer, uint32_t role, int which) const;
+  TrunkDims dims() const { return TrunkDims{nodes, t_in, t_out, hidden, n_chunks}; }
 };
 
 // 0 = valid (view filled), else an RC_ERR_* code. Checks pointer, alignment, sizes, magic,

@@ -1,13 +1,11 @@
-// The core's forward pass (see forward.hpp): the workspace plan's buffers threaded through the
-// kernel layer's forwards (src/kernels), in the model's order (model/reschunk.cpp), serially.
-// The model's math lives only there; this file adds where each intermediate sits.
+// The trunk's forward pass (see forward.hpp): the workspace plan's buffers threaded through the
+// kernel layer's forwards (src/kernels), in the model's order (model/reschunk.cpp). The model's
+// math lives only in the kernels; this file adds where each intermediate sits.
 #include "infer/forward.hpp"
 
 #include <cstdint>
 
-#include "infer/blob_format.hpp"
 #include "kernels/activations.hpp"
-#include "kernels/exec.hpp"
 #include "kernels/gc_layer.hpp"
 #include "kernels/graph_conv.hpp"
 #include "kernels/pono.hpp"
@@ -16,68 +14,68 @@
 namespace rc::infer {
 namespace {
 
-// GEMM packing scratch from the arena (one thread: the same region on every call).
-struct ArenaScratch {
-  float* p;
-  size_t floats;
-};
-float* arena_scratch(void* self, size_t floats) {
+float* scratch_from_arena(void* self, size_t floats) {
   ArenaScratch* s = static_cast<ArenaScratch*>(self);
   return floats <= s->floats ? s->p : nullptr;  // the plan reserves the largest product's
 }
 
+const float* blob_tensor(const void* source, uint32_t layer, uint32_t role) {
+  const BlobWeights* s = static_cast<const BlobWeights*>(source);
+  return reinterpret_cast<const float*>(s->weights + (s->view->tensor_offset(layer, role) - s->view->data_offset));
+}
+uint32_t blob_chunk_length(const void* source, uint32_t c) {
+  return static_cast<const BlobWeights*>(source)->view->chunk_length(c);
+}
+
 struct Net {
   const kernels::Exec& ex;
-  const BlobView& v;
-  const unsigned char* weights;
+  const Trunk& t;
   int64_t B, K, F;
   float* prod;  // S = h W of a GraphConv
-  float* xhat;  // the fused layer's pre-activation
+  float* z;     // a GC layer's pre-activation att S + bias
 
-  const float* t(uint32_t layer, uint32_t role) const {
-    return reinterpret_cast<const float*>(weights + (v.tensor_offset(layer, role) - v.data_offset));
-  }
+  const float* tensor(uint32_t layer, uint32_t role) const { return t.tensor(t.source, layer, role); }
   // One GC layer, eval mode: out = tanh(BN(att (in W) + bias)); in [B,K,a] -> out [B,K,F].
-  // BN is the eval-mode flatBN: from the running statistics (version 1, the model's own
-  // arithmetic), or folded (kFlagBnFolded): BN(z) = z * scale + shift.
+  // BN is the eval-mode flatBN from the running statistics (the model's own arithmetic) or
+  // folded: BN(z) = z * scale + shift.
   void layer(uint32_t l, const float* in, int64_t a, float* out) const {
-    kernels::GcLayerWeights w;
-    w.weight = t(l, kWeight), w.att = t(l, kAtt), w.bias = t(l, kBias);
-    if (v.folded()) {
-      w.bn_scale = t(l, kBnScale), w.bn_shift = t(l, kBnShift);
+    kernels::GcLayerForward f;
+    f.h = in, f.batch = B, f.nodes = K, f.features_in = a, f.features_out = F;
+    f.w.weight = tensor(l, kWeight), f.w.att = tensor(l, kAtt), f.w.bias = tensor(l, kBias);
+    if (t.folded) {
+      f.w.bn_scale = tensor(l, kBnScale), f.w.bn_shift = tensor(l, kBnShift);
     } else {
-      w.bn_weight = t(l, kBnWeight), w.bn_bias = t(l, kBnBias);
-      // Eval mode reads the running statistics and never writes them (the blob may be in flash).
-      w.running_mean = const_cast<float*>(t(l, kBnMean));
-      w.running_var = const_cast<float*>(t(l, kBnVar));
+      f.w.bn_weight = tensor(l, kBnWeight), f.w.bn_bias = tensor(l, kBnBias);
+      f.w.running_mean = tensor(l, kBnMean), f.w.running_var = tensor(l, kBnVar);
     }
-    w.bn_eps = v.bn_eps;
-    kernels::gc_layer_forward(ex, in, B, K, a, F, w, /*training=*/false, /*mask=*/nullptr, prod, xhat,
-                              /*invstd=*/nullptr, out, out);
+    f.w.bn_eps = t.bn_eps;
+    f.product = prod, f.pre_activation = z, f.out = out;  // eval mode: no train state, no dropout
+    kernels::gc_layer_forward(ex, f);
   }
   // The GC blocks of stack `c` (chunk c's gc_block, or the decoder's for c = n):
   // out = stack(in), each block z = z + L_last(...L_1(z)); `in` is kept.
   void stack(uint32_t c, const float* in, float* out, float* t1, float* t2) const {
-    const uint32_t n = v.n_chunks;
-    const float* z = in;
+    const uint32_t n = t.dims.n_chunks;
+    const float* zb = in;
     for (uint32_t b = 0; b < kStackBlocks; ++b) {
-      const float* h = z;
+      const float* h = zb;
       for (uint32_t l = 0; l < kBlockLayers; ++l) {
         float* o = l % 2 == 0 ? t1 : t2;
         layer(c < n ? chunk_layer(c, b, l) : decoder_layer(n, b, l), h, F, o);
         h = o;
       }
-      kernels::add_forward(ex, h, z, out, B * K * F);  // the block's identity skip
-      z = out;
+      kernels::add_forward(ex, h, zb, out, B * K * F);  // the block's identity skip
+      zb = out;
     }
   }
 };
 
 // One pass of the network over `batch` <= plan.sub_batch samples.
-void predict_pass(const kernels::Exec& ex, const BlobView& v, const unsigned char* weights, const Plan& plan,
-                  float* arena, const float* x, int64_t batch, float* y) {
-  const int64_t B = batch, K = v.nodes, F = v.hidden, T = v.t_out, Tin = v.t_in, n = v.n_chunks;
-  const Net net{ex, v, weights, B, K, F, arena + plan.prod, arena + plan.xhat};
+void predict_pass(const kernels::Exec& ex, const Trunk& t, const Plan& plan, float* arena, const float* x,
+                  int64_t batch, float* y) {
+  const int64_t B = batch, K = t.dims.nodes, F = t.dims.hidden, T = t.dims.t_out, Tin = t.dims.t_in;
+  const uint32_t n = t.dims.n_chunks;
+  const Net net{ex, t, B, K, F, arena + plan.prod, arena + plan.xhat};
   float* h = arena + plan.h;
   float* z = arena + plan.z;
   float* t1 = arena + plan.t1;
@@ -88,11 +86,11 @@ void predict_pass(const kernels::Exec& ex, const BlobView& v, const unsigned cha
   int* owner = reinterpret_cast<int*>(arena + plan.owner);
 
   net.layer(stem_layer(), x, Tin, h);  // start_gcn
-  const uint32_t lo = out_layer(uint32_t(n));
-  for (int64_t c = 0; c < n; ++c) {
-    net.stack(uint32_t(c), h, z, t1, t2);  // gc_block_{c+1}
-    if (v.flags & kFlagPono) {                    // Eq. 2: P(block(h), h)
-      kernels::pono_forward(ex, z, h, B, K, F, v.pono_eps, t1, nullptr, nullptr, nullptr, stats);
+  const uint32_t lo = out_layer(n);
+  for (uint32_t c = 0; c < n; ++c) {
+    net.stack(c, h, z, t1, t2);  // gc_block_{c+1}
+    if (t.pono) {                // Eq. 2: P(block(h), h)
+      kernels::pono_forward(ex, z, h, B, K, F, t.pono_eps, t1, nullptr, nullptr, nullptr, stats);
     } else {
       kernels::add_forward(ex, z, h, t1, B * K * F);  // NoPONO ablation
     }
@@ -100,36 +98,53 @@ void predict_pass(const kernels::Exec& ex, const BlobView& v, const unsigned cha
     h = t1;
     t1 = tmp;
     // shared decoder end_gcn_1: its GC blocks + GraphConv F -> T (no BatchNorm)
-    net.stack(uint32_t(n), h, z, t1, t2);
+    net.stack(n, h, z, t1, t2);
     float* o = arena + plan.chunks + size_t(c) * plan.chunk_floats;
-    kernels::graph_conv_forward(ex, z, B, K, F, T, net.t(lo, kWeight), net.t(lo, kAtt), net.t(lo, kBias),
-                                net.prod, o);
+    kernels::graph_conv_forward(ex, z, B, K, F, T, net.tensor(lo, kWeight), net.tensor(lo, kAtt),
+                                net.tensor(lo, kBias), net.prod, o);
     outs[c] = o;
   }
   // Eq. 3: frames from the chunks' decoder outputs
-  int64_t t = 0;
-  for (int64_t c = 0; c < n; ++c) {
-    lengths[c] = int(v.chunk_length(uint32_t(c)));
-    for (int i = 0; i < lengths[c]; ++i) owner[t++] = int(c);
+  int64_t f = 0;
+  for (uint32_t c = 0; c < n; ++c) {
+    lengths[c] = int(t.chunk_length(t.source, c));
+    for (int i = 0; i < lengths[c]; ++i) owner[f++] = int(c);
   }
   const kernels::ResidualMode mode =
-      (v.flags & kFlagChunkLevel) ? kernels::ResidualMode::ChunkLevel : kernels::ResidualMode::FrameCumulative;
+      t.chunk_level ? kernels::ResidualMode::ChunkLevel : kernels::ResidualMode::FrameCumulative;
   kernels::residual_chunks_forward(x, B * K, Tin, T, outs, owner, lengths, mode, y);
 }
 
 }  // namespace
 
-void predict_pred1(const BlobView& v, const unsigned char* weights, const Plan& plan, float* arena, const float* x,
-                   int batch, float* y) {
-  ArenaScratch scratch{arena + plan.gemm, plan.gemm_floats};
+Trunk blob_trunk(const BlobWeights* source) {
+  const BlobView& v = *source->view;
+  Trunk t;
+  t.dims = v.dims();
+  t.pono = (v.flags & kFlagPono) != 0;
+  t.chunk_level = (v.flags & kFlagChunkLevel) != 0;
+  t.folded = v.folded();
+  t.bn_eps = v.bn_eps, t.pono_eps = v.pono_eps;
+  t.source = source;
+  t.tensor = blob_tensor;
+  t.chunk_length = blob_chunk_length;
+  return t;
+}
+
+kernels::Exec arena_exec(ArenaScratch* scratch) {
   kernels::Exec ex;  // serial: run = nullptr
-  ex.thread_scratch = arena_scratch;
-  ex.self = &scratch;
-  const int64_t in_floats = int64_t(v.nodes) * v.t_in, out_floats = int64_t(v.nodes) * v.t_out;
+  ex.thread_scratch = scratch_from_arena;
+  ex.self = scratch;
+  return ex;
+}
+
+void predict_pred1(const kernels::Exec& ex, const Trunk& t, const Plan& plan, float* arena, const float* x,
+                   int64_t batch, float* y) {
+  const int64_t in_floats = int64_t(t.dims.nodes) * t.dims.t_in, out_floats = int64_t(t.dims.nodes) * t.dims.t_out;
   // Passes of plan.sub_batch samples (plan.hpp: the same numbers as one pass, in cache)
   for (int64_t s = 0; s < batch; s += plan.sub_batch) {
     const int64_t b = batch - s < plan.sub_batch ? batch - s : plan.sub_batch;
-    predict_pass(ex, v, weights, plan, arena, x + s * in_floats, b, y + s * out_floats);
+    predict_pass(ex, t, plan, arena, x + s * in_floats, b, y + s * out_floats);
   }
 }
 

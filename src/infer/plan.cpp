@@ -9,6 +9,10 @@
 namespace rc::infer {
 
 bool make_plan(const BlobView& v, int batch, Plan* plan, const PlanTarget& target) {
+  return make_plan(v.dims(), v.data_bytes, batch, plan, target);
+}
+
+bool make_plan(const TrunkDims& v, uint64_t weight_bytes, int batch, Plan* plan, const PlanTarget& target) {
   if (batch < 1) return false;
   const int sub_batch = batch < kSubBatch ? batch : kSubBatch;
   const uint64_t B = uint64_t(sub_batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.n_chunks;
@@ -46,12 +50,14 @@ bool make_plan(const BlobView& v, int batch, Plan* plan, const PlanTarget& targe
   const size_t gemm_in = kernels::graph_conv_forward_gemm_floats(b, k, v.t_in, f, any);
   const size_t gemm_mid = kernels::graph_conv_forward_gemm_floats(b, k, f, f, any);
   const size_t gemm_out = kernels::graph_conv_forward_gemm_floats(b, k, f, v.t_out, any);
-  p.gemm_floats = gemm_in > gemm_mid ? gemm_in : gemm_mid;
-  if (gemm_out > p.gemm_floats) p.gemm_floats = gemm_out;
-  p.gemm = take(p.gemm_floats);
+  if (target.gemm_in_arena) {
+    p.gemm_floats = gemm_in > gemm_mid ? gemm_in : gemm_mid;
+    if (gemm_out > p.gemm_floats) p.gemm_floats = gemm_out;
+    p.gemm = take(p.gemm_floats);
+  }
   if (target.big_endian) {
-    p.weight_floats = size_t(v.data_bytes / 4);
-    p.weights = take(v.data_bytes / 4);
+    p.weight_floats = size_t(weight_bytes / 4);
+    p.weights = take(weight_bytes / 4);
   }
   const uint64_t bytes = at * sizeof(float) + (kRegionAlign - kArenaAlign);
   // The caller's x [B, K, t_in] and y [B, K, t_out] must be addressable too (batch < 2^31 and

@@ -45,6 +45,7 @@ struct Plan {
 // host keeps a native copy of the weights).
 struct PlanTarget {
   bool any_gemm_block = false;  // scratch for the largest register block of any target
+  bool gemm_in_arena = true;    // false: the Exec brings its own GEMM scratch (a thread pool's)
   size_t pointer_bytes = sizeof(void*);
   bool big_endian = std::endian::native != std::endian::little;
 };
@@ -52,5 +53,8 @@ struct PlanTarget {
 // false if batch < 1 or a size overflows size_t. The offsets are for this build; with another
 // PlanTarget only plan->bytes is meaningful (an arena size for that target).
 bool make_plan(const BlobView& v, int batch, Plan* plan, const PlanTarget& target = PlanTarget{});
+// The same for a trunk of these sizes whose tensors take weight_bytes (copied into the arena on
+// a big-endian target; 0 when the caller's weights are already native, a live model's).
+bool make_plan(const TrunkDims& d, uint64_t weight_bytes, int batch, Plan* plan, const PlanTarget& target);
 
 }  // namespace rc::infer

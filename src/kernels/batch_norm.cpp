@@ -33,12 +33,16 @@ void for_channel_blocks(const Exec& ex, int64_t channels, F&& fn) {
 }  // namespace
 
 void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
-                        const float* bias, float* rm, float* rv, bool training, double eps, double momentum,
-                        float* xhat, float* y, float* invstd, double* stats) {
+                        const float* bias, const float* running_mean, const float* running_var,
+                        const BnRunningUpdate* update, double eps, float* xhat, float* y, float* invstd,
+                        double* stats) {
   for_channel_blocks(ex, channels, [&](int64_t c0, int64_t c1) {
     double mean[kBlock], var[kBlock], istd[kBlock];
     const int64_t w = c1 - c0;
-    if (training) {
+    if (update) {
+      float* rm = update->mean;
+      float* rv = update->var;
+      const double momentum = update->momentum;
       for (int64_t c = 0; c < w; ++c) mean[c] = var[c] = 0.0;
       for (int64_t r = 0; r < rows; ++r)
         for (int64_t c = 0; c < w; ++c) mean[c] += double(x[r * channels + c0 + c]);
@@ -57,8 +61,8 @@ void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t ch
       }
     } else {
       for (int64_t c = 0; c < w; ++c) {
-        mean[c] = double(rm[c0 + c]);
-        istd[c] = 1.0 / std::sqrt(double(rv[c0 + c]) + eps);
+        mean[c] = double(running_mean[c0 + c]);
+        istd[c] = 1.0 / std::sqrt(double(running_var[c0 + c]) + eps);
       }
     }
     if (invstd)

@@ -16,13 +16,24 @@
 
 namespace rc::kernels {
 
+// Train mode's running statistics, updated in place with momentum m (torch's decimal).
+struct BnRunningUpdate {
+  float* mean = nullptr;  // [channels]
+  float* var = nullptr;   // [channels]
+  double momentum = 0.1;
+};
+
 // Writes y, xhat = (x - mean) * invstd and invstd per channel (the last two needed by the
 // backward), each when not null; `stats` (2*channels doubles, when not null): the mean and
-// 1/sqrt(var + eps) it normalised with, in double. Train mode updates running_mean /
-// running_var in place.
+// 1/sqrt(var + eps) it normalised with, in double.
+//   update null (eval mode): normalises with running_mean / running_var, which it only reads
+//     (they may be a blob's weights in flash);
+//   update set (train mode): normalises with the batch's statistics, then updates update->mean
+//     and update->var; running_mean / running_var are not read (may be null).
 void batch_norm_forward(const Exec& ex, const float* x, int64_t rows, int64_t channels, const float* weight,
-                        const float* bias, float* running_mean, float* running_var, bool training, double eps,
-                        double momentum, float* xhat, float* y, float* invstd, double* stats = nullptr);
+                        const float* bias, const float* running_mean, const float* running_var,
+                        const BnRunningUpdate* update, double eps, float* xhat, float* y, float* invstd,
+                        double* stats = nullptr);
 
 // xhat and / or y (each when not null) of x with the statistics batch_norm_forward wrote to
 // `stats`: the same values bit for bit, without the statistics passes (a backward that

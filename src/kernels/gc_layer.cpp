@@ -12,47 +12,42 @@ namespace {
 constexpr int64_t kGrain = int64_t(1) << 14;
 }  // namespace
 
-void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
-                      const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
-                      float* invstd, float* y, float* result, double* bn_stats) {
-  const int64_t n = batch * nodes * out;
-  // Eq. 1: z = att (h W) + bias, written into xhat's buffer; xhat itself is not written (every
-  // caller's backward, if any, recomputes it from S)
-  graph_conv_forward(ex, h, batch, nodes, in, out, w.weight, w.att, w.bias, S, xhat);
+void gc_layer_forward(const Exec& ex, const GcLayerForward& f) {
+  const GcLayerWeights& w = f.w;
+  const int64_t n = f.batch * f.nodes * f.features_out, channels = f.nodes * f.features_out;
+  float* z = f.pre_activation;
+  float* out = f.out;
+  // Eq. 1: z = att (h W) + bias (the normalised values are not kept: every backward recomputes
+  // them from S)
+  graph_conv_forward(ex, f.h, f.batch, f.nodes, f.features_in, f.features_out, w.weight, w.att, w.bias, f.product, z);
   // Folded BatchNorm without dropout (the inference core): the affine map and tanh in one sweep
-  // over rows, y = tanh(z * scale + shift), the rounding of batch_norm_folded_forward then
+  // over rows, out = tanh(z * scale + shift), the rounding of batch_norm_folded_forward then
   // tanh_forward (one pass over the layer's output fewer)
-  if (w.bn_scale && !drop) {
-    const int64_t channels = nodes * out;
-    for_range(ex, batch, 1, [&](int64_t r0, int64_t r1) {
+  if (w.bn_scale && !f.drop) {
+    for_range(ex, f.batch, 1, [&](int64_t r0, int64_t r1) {
       for (int64_t r = r0; r < r1; ++r) {
-        const float* zr = xhat + r * channels;
-        float* yr = y + r * channels;
-        float* outr = result + r * channels;
-        for (int64_t c = 0; c < channels; ++c) {
-          const float t = tanh_f32(zr[c] * w.bn_scale[c] + w.bn_shift[c]);
-          yr[c] = t;
-          outr[c] = t;
-        }
+        const float* zr = z + r * channels;
+        float* outr = out + r * channels;
+        for (int64_t c = 0; c < channels; ++c) outr[c] = tanh_f32(zr[c] * w.bn_scale[c] + w.bn_shift[c]);
       }
     });
     return;
   }
   // flatBN over the B rows of K*out columns (folded: one affine map), then tanh in place
   if (w.bn_scale)
-    batch_norm_folded_forward(ex, xhat, batch, nodes * out, w.bn_scale, w.bn_shift, y);
+    batch_norm_folded_forward(ex, z, f.batch, channels, w.bn_scale, w.bn_shift, out);
   else
-    batch_norm_forward(ex, xhat, batch, nodes * out, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, training,
-                       w.bn_eps, w.bn_momentum, nullptr, y, invstd, bn_stats);
-  if (!drop) {
-    tanh_forward(ex, y, result, n);
+    batch_norm_forward(ex, z, f.batch, channels, w.bn_weight, w.bn_bias, w.running_mean, w.running_var, f.train,
+                       w.bn_eps, nullptr, out, f.invstd, f.bn_stats);
+  if (!f.drop) {
+    tanh_forward(ex, out, out, n);
     return;
   }
-  // tanh and dropout in one sweep: result = tanh(u) * mask_i, the products of tanh_forward then
+  // tanh and dropout in one sweep: out = tanh(u) * mask_i, the products of tanh_forward then
   // dropout_forward with the drawn mask
-  const DropoutKey d = *drop;
+  const DropoutKey d = *f.drop;
   for_range(ex, n, kGrain, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i) result[i] = tanh_f32(y[i]) * dropout_factor(d, i);
+    for (int64_t i = b; i < e; ++i) out[i] = tanh_f32(out[i]) * dropout_factor(d, i);
   });
 }
 

@@ -15,32 +15,46 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/batch_norm.hpp"
 #include "kernels/dropout_mask.hpp"
 #include "kernels/exec.hpp"
 
 namespace rc::kernels {
 
+// A GC layer's tensors, read only: a live model's or a blob's (which may sit in flash).
 struct GcLayerWeights {
   const float* weight = nullptr;  // [in, out]
   const float* att = nullptr;     // [K, K]
   const float* bias = nullptr;    // [out]
-  const float* bn_weight = nullptr, * bn_bias = nullptr;  // [K*out]
-  float* running_mean = nullptr, * running_var = nullptr; // [K*out], updated in train mode
-  double bn_eps = 1e-5, bn_momentum = 0.1;                // torch's decimals (nn::decimal_of)
+  const float* bn_weight = nullptr, * bn_bias = nullptr;         // [K*out]
+  const float* running_mean = nullptr, * running_var = nullptr;  // [K*out]: what eval mode normalises with
+  double bn_eps = 1e-5;                                          // torch's decimal (nn::decimal_of)
   // Eval only: BatchNorm folded into u = z * scale + shift ([K*out] each). When set, the four
   // BatchNorm tensors above are not read (the inference core's version-2 blobs).
   const float* bn_scale = nullptr, * bn_shift = nullptr;
 };
 
-// h [B,K,in] -> out [B,K,out]. S: [B*K*out]; xhat: [B*K*out] scratch for z (the normalised
-// values are not written: the backward's callers recompute them from S);
-// invstd [K*out] or null; y [B*K*out]: the BN output, then (drop null) the tanh output in place;
-// result may equal y (it always may: the dropout sweep is elementwise in place); bn_stats: as
-// batch_norm_forward's `stats` (2*K*out doubles, for a backward's batch_norm_normalize).
-// With w.bn_scale set (eval only; invstd and bn_stats not written): y = tanh(z * scale + shift).
-void gc_layer_forward(const Exec& ex, const float* h, int64_t batch, int64_t nodes, int64_t in, int64_t out,
-                      const GcLayerWeights& w, bool training, const DropoutKey* drop, float* S, float* xhat,
-                      float* invstd, float* y, float* result, double* bn_stats = nullptr);
+// One forward of the layer: what it reads, how it runs and where each result goes.
+struct GcLayerForward {
+  const float* h = nullptr;  // [B, K, in] the layer's input
+  int64_t batch = 0, nodes = 0, features_in = 0, features_out = 0;
+  GcLayerWeights w;
+  // null: eval mode (BatchNorm from w's running statistics, read only); set: train mode (batch
+  // statistics; the model's running statistics, the same buffers, updated here).
+  const BnRunningUpdate* train = nullptr;
+  const DropoutKey* drop = nullptr;  // null: no dropout (always in eval mode)
+  float* product = nullptr;          // [B*K*out] written: S = h W (a backward's input)
+  float* pre_activation = nullptr;   // [B*K*out] scratch: z = att S + bias
+  float* out = nullptr;              // [B*K*out] written: the layer's output (the BatchNorm output
+                                     // u first, then tanh(u) [* mask] in place)
+  float* invstd = nullptr;           // [K*out] or null, written: BatchNorm's 1/sqrt(var + eps)
+  double* bn_stats = nullptr;        // [2*K*out] or null, written: as batch_norm_forward's `stats`,
+                                     // for a backward's batch_norm_normalize
+};
+
+// out = tanh(BN(att (h W) + bias)) [* mask]. With w.bn_scale set (eval only; invstd and bn_stats
+// not written): out = tanh(z * scale + shift).
+void gc_layer_forward(const Exec& ex, const GcLayerForward& f);
 
 // Floats of `scratch` gc_layer_backward needs.
 size_t gc_layer_backward_scratch(int64_t batch, int64_t nodes, int64_t out);

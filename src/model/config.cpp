@@ -27,6 +27,10 @@ int Config::coarse_tap() const {
   return n > 1 ? n - 1 : 1;
 }
 
+ResidualMode Config::effective_residual_mode() const {
+  return one_chunk_global_residual ? ResidualMode::ChunkLevel : residual_mode;
+}
+
 void Config::validate(int64_t batch, bool training) const {
   auto bad = [](const std::string& what) { rc::fail("model config: " + what); };
   auto at_most = [&](const char* key, int64_t v, int64_t max) {

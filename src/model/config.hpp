@@ -51,6 +51,7 @@ struct Config {
   int edges() const;                      // E = nj (nj - 1) directed joint pairs
   std::vector<int> chunk_lengths() const; // [T - (n-1) floor(T/n), floor(T/n), ...]
   int coarse_tap() const;                 // max(1, n_chunks - 1), 1-based
+  ResidualMode effective_residual_mode() const;  // Eq. 3 as computed: ChunkLevel for "1ch", else residual_mode
   // rc::fail with a clear message on nonsense, on a dimension above its limit (resources.hpp)
   // or when the estimated memory of the model and `batch` samples exceeds the memory limit.
   void validate(int64_t batch = 1, bool training = false) const;

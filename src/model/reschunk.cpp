@@ -14,7 +14,7 @@
 #include "model/edge_sampling.hpp"
 #include "model/grouping.hpp"
 #include "model/losses.hpp"
-#include "model/planned_predict.hpp"
+#include "model/pool_predict.hpp"
 #include "model/relation_encoder.hpp"
 #include "model/residual_chunks.hpp"
 #include "nn/elementwise.hpp"
@@ -35,7 +35,7 @@ struct ResChunk::Impl {
   nn::GraphConv end_out;                     // end_gcn_1.3.gcn F -> T
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
   nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
-  std::unique_ptr<PlannedPredict> planned;   // the inference path, made on first predict()
+  std::vector<float> predict_workspace;      // predict()'s arena, grown to the largest batch
   std::vector<int> lengths;                  // cfg.chunk_lengths(), computed once
 
   int chunks() const { return int(lengths.size()); }
@@ -80,17 +80,36 @@ struct ResChunk::Impl {
     if (end2) end2->visit(v, "end_gcn_2.gcn.");
   }
 
-  TrunkLayers trunk() const {
-    TrunkLayers t;
-    t.start = &start_gcn;
-    for (int c = 0; c < chunks(); ++c) t.chunk_blocks.push_back(&gc_blocks[size_t(c)]);
-    t.decoder = &end_stack;
-    t.decoder_out = &end_out;
-    t.use_pono = cfg.use_pono;
-    t.pono_eps = nn::decimal_of(cfg.pono_eps);
-    t.mode = cfg.one_chunk_global_residual ? ResidualMode::ChunkLevel : cfg.residual_mode;
-    t.chunk_lengths = cfg.chunk_lengths();
-    t.nodes = cfg.nodes(), t.t_in = cfg.t_in, t.t_out = cfg.t_out, t.hidden = cfg.hidden;
+  // The trunk's tensors in the layer table's order (infer/blob_format.hpp), for predict().
+  TrunkWeights trunk_weights() const {
+    TrunkWeights t;
+    const uint32_t n = uint32_t(chunks());
+    t.dims = infer::TrunkDims{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), n};
+    t.pono = cfg.use_pono;
+    t.chunk_level = cfg.effective_residual_mode() == ResidualMode::ChunkLevel;
+    t.bn_eps = nn::decimal_of(cfg.bn_eps), t.pono_eps = nn::decimal_of(cfg.pono_eps);
+    t.chunk_lengths.assign(lengths.begin(), lengths.end());
+    t.tensors.assign(infer::tensor_count(n), nullptr);
+    for (uint32_t l = 0; l < infer::layer_count(n); ++l) {
+      const infer::LayerPlace p = infer::layer_place(n, l);
+      const nn::GraphConv* gc = &end_out;
+      const nn::BatchNorm1d* bn = nullptr;
+      if (p.place == infer::Place::kStem) {
+        gc = &start_gcn.gcn, bn = &start_gcn.bn1d;
+      } else if (p.place != infer::Place::kOut) {
+        const nn::GCBlock& blk = (p.place == infer::Place::kChunk ? gc_blocks[p.chunk] : end_stack).blocks[p.block];
+        gc = p.layer == 0 ? &blk.gc1 : &blk.gc2;
+        bn = p.layer == 0 ? &blk.bn1 : &blk.bn2;
+      }
+      t.tensors[infer::tensor_index(l, infer::kWeight)] = gc->weight.value().data();
+      t.tensors[infer::tensor_index(l, infer::kAtt)] = gc->att.value().data();
+      t.tensors[infer::tensor_index(l, infer::kBias)] = gc->bias.value().data();
+      if (!bn) continue;
+      t.tensors[infer::tensor_index(l, infer::kBnWeight)] = bn->weight.value().data();
+      t.tensors[infer::tensor_index(l, infer::kBnBias)] = bn->bias.value().data();
+      t.tensors[infer::tensor_index(l, infer::kBnMean)] = bn->buffers.running_mean.data();
+      t.tensors[infer::tensor_index(l, infer::kBnVar)] = bn->buffers.running_var.data();
+    }
     return t;
   }
 
@@ -271,8 +290,7 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
     out.feat.push_back(h);
     out.chunk_out.push_back(m.decode(h, training, rng));
   }
-  const ResidualMode mode = cfg.one_chunk_global_residual ? ResidualMode::ChunkLevel : cfg.residual_mode;
-  out.pred_1 = assemble_chunks(x, out.chunk_out, lengths, mode);
+  out.pred_1 = assemble_chunks(x, out.chunk_out, lengths, cfg.effective_residual_mode());
 
   // ---- coarse branch: tap chunk tau_c's features, gc_block_{n+1}, gate, end_gcn_2 + x_scale --
   if (coarse) {
@@ -295,10 +313,9 @@ ResChunk::Output ResChunk::forward(const core::Tensor& x, const core::Tensor* y,
 }
 
 core::Tensor ResChunk::predict(const core::Tensor& x) {
-  if (!impl_->planned) impl_->planned = std::make_unique<PlannedPredict>(impl_->trunk());
   for (int64_t i = 0; i < x.numel(); ++i)
     if (!std::isfinite(x[i])) rc::fail("ResChunk::predict: x holds a non-finite value");
-  return impl_->planned->run(x);
+  return predict_on_pool(impl_->trunk_weights(), x, impl_->predict_workspace);
 }
 
 core::Tensor ResChunk::predict_reference(const core::Tensor& x, core::Rng& rng) {

@@ -78,16 +78,17 @@ class ResChunk {
                  const core::Tensor* gumbel_noise = nullptr,
                  const core::IntTensor* labels = nullptr);
 
-  // Eval-mode pred_1 on the planned inference path (model/planned_predict.hpp): only the trunk,
-  // kernels over a workspace sized once per batch size, no tape. x [B, K, T_in] -> [B, K, T_out].
+  // Eval-mode pred_1 through the core's trunk (model/pool_predict.hpp): only the trunk, kernels
+  // over a workspace grown to the largest batch, on the thread pool, no tape.
+  // x [B, K, T_in] -> [B, K, T_out].
   core::Tensor predict(const core::Tensor& x);
   // The same pred_1 from the full reference forward (eval mode, no tape; encoder, sample,
   // clustering and coarse branch run unless config().eval_skip_unused, drawing from rng).
   core::Tensor predict_reference(const core::Tensor& x, core::Rng& rng);
 
-  struct Impl;
-
+  // The model's modules and their order (reschunk.cpp).
  private:
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

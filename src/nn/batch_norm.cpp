@@ -44,9 +44,10 @@ ad::Var batch_norm(const ad::Var& x, const ad::Var& weight, const ad::Var& bias,
   const bool rec = ad::needs_grad({&x, &weight, &bias});
   core::Tensor y = core::Tensor::uninit(xv.shape());  // batch_norm_forward writes every y
   const double e = decimal_of(eps);
+  const kernels::BnRunningUpdate update{buf.running_mean.data(), buf.running_var.data(), momentum};
   kernels::batch_norm_forward(pool_exec(), xv.data(), rows, channels, weight.value().data(), bias.value().data(),
-                              buf.running_mean.data(), buf.running_var.data(), training, e, momentum, nullptr,
-                              y.data(), nullptr);
+                              buf.running_mean.data(), buf.running_var.data(), training ? &update : nullptr, e,
+                              nullptr, y.data(), nullptr);
   if (training) ++buf.num_batches_tracked;
   ad::Var out = ad::make_result(std::move(y), rec, "nn::batch_norm");
   if (!rec) return out;
@@ -66,17 +67,14 @@ ad::Var batch_norm(const ad::Var& x, const ad::Var& weight, const ad::Var& bias,
     ScratchLease scratch(size_t(rows * channels + 3 * channels));
     float* xhat = scratch.data();
     float* invstd = xhat + rows * channels;
+    // Train mode: the recomputation's running-statistic update goes to scratch.
     float* rm = invstd + channels;
     float* rv = rm + channels;
-    if (training) {
-      std::fill(rm, rm + channels, 0.0f);  // not read in train mode; updated into scratch
-      std::fill(rv, rv + channels, 1.0f);
-    } else {
-      std::copy(stats->first.data(), stats->first.data() + channels, rm);
-      std::copy(stats->second.data(), stats->second.data() + channels, rv);
-    }
-    kernels::batch_norm_forward(pool_exec(), xn->value.data(), rows, channels, wn->value.data(), bn->value.data(), rm, rv,
-                                training, e, momentum, xhat, nullptr, invstd);
+    if (training) std::fill(rm, rm + channels, 0.0f), std::fill(rv, rv + channels, 1.0f);
+    const kernels::BnRunningUpdate discard{rm, rv, momentum};
+    kernels::batch_norm_forward(pool_exec(), xn->value.data(), rows, channels, wn->value.data(), bn->value.data(),
+                                stats->first.data(), stats->second.data(), training ? &discard : nullptr, e, xhat,
+                                nullptr, invstd);
     kernels::batch_norm_backward(pool_exec(), o.grad.data(), xhat, invstd, wn->value.data(), rows, channels,
                                  training, dx ? dx->data() : nullptr, true, dw ? dw->data() : nullptr,
                                  db ? db->data() : nullptr);

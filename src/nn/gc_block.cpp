@@ -42,6 +42,20 @@ void recompute_xhat_y(const kernels::GcLayerWeights& w, const float* S, const do
   if (tanh_u) kernels::tanh_forward(ex, u, u, B * channels);
 }
 
+// The layer's tensors for the kernels (read only) and, for train mode, the running statistics
+// the kernel updates (the same buffers).
+kernels::GcLayerWeights layer_weights(const GraphConv& gc, const BatchNorm1d& bn) {
+  kernels::GcLayerWeights w;
+  w.weight = gc.weight.value().data(), w.att = gc.att.value().data(), w.bias = gc.bias.value().data();
+  w.bn_weight = bn.weight.value().data(), w.bn_bias = bn.bias.value().data();
+  w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
+  w.bn_eps = decimal_of(bn.eps);
+  return w;
+}
+kernels::BnRunningUpdate running_update(BatchNorm1d& bn) {
+  return {bn.buffers.running_mean.data(), bn.buffers.running_var.data(), bn.momentum};
+}
+
 }  // namespace
 
 ad::Var gc_layer_composite(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training, float p_drop,
@@ -64,11 +78,8 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
   check_batch_norm_state(bn.buffers, B, K * out, training);
   const bool rec = ad::needs_grad({&h, &gc.weight, &gc.att, &gc.bias, &bn.weight, &bn.bias});
   const int64_t n = B * K * out;
-  kernels::GcLayerWeights w;
-  w.weight = gc.weight.value().data(), w.att = gc.att.value().data(), w.bias = gc.bias.value().data();
-  w.bn_weight = bn.weight.value().data(), w.bn_bias = bn.bias.value().data();
-  w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
-  w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
+  const kernels::GcLayerWeights w = layer_weights(gc, bn);
+  const kernels::BnRunningUpdate update = running_update(bn);
   const bool dropped = dropout_active(p_drop, training);
   auto saved = rec ? core::make_recycled_shared<GcSaved>() : nullptr;
   kernels::DropoutKey drop;
@@ -87,8 +98,12 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     saved->bn_stats.resize(size_t(2 * K * out));
   }
   core::Tensor result_value = core::Tensor::uninit({B, K, out});
-  kernels::gc_layer_forward(pool_exec(), hv.data(), B, K, in, out, w, training, dropped ? &drop : nullptr, S, xhat,
-                            invstd, result_value.data(), result_value.data(), rec ? saved->bn_stats.data() : nullptr);
+  kernels::GcLayerForward f;
+  f.h = hv.data(), f.batch = B, f.nodes = K, f.features_in = in, f.features_out = out, f.w = w;
+  f.train = training ? &update : nullptr, f.drop = dropped ? &drop : nullptr;
+  f.product = S, f.pre_activation = xhat, f.out = result_value.data();
+  f.invstd = invstd, f.bn_stats = rec ? saved->bn_stats.data() : nullptr;
+  kernels::gc_layer_forward(pool_exec(), f);
   if (training) ++bn.buffers.num_batches_tracked;
   ad::Var result = ad::make_result(std::move(result_value), rec, op);
   if (!rec) return result;
@@ -132,15 +147,6 @@ struct GcBlockSaved {
   kernels::DropoutKey drop1, drop2;
 };
 
-kernels::GcLayerWeights layer_weights(const GraphConv& gc, BatchNorm1d& bn) {
-  kernels::GcLayerWeights w;
-  w.weight = gc.weight.value().data(), w.att = gc.att.value().data(), w.bias = gc.bias.value().data();
-  w.bn_weight = bn.weight.value().data(), w.bn_bias = bn.bias.value().data();
-  w.running_mean = bn.buffers.running_mean.data(), w.running_var = bn.buffers.running_var.data();
-  w.bn_eps = decimal_of(bn.eps), w.bn_momentum = bn.momentum;
-  return w;
-}
-
 kernels::GcLayerGrads layer_grads(const ad::NodePtr& wn, const ad::NodePtr& an, const ad::NodePtr& bn_,
                                   const ad::NodePtr& gn, const ad::NodePtr& betan) {
   auto ptr = [](core::Tensor* t) { return t ? t->data() : nullptr; };
@@ -175,6 +181,7 @@ ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_dr
                                    &blk.bn2.bias});
   const int64_t n = B * K * F;
   const kernels::GcLayerWeights w1 = layer_weights(blk.gc1, blk.bn1), w2 = layer_weights(blk.gc2, blk.bn2);
+  const kernels::BnRunningUpdate update1 = running_update(blk.bn1), update2 = running_update(blk.bn2);
   const bool dropped = dropout_active(p_drop, training);
   kernels::DropoutKey drop1, drop2;  // drawn in the layers' order, as two gc_layer calls draw them
   if (dropped) drop1 = draw_dropout_key(p_drop, rng), drop2 = draw_dropout_key(p_drop, rng);
@@ -196,11 +203,18 @@ ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_dr
   }
   core::Tensor out = core::Tensor::uninit({B, K, F});
   const kernels::Exec ex = pool_exec();
-  kernels::gc_layer_forward(ex, hv.data(), B, K, F, F, w1, training, dropped ? &drop1 : nullptr, S1, xhat, invstd1,
-                            z1, z1, rec ? saved->bn_stats1.data() : nullptr);
+  kernels::GcLayerForward f1;  // L1: h -> z1
+  f1.h = hv.data(), f1.batch = B, f1.nodes = K, f1.features_in = F, f1.features_out = F, f1.w = w1;
+  f1.train = training ? &update1 : nullptr, f1.drop = dropped ? &drop1 : nullptr;
+  f1.product = S1, f1.pre_activation = xhat, f1.out = z1;
+  f1.invstd = invstd1, f1.bn_stats = rec ? saved->bn_stats1.data() : nullptr;
+  kernels::gc_layer_forward(ex, f1);
   if (training) ++blk.bn1.buffers.num_batches_tracked;
-  kernels::gc_layer_forward(ex, z1, B, K, F, F, w2, training, dropped ? &drop2 : nullptr, S2, xhat, invstd2,
-                            out.data(), out.data(), rec ? saved->bn_stats2.data() : nullptr);
+  kernels::GcLayerForward f2 = f1;  // L2: z1 -> out
+  f2.h = z1, f2.w = w2, f2.train = training ? &update2 : nullptr, f2.drop = dropped ? &drop2 : nullptr;
+  f2.product = S2, f2.out = out.data();
+  f2.invstd = invstd2, f2.bn_stats = rec ? saved->bn_stats2.data() : nullptr;
+  kernels::gc_layer_forward(ex, f2);
   if (training) ++blk.bn2.buffers.num_batches_tracked;
   kernels::add_forward(ex, out.data(), hv.data(), out.data(), n);  // z2 + h, as nn::add(z2, h)
   ad::Var result = ad::make_result(std::move(out), rec, op);

@@ -1,4 +1,5 @@
-// The planned inference path (ResChunk::predict) against the full reference forward in eval mode
+// The host's prediction path (ResChunk::predict: the core's trunk over the model's tensors, on
+// the thread pool) against the full reference forward in eval mode
 // (ResChunk::predict_reference): the same pred_1 bit for bit, after training steps have moved
 // the BatchNorm running statistics away from their initial values, for the ablation switches
 // that change the trunk (NoPONO, Eq. 3 chunk-level residuals, one chunk), widths narrower than
@@ -32,7 +33,7 @@ ResChunk trained_model(const Config& c) {
 void expect_same_prediction(const Config& c) {
   ResChunk m = trained_model(c);
   core::Rng rng(3);
-  for (int64_t B : {3, 1, 7, 2, 19, 8}) {  // 19: passes of 8, 8 and 3 samples (kPassSamples)
+  for (int64_t B : {3, 1, 7, 2, 19, 8}) {  // 19: passes of 8, 8 and 3 samples (infer::kSubBatch)
     const core::Tensor x = smooth_motion(B, c.nodes(), c.t_in, 30 + uint64_t(B));
     const core::Tensor planned = m.predict(x);
     const core::Tensor reference = m.predict_reference(x, rng);
@@ -42,9 +43,9 @@ void expect_same_prediction(const Config& c) {
   EXPECT_EQ(ad::tape().size(), 0u);
 }
 
-TEST(PlannedPredict, EqualsTheReferenceForward) { expect_same_prediction(small_config()); }
+TEST(PoolPredict, EqualsTheReferenceForward) { expect_same_prediction(small_config()); }
 
-TEST(PlannedPredict, EqualsTheReferenceForwardForTrunkAblations) {
+TEST(PoolPredict, EqualsTheReferenceForwardForTrunkAblations) {
   Config no_pono = small_config();
   no_pono.use_pono = false;
   expect_same_prediction(no_pono);
@@ -62,7 +63,7 @@ TEST(PlannedPredict, EqualsTheReferenceForwardForTrunkAblations) {
 
 // Batch 5 is one pass, with the kernels on the pool; batch 37 is five passes, shared out whole
 // among 2 and 3 threads and run one after another (kernels on the pool) with 7.
-TEST(PlannedPredict, SameNumbersForAnyThreadCount) {
+TEST(PoolPredict, SameNumbersForAnyThreadCount) {
   const Config c = small_config();
   ResChunk m = trained_model(c);
   core::Rng rng(4);
@@ -76,6 +77,24 @@ TEST(PlannedPredict, SameNumbersForAnyThreadCount) {
       EXPECT_EQ(one.values(), m.predict(x).values()) << "batch " << B << ", " << threads << " threads";
     }
   }
+}
+
+// predict() reads the model's tensors at each call: after load_state has replaced every tensor
+// (new storage), it predicts with the loaded weights, as the reference forward does.
+TEST(PoolPredict, ReadsTheWeightsLoadedAfterAnEarlierPrediction) {
+  const Config c = small_config();
+  ResChunk m = trained_model(c);
+  const core::Tensor x = smooth_motion(4, c.nodes(), c.t_in, 50);
+  const core::Tensor before = m.predict(x);
+  ResChunk other(c, 99);
+  core::Bundle state;
+  other.save_state(state);
+  m.load_state(state);
+  core::Rng rng(5);
+  const core::Tensor after = m.predict(x);
+  EXPECT_NE(after.values(), before.values());
+  EXPECT_EQ(after.values(), other.predict(x).values());
+  EXPECT_EQ(after.values(), m.predict_reference(x, rng).values());
 }
 
 }  // namespace
