@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/quote.hpp"
+#include "core/rng.hpp"
 
 namespace rc::io {
 namespace {
@@ -79,10 +80,8 @@ std::string random_suffix() {
     return (static_cast<uint64_t>(rd()) << 32) ^ rd();
   }();
   static std::atomic<uint64_t> counter{0};
-  uint64_t x = seed + 0x9E3779B97F4A7C15ull * (counter.fetch_add(1) + 1);
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;  // splitmix64 finaliser: spread the counter's bits
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  x ^= x >> 31;
+  // splitmix64 over seed + counter steps: the finaliser spreads the counter's bits
+  const uint64_t x = core::splitmix64_first(seed + 0x9E3779B97F4A7C15ull * counter.fetch_add(1));
   char suffix[24];
   std::snprintf(suffix, sizeof suffix, "%016llx", static_cast<unsigned long long>(x));
   return suffix;
