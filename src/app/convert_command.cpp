@@ -8,14 +8,13 @@
 // Clip becomes BVH in the writer's fixed layout (bvh_writer.hpp). Expmap text and CSV hold no
 // offsets, and a frame rate only in a '# frame rate' line (the datasets' files have none): a BVH
 // written from them takes the H3.6M / CMU offsets and the stated rate, else --fps (default 50).
-#include <cctype>
-#include <filesystem>
 #include <iostream>
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "app/motion_output.hpp"
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/quote.hpp"
 #include "io/atomic_file.hpp"
 #include "motion/bvh_writer.hpp"
@@ -34,9 +33,7 @@ int cmd_convert(const Args& args) {
   if (!flags.parse(args)) return 0;
   const std::string in = flags.str("in"), out = flags.str("out");
   const std::string to = motion_format_name(motion_output_format(out, flags.str("to"), true));
-  std::string in_ext = std::filesystem::path(in).extension().string();
-  for (char& c : in_ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool in_bvh = in_ext == ".bvh";
+  const bool in_bvh = core::has_extension(in, ".bvh");
 
   std::ostream& report = io::is_standard_output(out) ? std::cerr : std::cout;  // never into the output
   auto refuse_empty = [&](int64_t frames) {

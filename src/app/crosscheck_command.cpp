@@ -9,6 +9,7 @@
 
 #include "app/commands.hpp"
 #include "app/flags.hpp"
+#include "core/file_extension.hpp"
 #include "io/npz.hpp"
 #include "io/tns.hpp"
 #include "crosscheck/crosscheck.hpp"
@@ -30,7 +31,7 @@ int cmd_crosscheck(const Args& args) {
   if (f.has("out")) {
     results.comments.push_back("reschunk crosscheck results for " + f.str("bundle"));
     const std::string out = f.str("out");
-    if (out.size() > 4 && out.compare(out.size() - 4, 4, ".npz") == 0) io::write_npz(out, results);
+    if (core::has_extension(out, ".npz")) io::write_npz(out, results);
     else io::write_tns(out, results);
   }
   const crosscheck::CrosscheckReport rep = crosscheck::compare_bundle_results(expected, results);

@@ -17,6 +17,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/quote.hpp"
 #include "deploy/blob_writer.hpp"
 #include "deploy/model_header.hpp"
@@ -60,7 +61,7 @@ int cmd_export(const Args& args) {
     } else {
       // model.c and beside it model.h (the same name ending in .h instead of .c, or with .h added)
       const std::string out = flags.str("out");
-      const bool dot_c = out.size() > 2 && out.compare(out.size() - 2, 2, ".c") == 0;
+      const bool dot_c = core::has_extension(out, ".c");
       const std::string header = (dot_c ? out.substr(0, out.size() - 2) : out) + ".h";
       const std::string source = deploy::blob_c_array(blob, flags.str("symbol"));
       io::write_file_atomic(header, deploy::blob_c_header(blob, flags.str("symbol")));

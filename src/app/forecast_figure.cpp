@@ -1,11 +1,11 @@
 // forecast_figure (see forecast_figure.hpp).
 #include "app/forecast_figure.hpp"
 
-#include <cctype>
 #include <filesystem>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/quote.hpp"
 #include "motion/fk.hpp"
 #include "viz/skeleton_animation.hpp"
@@ -25,8 +25,7 @@ std::string ms_label(int ms) {
 }
 
 FigureFormat figure_format(const std::string& path, const std::string& flag) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = core::lower_extension(path);
   if (ext == ".svg") return FigureFormat::Svg;
   if (ext == ".html") return FigureFormat::Html;
   std::string msg = flag + " " + core::shown_path(path) + ": a figure is written as .svg (still) or .html (animated page)";

@@ -22,6 +22,7 @@
 #include "app/commands.hpp"
 #include "app/flags.hpp"
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/input_file.hpp"
 #include "core/number_text.hpp"
 #include "core/quote.hpp"
@@ -61,10 +62,6 @@ struct Range {
     return b;
   }
 };
-
-bool has_suffix(const std::string& s, const std::string& suf) {
-  return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
-}
 
 // Rows printed as columns as wide as their widest cell plus two blanks (the last column unpadded).
 void print_table(const std::vector<std::vector<std::string>>& rows) {
@@ -255,7 +252,7 @@ int cmd_inspect(const Args& args) {
   if (!flags.parse(args)) return 0;
   const std::string path = flags.str("FILE");
   core::check_input_file(path, "a file to inspect");
-  if (has_suffix(path, ".rcb")) {
+  if (core::has_extension(path, ".rcb")) {
     const std::string bytes = motion::read_text_file(path);
     std::string d = deploy::describe_blob(std::vector<unsigned char>(bytes.begin(), bytes.end()), core::shown_path(path));
     const size_t config = d.find("\nconfig:");  // the skeleton line follows the configuration
@@ -264,11 +261,11 @@ int cmd_inspect(const Args& args) {
     std::cout << d;
     return 0;
   }
-  if (has_suffix(path, ".ckpt") || eval::looks_like_checkpoint(path)) return inspect_checkpoint(path);
-  if (has_suffix(path, ".tns")) return inspect_tns(path);
-  if (has_suffix(path, ".bvh") || has_suffix(path, ".BVH")) return inspect_bvh(path);
-  if (has_suffix(path, ".csv")) return inspect_csv(path);
-  if (has_suffix(path, ".txt")) return inspect_expmap(path);
+  if (core::has_extension(path, ".ckpt") || eval::looks_like_checkpoint(path)) return inspect_checkpoint(path);
+  if (core::has_extension(path, ".tns")) return inspect_tns(path);
+  if (core::has_extension(path, ".bvh")) return inspect_bvh(path);
+  if (core::has_extension(path, ".csv")) return inspect_csv(path);
+  if (core::has_extension(path, ".txt")) return inspect_expmap(path);
   fail("" + core::shown_path(path) + ": cannot tell the format from the extension, expected .txt, .bvh, .csv, .ckpt, .tns or .rcb");
 }
 

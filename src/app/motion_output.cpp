@@ -1,11 +1,10 @@
 // motion_output_format (see motion_output.hpp).
 #include "app/motion_output.hpp"
 
-#include <cctype>
-#include <filesystem>
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/quote.hpp"
 #include "io/atomic_file.hpp"
 
@@ -20,8 +19,7 @@ std::optional<MotionFormat> parse_format(const std::string& name) {
 }
 
 std::optional<MotionFormat> format_of_extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string e = core::lower_extension(path);
   if (e == ".bvh") return MotionFormat::bvh;
   if (e == ".txt") return MotionFormat::expmap;
   if (e == ".csv") return MotionFormat::csv;

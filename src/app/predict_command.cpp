@@ -25,6 +25,7 @@
 #include "app/flags.hpp"
 #include "app/motion_output.hpp"
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/input_file.hpp"
 #include "core/quote.hpp"
 #include "motion/bvh_writer.hpp"
@@ -118,8 +119,7 @@ int cmd_predict(const Args& args) {
   std::string note;
   motion::Clip clip = motion::load_clip(in_path, motion::ClipFormat::Auto, &note);
   if (!note.empty()) std::cerr << "predict: " << note << "\n";
-  const std::string ext = std::filesystem::path(in_path).extension().string();
-  if (ext != ".bvh" && !flags.str("fps").empty()) motion::override_frame_rate(clip, flags.number("fps"), core::shown_path(in_path));
+  if (!core::has_extension(in_path, ".bvh") && !flags.str("fps").empty()) motion::override_frame_rate(clip, flags.number("fps"), core::shown_path(in_path));
   require_skeleton(clip, target, in_path, ckpt_path);
   const bool hold_out = flags.flag("hold-out");
   HeldOutSplit split;

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/file_extension.hpp"
 #include "core/number_text.hpp"
 #include "core/quote.hpp"
 
@@ -241,11 +242,11 @@ Clip clip_from_csv(const CsvTable& t, double fps) {
 
 Clip load_clip(const std::string& path, ClipFormat format, std::string* note) {
   if (format == ClipFormat::Auto) {
-    if (ends_with(path, ".bvh")) {
+    if (core::has_extension(path, ".bvh")) {
       format = ClipFormat::Bvh;
-    } else if (ends_with(path, ".csv")) {
+    } else if (core::has_extension(path, ".csv")) {
       format = ClipFormat::Csv;
-    } else if (ends_with(path, ".txt")) {
+    } else if (core::has_extension(path, ".txt")) {
       format = ClipFormat::ExpmapText;
     } else {
       rc::fail(core::shown_path(path) + ": cannot tell the format from the extension, expected .txt (expmap text), .bvh or .csv");

@@ -177,6 +177,35 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   EXPECT_NE(r.output.find("needs at least 49 frames"), std::string::npos) << r.output;
 }
 
+// The one extension rule (core/file_extension.hpp) in export, inspect and predict: a capitalised
+// name is the same kind of file, and --fps, meant for text inputs, leaves a .BVH input's rate.
+TEST(PredictCommand, CapitalisedExtensionsAreTheSameFormats) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string ckpt = write_small_h36m_checkpoint(dir, 6), blob = dir.file("M.RCB");
+  CliResult r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "blob", "--out", blob});
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run_reschunk(dir, {"inspect", blob});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\nconfig:"), std::string::npos) << r.output;  // the blob summary
+  r = run_reschunk(dir, {"export", "--checkpoint", ckpt, "--format", "c-array", "--out", dir.file("model.C")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("model.h"))) << r.output;  // beside model.C, not model.C.h
+
+  const std::string clip = dir.write("CLIP.TXT", expmap_clip(60, 99));
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", clip, "--out", dir.file("PRED.CSV"), "--figure", dir.file("FIG.SVG")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(motion::read_csv_motion(dir.file("PRED.CSV")).rows, 25);
+  EXPECT_EQ(read_all(dir.file("FIG.SVG")).rfind("<?xml", 0), 0u);
+  r = run_reschunk(dir, {"convert", "--in", clip, "--out", dir.file("CLIP.BVH")});  // 50 Hz, stated in the file
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", dir.file("CLIP.BVH"), "--out", dir.file("own.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", dir.file("CLIP.BVH"), "--fps", "25", "--out", dir.file("fps.csv")});
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_all(dir.file("fps.csv")), read_all(dir.file("own.csv")));
+}
+
 // A weights blob as --checkpoint runs the inference core and predicts what the checkpoint
 // predicts (to float32 rounding: the exact rule, 20 x err + 1e-6 x max, is held on the golden
 // bundles in tests/eval/blob_predictor_test.cpp); --hold-out predicts from the clip without its
