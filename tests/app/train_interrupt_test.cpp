@@ -17,41 +17,12 @@
 #include <random>
 #include <thread>
 
-#include "app/motion_cli.hpp"
+#include "app/training_cli.hpp"
 #include "io/checkpoint_file.hpp"
 #include "train/loss_log.hpp"
 
 namespace rc::testing {
 namespace {
-
-// Starts the program with stdout+stderr into `log`; returns the child's pid.
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "wb");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> argv;
-    std::string bin = bin_path();
-    argv.push_back(bin.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(bin.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int train_rows(const std::string& log_csv) {
-  std::ifstream in(log_csv);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) n += line.rfind("train,", 0) == 0;
-  return n;
-}
 
 void expect_same_checkpoints(const std::string& a_path, const std::string& b_path) {
   const core::Bundle a = io::read_checkpoint_file(a_path), b = io::read_checkpoint_file(b_path);
@@ -91,14 +62,6 @@ void expect_same_logs(const std::string& a_path, const std::string& b_path) {
   }
 }
 
-// A synthetic run small enough for a test: DIR/tiny.cfg, five steps per epoch; its path.
-std::string write_tiny_config(const TempDir& dir) {
-  return dir.write("tiny.cfg",
-                   "dataset = synthetic\nhidden = 8\nencoder_hidden = 8\nencoder_mlp_hidden = 8\n"
-                   "synthetic_train = 4\nsynthetic_val = 2\nsynthetic_frames = 80\nsteps_per_epoch = 5\n"
-                   "batch = 8\nlog_every = 1\npatience = 0\n");
-}
-
 void interrupt_and_resume(int sig) {
   TempDir dir;
   const std::string cfg = write_tiny_config(dir);
@@ -120,9 +83,9 @@ void interrupt_and_resume(int sig) {
   std::mt19937 gen(rd());
   const int after = std::uniform_int_distribution<int>(1, kSteps - 5)(gen);
   const std::string cut = dir.file("cut"), log = dir.file("cut_output.txt");
-  const pid_t pid = spawn(with_out(cut), log);
+  const pid_t pid = spawn_reschunk(with_out(cut), log);
   ASSERT_GT(pid, 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(120.0 * time_scale());
   while (train_rows(cut + "/log.csv") < after && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   kill(pid, sig);
