@@ -53,7 +53,10 @@ ifneq ($(filter $(ARCH),$(FW_ARCHS)),)
   FW_FLAGS_cortex-m7  := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard
   FW_FLAGS_cortex-m55 := -mcpu=cortex-m55 -mthumb -mfloat-abi=hard
   # -mstrict-align: with the MMU off all memory is Device memory, where unaligned accesses fault.
-  FW_FLAGS_cortex-a53 := -mcpu=cortex-a53 -ffreestanding -mstrict-align
+  # -fno-tree-dse: GCC 12's dead-store elimination shortens a struct's zeroing to a start that is
+  # only 8-byte aligned, which its block clear then writes with 16-byte stores even under
+  # -mstrict-align (GCC bug 103100): an alignment fault with the MMU off (docs/inference.md).
+  FW_FLAGS_cortex-a53 := -mcpu=cortex-a53 -ffreestanding -mstrict-align -fno-tree-dse
   FW_FLAGS := $(FW_FLAGS_$(FIRMWARE)) -ffunction-sections -fdata-sections
   # Debian's aarch64 C++ compiler is the Linux one: the core compiles against its headers (it uses
   # only the header-only part of libstdc++ and memcpy, memset and sqrt, the same ABI in picolibc),
