@@ -55,29 +55,27 @@ size_t gc_layer_backward_scratch(int64_t batch, int64_t nodes, int64_t out) {
   return size_t(batch * nodes * out) + graph_conv_backward_scratch(batch, nodes, out);
 }
 
-void gc_layer_backward(const Exec& ex, const float* dresult, const DropoutKey* drop, const float* y, const float* xhat,
-                       const float* invstd, const float* S, const float* h, int64_t batch, int64_t nodes,
-                       int64_t in, int64_t out, const GcLayerWeights& w, bool training, const GcLayerGrads& g,
-                       float* scratch) {
-  const int64_t n = batch * nodes * out;
-  float* du = scratch;  // d tanh input, then (in place) d GraphConv output
+void gc_layer_backward(const Exec& ex, const GcLayerBackward& b) {
+  const int64_t n = b.batch * b.nodes * b.features_out;
+  float* du = b.scratch;  // d tanh input, then (in place) d GraphConv output
   // dropout then tanh: du = (dresult * mask_i) (1 - y^2), in one sweep with the mask regenerated
-  if (drop) {
-    const DropoutKey d = *drop;
-    for_range(ex, n, kGrain, [&](int64_t b, int64_t e) {
-      for (int64_t i = b; i < e; ++i) {
-        const float g = dresult[i] * dropout_factor(d, i);
-        du[i] = g * (1.0f - y[i] * y[i]);
+  if (b.drop) {
+    const DropoutKey d = *b.drop;
+    for_range(ex, n, kGrain, [&](int64_t i0, int64_t i1) {
+      for (int64_t i = i0; i < i1; ++i) {
+        const float g = b.dresult[i] * dropout_factor(d, i);
+        du[i] = g * (1.0f - b.y[i] * b.y[i]);
       }
     });
   } else {
-    tanh_backward(ex, dresult, y, du, false, n);
+    tanh_backward(ex, b.dresult, b.y, du, false, n);
   }
   // batch_norm_backward reads dy[i] before it writes dx[i]: dz may overwrite du
-  batch_norm_backward(ex, du, xhat, invstd, w.bn_weight, batch, nodes * out, training, du, false, g.dbn_weight,
-                      g.dbn_bias);
-  graph_conv_backward(ex, du, h, S, batch, nodes, in, out, w.weight, w.att, g.dh, true, g.dweight, g.datt, g.dbias,
-                      scratch + n);
+  const GcLayerGrads& g = b.grads;
+  batch_norm_backward(ex, du, b.xhat, b.invstd, b.w.bn_weight, b.batch, b.nodes * b.features_out, b.training, du,
+                      false, g.dbn_weight, g.dbn_bias);
+  graph_conv_backward(ex, du, b.h, b.product, b.batch, b.nodes, b.features_in, b.features_out, b.w.weight, b.w.att,
+                      g.dh, true, g.dweight, g.datt, g.dbias, b.scratch + n);
 }
 
 }  // namespace rc::kernels

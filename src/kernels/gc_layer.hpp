@@ -64,11 +64,23 @@ struct GcLayerGrads {
   float* dweight = nullptr, * datt = nullptr, * dbias = nullptr, * dbn_weight = nullptr, * dbn_bias = nullptr;
 };
 
-// From dresult [B,K,out], the tanh output y, xhat, invstd, S, h; every non-null gradient is
-// accumulated. drop: the forward's dropout key (null = none).
-void gc_layer_backward(const Exec& ex, const float* dresult, const DropoutKey* drop, const float* y, const float* xhat,
-                       const float* invstd, const float* S, const float* h, int64_t batch, int64_t nodes,
-                       int64_t in, int64_t out, const GcLayerWeights& w, bool training, const GcLayerGrads& g,
-                       float* scratch);
+// One backward of the layer: the forward's saved and recomputed values, and where the
+// gradients go (every non-null one is accumulated into).
+struct GcLayerBackward {
+  const float* dresult = nullptr;  // [B*K*out] gradient of the layer's output
+  const DropoutKey* drop = nullptr;  // the forward's dropout key (null = none)
+  const float* y = nullptr;        // [B*K*out] the tanh output, before the mask
+  const float* xhat = nullptr;     // [B*K*out] BatchNorm's normalised input
+  const float* invstd = nullptr;   // [K*out] BatchNorm's 1/sqrt(var + eps)
+  const float* product = nullptr;  // [B*K*out] the forward's S = h W
+  const float* h = nullptr;        // [B, K, in] the forward's input
+  int64_t batch = 0, nodes = 0, features_in = 0, features_out = 0;
+  GcLayerWeights w;
+  bool training = false;           // BatchNorm's train-mode gradient (batch statistics)
+  GcLayerGrads grads;
+  float* scratch = nullptr;        // gc_layer_backward_scratch(batch, nodes, features_out) floats
+};
+
+void gc_layer_backward(const Exec& ex, const GcLayerBackward& b);
 
 }  // namespace rc::kernels

@@ -127,9 +127,13 @@ ad::Var gc_layer(const ad::Var& h, GraphConv& gc, BatchNorm1d& bn, bool training
     float* xhat_back = scratch.data() + bwd_floats;
     float* y_back = xhat_back + n;
     recompute_xhat_y(wb, saved->S.data(), saved->bn_stats.data(), B, K, out, masked, xhat_back, y_back);
-    kernels::gc_layer_backward(pool_exec(), o.grad.data(), masked ? &saved->drop : nullptr,
-                               masked ? y_back : o.value.data(), xhat_back, saved->invstd.data(),
-                               saved->S.data(), hn->value.data(), B, K, in, out, wb, training, g, scratch.data());
+    kernels::GcLayerBackward b;
+    b.dresult = o.grad.data(), b.drop = masked ? &saved->drop : nullptr;
+    b.y = masked ? y_back : o.value.data(), b.xhat = xhat_back, b.invstd = saved->invstd.data();
+    b.product = saved->S.data(), b.h = hn->value.data();
+    b.batch = B, b.nodes = K, b.features_in = in, b.features_out = out;
+    b.w = wb, b.training = training, b.grads = g, b.scratch = scratch.data();
+    kernels::gc_layer_backward(pool_exec(), b);
   });
   return result;
 }
@@ -247,14 +251,20 @@ ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_dr
     kernels::for_range(bex, n, int64_t(1) << 14, [&](int64_t b, int64_t e) { std::fill(dz1 + b, dz1 + e, 0.0f); });
     kernels::GcLayerGrads g2 = layer_grads(w2n, a2n, b2n, g2n, beta2n);
     g2.dh = dz1;
-    kernels::gc_layer_backward(bex, o.grad.data(), masked ? &saved->drop2 : nullptr, y2, xhat2,
-                               saved->invstd2.data(), saved->S2.data(), zin, B, K, F, F, v2, training, g2,
-                               scratch.data());
+    kernels::GcLayerBackward b2;  // L2: its input is z1
+    b2.dresult = o.grad.data(), b2.drop = masked ? &saved->drop2 : nullptr;
+    b2.y = y2, b2.xhat = xhat2, b2.invstd = saved->invstd2.data(), b2.product = saved->S2.data(), b2.h = zin;
+    b2.batch = B, b2.nodes = K, b2.features_in = F, b2.features_out = F;
+    b2.w = v2, b2.training = training, b2.grads = g2, b2.scratch = scratch.data();
+    kernels::gc_layer_backward(bex, b2);
     kernels::GcLayerGrads g1 = layer_grads(w1n, a1n, b1n, g1n, beta1n);
     core::Tensor* dh = ad::grad_target(hn);
     g1.dh = dh ? dh->data() : nullptr;
-    kernels::gc_layer_backward(bex, dz1, masked ? &saved->drop1 : nullptr, y1, xhat1, saved->invstd1.data(),
-                               saved->S1.data(), hn->value.data(), B, K, F, F, v1, training, g1, scratch.data());
+    kernels::GcLayerBackward b1 = b2;  // L1: from dz1 to the block's input h
+    b1.dresult = dz1, b1.drop = masked ? &saved->drop1 : nullptr;
+    b1.y = y1, b1.xhat = xhat1, b1.invstd = saved->invstd1.data(), b1.product = saved->S1.data();
+    b1.h = hn->value.data(), b1.w = v1, b1.grads = g1;
+    kernels::gc_layer_backward(bex, b1);
   });
   return result;
 }
