@@ -63,7 +63,7 @@ class Tensor {
   static Tensor scalar(float value) { return Tensor(Shape{}, value); }
   // A tensor whose values are NOT written (a recycled block holds an earlier step's numbers):
   // only for the output of a kernel that overwrites every element before anything reads it
-  // (the zero fill of Tensor(shape) was a tenth of a training step's time).
+  // (it saves Tensor(shape)'s zero fill, one write pass over the tensor; docs/memory.md).
   static Tensor uninit(Shape shape);
   static Tensor zeros_like(const Tensor& t) { return Tensor(t.shape(), 0.0f); }
 

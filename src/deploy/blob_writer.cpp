@@ -108,8 +108,8 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   std::vector<unsigned char> blob(size_t(total), 0);
   unsigned char* p = blob.data();
   std::memcpy(p, kBlobMagic, 8);
-  // Unfolded blobs stay version 1, byte for byte what earlier writers wrote and readable by
-  // version-1 readers; only the folded layout needs version 2.
+  // Unfolded blobs are version 1, byte for byte the version-1 layout and readable by version-1
+  // readers; only the folded layout needs version 2.
   store_u32(p + hdr::version, folded ? kBlobVersion : kBlobVersionUnfolded);
   store_u32(p + hdr::bom, kByteOrderMark);
   store_u64(p + hdr::total_bytes, total);

@@ -2,8 +2,8 @@
 //
 // Plain loops over compile-time sizes: at -O3 GCC keeps the kMR*kNR accumulators in vector
 // registers, broadcasts one A value and multiplies it with kNR/width B vectors per step. Two
-// details of the source decide whether it does (found on AVX2, where the 6x16 block of the
-// earlier loop nest ran at 4 GFLOP/s, 874 instructions with ~300 stack accesses): the rows of a k
+// details of the source decide whether it does (on AVX2 a 6x16 block written as a plain loop nest
+// compiles to 874 instructions with ~300 stack accesses, 4 GFLOP/s): the rows of a k
 // step are a pack expansion, not a loop GCC may leave rolled, and the update of C tests
 // first/beta once outside its loops, since a test inside the row loop split its store groups
 // (8 + 4 + 2 + 1 + 1 floats) and that split reached back into the accumulators of the k loop. This

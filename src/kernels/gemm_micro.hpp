@@ -53,7 +53,7 @@ void gemm_micro_kernel(int64_t kc, const float* a_panel, const float* b_panel, i
 
 // The same block with A read in place from kGemmMR rows of a row-major A, lda floats apart:
 //   acc[i][j] = sum_p a[i*lda + p] * b_panel[p*ldb + j]   (the same products in the same order)
-// It saves the driver packing a non-transposed A (the packing was ~8% of a batch-128 prediction).
+// It saves the driver packing a non-transposed A.
 // AVX-512 only (kGemmReadsARows): there GCC 12 compiles it to the packed kernel's loop with the
 // nine broadcasts from row addresses (31 instructions per k step, as check_gemm_vectorised.sh
 // shows); for the 8- and 4-float blocks it vectorised the loop over k instead, with shuffles

@@ -345,7 +345,7 @@ TEST(BadInput, EveryCommandEndsWithExitTwoAndOneLine) {
 }
 
 // Special files as inputs and sizes a file or flag implies: each refused at once (well under the
-// corpus's 20 s: a FIFO without a writer used to block for ever, /dev/zero to be read to 4 GB) with
+// corpus's 20 s: unrefused, a FIFO without a writer would block for ever, /dev/zero be read to 4 GB) with
 // exit 2 and one line naming the cause.
 TEST(BadInput, SpecialFilesAndImpliedSizesRefusedAtOnce) {
   RC_REQUIRE_BINARY();
