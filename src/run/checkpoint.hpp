@@ -26,6 +26,7 @@ void put_model(core::Bundle& file, const RunConfig& cfg, const model::ResChunk& 
 // The run configuration stored in a checkpoint (rc::Error naming the file if absent or invalid).
 RunConfig checkpoint_config(const core::Bundle& file);
 // Loads the model/ entries into model: every state name required, no unknown model/ entry,
+// every f32 value finite ("FILE: state entry 'NAME' holds NaN at element 3 (of [504]); ..."),
 // shapes checked (messages name the checkpoint and the entry).
 void load_model_state(const core::Bundle& file, model::ResChunk& model);
 // Builds the model described by the checkpoint's config and loads its weights. `override_config`

@@ -10,6 +10,7 @@
 #include "app/motion_cli.hpp"
 #include "infer/blob_format.hpp"
 #include "infer/checksum.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/tns.hpp"
 #include "motion/clip.hpp"
 #include "motion/csv_motion.hpp"
@@ -306,6 +307,49 @@ TEST(PredictCommand, NonFinitePredictionBlamesTheModel) {
     EXPECT_EQ(r.output.find("cannot write"), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir.file("p.csv")));
   }
+}
+
+// A checkpoint whose weights hold NaN (or inf) behind a valid CRC: predict and eval refuse it
+// when it is loaded, naming the file, the first bad state entry and its element, instead of
+// failing later on NaN deep inside the prediction; nothing is written.
+TEST(PredictCommand, CheckpointWithNanWeightsIsRefusedWhenLoadedByPredictAndEval) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const core::Bundle good = io::read_checkpoint_file(write_small_h36m_checkpoint(dir, 4));
+  auto with_value = [&](const std::string& file, const std::string& entry, int64_t element, float v) {
+    core::Bundle f = good;
+    EXPECT_TRUE(f.has_f32(entry)) << entry;
+    core::Tensor t = f.f32(entry);
+    t[element] = v;
+    f.set(entry, t);
+    const std::string path = dir.file(file);
+    io::write_checkpoint_file(path, f);
+    return path;
+  };
+  const std::string nan_ckpt = with_value("nan.ckpt", "model/gc_block_2.0.bn1.weight", 3, std::nanf(""));
+  const std::string inf_ckpt = with_value("inf.ckpt", "model/start_gcn.gcn.weight", 0, -INFINITY);
+  const std::string clip = dir.write("clip.txt", expmap_clip(60, 99));
+  const std::string nan_message = nan_ckpt + ": state entry 'gc_block_2.0.bn1.weight' holds NaN at element 3 (of [";
+  CliResult r = run_reschunk(dir, {"predict", "--checkpoint", nan_ckpt, "--input", clip, "--out", dir.file("p.csv")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(nan_message), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("average_linkage"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("p.csv")));
+  r = run_reschunk(dir, {"predict", "--checkpoint", inf_ckpt, "--input", clip, "--out", dir.file("p.csv")});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(inf_ckpt + ": state entry 'start_gcn.gcn.weight' holds -inf at element 0 (of ["), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("p.csv")));
+  // eval builds the model before it reads any data: an empty data folder is enough.
+  const std::string json = dir.file("r.json");
+  r = run_reschunk(dir, {"eval", "--dataset", "h36m", "--data", dir.path(), "--model", nan_ckpt, "--json", json});
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(nan_message), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("average_linkage"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(json));
+  // The same checkpoint with finite weights loads and predicts.
+  r = run_reschunk(dir, {"predict", "--checkpoint", with_value("ok.ckpt", "model/gc_block_2.0.bn1.weight", 3, 0.5f), "--input", clip,
+                         "--out", dir.file("p.csv")});
+  EXPECT_EQ(r.status, 0) << r.output;
 }
 
 TEST(ExportImportCommands, OracleBundleRoundTrip) {
