@@ -3,6 +3,7 @@
 // short clips refused; an oracle bundle imported and exported again.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -307,6 +308,52 @@ TEST(PredictCommand, NonFinitePredictionBlamesTheModel) {
     EXPECT_EQ(r.output.find("cannot write"), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir.file("p.csv")));
   }
+}
+
+// The weights blob `bytes` with element `element` of directory tensor `index` set to NaN and the
+// checksum recomputed, so that the blob passes validation and only its numbers are wrong.
+std::string with_nan_tensor(const std::string& bytes, uint32_t index, uint64_t element) {
+  std::vector<unsigned char> raw(bytes.begin(), bytes.end());
+  EXPECT_LT(index, infer::load_u32(raw.data() + infer::hdr::n_tensors));
+  const unsigned char* entry = raw.data() + infer::load_u32(raw.data() + infer::hdr::dir_offset) + index * infer::kDirEntryBytes;
+  EXPECT_LT(element, uint64_t{infer::load_u32(entry + 8)} * infer::load_u32(entry + 12));  // dim0 x dim1
+  const size_t at = static_cast<size_t>(infer::load_u64(entry + 16) + 4 * element);
+  const unsigned char nan_le[4] = {0x00, 0x00, 0xc0, 0x7f};  // float32 quiet NaN, little-endian
+  std::copy(nan_le, nan_le + 4, raw.begin() + static_cast<std::ptrdiff_t>(at));
+  infer::store_u64(raw.data() + raw.size() - infer::kTrailerBytes, infer::blob_checksum(raw.data(), raw.size() - infer::kTrailerBytes));
+  return std::string(raw.begin(), raw.end());
+}
+
+// `reschunk eval` with a weights blob one of whose tensors holds NaN behind a valid checksum:
+// refused with exit status 2 and one line naming the blob and the non-finite prediction; no table,
+// no JSON file. The data: two synthetic H3.6M walking sequences (srnn8 reads S5's walking_1/2).
+TEST(EvalCommand, BlobWithANanTensorIsRefusedNamingTheModel) {
+  RC_REQUIRE_BINARY();
+  TempDir dir;
+  const std::string blob = write_small_h36m_blob(dir, 3);
+  const std::string bytes = read_all(blob);
+  const std::string nan_blob = dir.write("nan.rcb", with_nan_tensor(bytes, 9, 3));
+  std::filesystem::create_directories(dir.file("data/h36m/S5"));
+  for (const char* f : {"data/h36m/S5/walking_1.txt", "data/h36m/S5/walking_2.txt"}) dir.write(f, expmap_clip(400, 99));
+  const std::string json = dir.file("r.json");
+  const std::vector<std::string> eval = {"eval", "--dataset", "h36m", "--data", dir.file("data"), "--actions", "walking", "--json", json,
+                                         "--model"};
+  auto with_model = [&](const std::string& m) {
+    std::vector<std::string> a = eval;
+    a.push_back(m);
+    return a;
+  };
+  CliResult r = run_reschunk(dir, with_model(blob));  // the blob as written evaluates
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("| walking |"), std::string::npos) << r.output;
+  std::filesystem::remove(json);
+  r = run_reschunk(dir, with_model(nan_blob));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("reschunk eval: error: model reschunk " + nan_blob), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("returned a non-finite value"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_EQ(r.output.find("| walking |"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(json));
 }
 
 // A checkpoint whose weights hold NaN (or inf) behind a valid CRC: predict and eval refuse it
