@@ -14,7 +14,6 @@
 // (.svg still, .html animated).
 // The forecast itself is app/clip_forecast.hpp, the figure app/forecast_figure.hpp.
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -27,6 +26,7 @@
 #include "core/error.hpp"
 #include "core/file_extension.hpp"
 #include "core/input_file.hpp"
+#include "core/number_text.hpp"
 #include "core/quote.hpp"
 #include "motion/bvh_writer.hpp"
 #include "motion/clip.hpp"
@@ -39,12 +39,6 @@
 namespace rc::app {
 
 namespace {
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 // The held-out second: the model's and zero velocity's mpjpe at the paper's horizons and over all
 // predicted frames (stdout, one table).
@@ -72,19 +66,19 @@ void print_held_out_errors(const ClipForecast& fc, const motion::Clip& truth, co
     if (k >= static_cast<int>(em.size())) continue;
     cell(head, std::to_string((k + 1) * 40), " ms |");
     rule += " ---: |";
-    cell(rm, fixed(em[static_cast<size_t>(k)], 1), " |");
-    cell(rz, fixed(ez[static_cast<size_t>(k)], 1), " |");
+    cell(rm, core::fixed_text(em[static_cast<size_t>(k)], 1), " |");
+    cell(rz, core::fixed_text(ez[static_cast<size_t>(k)], 1), " |");
   }
   cell(head, "mean of " + std::to_string(em.size()), " frames |");
   rule += " ---: |";
-  cell(rm, fixed(mean(em), 1), " |");
-  cell(rz, fixed(mean(ez), 1), " |");
+  cell(rm, core::fixed_text(mean(em), 1), " |");
+  cell(rz, core::fixed_text(mean(ez), 1), " |");
   std::cout << "held-out second: mpjpe = mean over all " << nj << " joints of the 3D joint position error, root position and "
             << "orientation zeroed (the field's mpjpe_mm for these skeletons, docs/evaluation.md)\n";
   std::cout << head << "\n" << rule << "\n" << rm << "\n" << rz << "\n";
   const size_t last = em.size() - 1;
-  std::cout << "predict held_out mpjpe_" << (units == "mm" ? "mm" : "units") << "_" << (last + 1) * 40 << "=" << fixed(em[last], 2)
-            << " zero_velocity=" << fixed(ez[last], 2) << " mean_model=" << fixed(mean(em), 2) << " mean_zero_velocity=" << fixed(mean(ez), 2)
+  std::cout << "predict held_out mpjpe_" << (units == "mm" ? "mm" : "units") << "_" << (last + 1) * 40 << "=" << core::fixed_text(em[last], 2)
+            << " zero_velocity=" << core::fixed_text(ez[last], 2) << " mean_model=" << core::fixed_text(mean(em), 2) << " mean_zero_velocity=" << core::fixed_text(mean(ez), 2)
             << "\n";
 }
 

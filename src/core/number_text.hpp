@@ -3,6 +3,7 @@
 #pragma once
 
 #include <charconv>
+#include <cstdio>
 #include <string>
 #include <type_traits>
 
@@ -15,6 +16,13 @@ std::string shortest_text(T v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
+}
+
+// v with exactly `decimals` digits after the point ("%.*f"), for tables of rounded figures.
+inline std::string fixed_text(double v, int decimals) {
+  char buf[512];  // the widest double, 1.8e308, has 309 digits before the point
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
 }
 
 }  // namespace rc::core

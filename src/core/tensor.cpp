@@ -116,4 +116,14 @@ void check_same_shape(const Shape& a, const Shape& b, const char* op) {
   if (a != b) fail(std::string(op) + ": shape mismatch: " + shape_str(a) + " vs " + shape_str(b));
 }
 
+Tensor transpose_last_two(const Tensor& t) {
+  if (t.ndim() != 3) fail("transpose_last_two: expected a rank-3 tensor, got " + shape_str(t.shape()));
+  const int64_t B = t.dim(0), M = t.dim(1), N = t.dim(2);
+  Tensor out({B, N, M});
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t m = 0; m < M; ++m)
+      for (int64_t n = 0; n < N; ++n) out[(b * N + n) * M + m] = t[(b * M + m) * N + n];
+  return out;
+}
+
 }  // namespace rc::core

@@ -115,5 +115,7 @@ class IntTensor {
 
 // Throws rc::Error "<op>: shape mismatch: [..] vs [..]" unless a and b are equal.
 void check_same_shape(const Shape& a, const Shape& b, const char* op);
+// [B, M, N] -> [B, N, M] (e.g. the model's [B, K, T] and the reference's eval layout [B, T, K]).
+Tensor transpose_last_two(const Tensor& t);
 
 }  // namespace rc::core

@@ -31,33 +31,14 @@ bool is_expected_name(const std::string& n) {
          head == "eval" || head == "eval_init";
 }
 
-// [B, K, T] -> [B, T, K] (the layout the reference returns in eval mode)
-core::Tensor to_btk(const core::Tensor& p) {
-  const int64_t B = p.dim(0), K = p.dim(1), T = p.dim(2);
-  core::Tensor o({B, T, K});
-  for (int64_t b = 0; b < B; ++b)
-    for (int64_t k = 0; k < K; ++k)
-      for (int64_t t = 0; t < T; ++t) o[(b * T + t) * K + k] = p[(b * K + k) * T + t];
-  return o;
-}
-
-// The first `keep` rows of axis 1.
-core::Tensor first_rows(const core::Tensor& t, int64_t keep) {
+// The first `keep` rows of axis 1 (of a Tensor or an IntTensor).
+template <typename AnyTensor>
+AnyTensor first_rows(const AnyTensor& t, int64_t keep) {
   core::Shape s = t.shape();
   const int64_t inner = t.numel() / (s[0] * s[1]);
   core::Shape o = s;
   o[1] = keep;
-  core::Tensor out(o);
-  for (int64_t b = 0; b < s[0]; ++b)
-    for (int64_t i = 0; i < keep * inner; ++i) out[b * keep * inner + i] = t[b * s[1] * inner + i];
-  return out;
-}
-core::IntTensor first_rows(const core::IntTensor& t, int64_t keep) {
-  core::Shape s = t.shape();
-  const int64_t inner = t.numel() / (s[0] * s[1]);
-  core::Shape o = s;
-  o[1] = keep;
-  core::IntTensor out(o);
+  AnyTensor out(o);
   for (int64_t b = 0; b < s[0]; ++b)
     for (int64_t i = 0; i < keep * inner; ++i) out[b * keep * inner + i] = t[b * s[1] * inner + i];
   return out;
@@ -188,14 +169,15 @@ core::Bundle compute_bundle_results(const core::Bundle& d, nn::LayerPath path) {
       trained.set_layer_path(path);
       trained.load_state(d, "after.");
       ResChunk::Output e = trained.forward(x, nullptr, /*training=*/false, rng, &noise);
-      res.set("eval.pred", to_btk(e.pred_1.value()));
+      // eval.pred in the layout the reference returns in eval mode, [B, T, K]
+      res.set("eval.pred", core::transpose_last_two(e.pred_1.value()));
       res.set("eval.kl", e.kl.value());
     }
     ResChunk init(cfg, 0);
     init.set_layer_path(path);
     init.load_state(d);
     ResChunk::Output e = init.forward(x, nullptr, /*training=*/false, rng, &noise);
-    res.set("eval_init.pred", to_btk(e.pred_1.value()));
+    res.set("eval_init.pred", core::transpose_last_two(e.pred_1.value()));
   }
   return res;
 }

@@ -13,12 +13,6 @@ namespace rc::eval {
 
 namespace {
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 // " text |" (built by appending: GCC 12 warns falsely on "literal" + std::string temporaries).
 std::string cell(const std::string& text) {
   std::string out = " ";
@@ -77,12 +71,12 @@ std::string markdown_table(const EvalResult& r) {
   out += "\n";
   for (size_t a = 0; a < r.actions.size(); ++a) {
     out += "| " + r.actions[a] + " |";
-    for (double v : r.values[a]) out += cell(fixed(v, dec));
+    for (double v : r.values[a]) out += cell(core::fixed_text(v, dec));
     out += "\n";
   }
   out += "| **average (";
   out += std::to_string(r.actions.size()) + " actions)** |";
-  for (double v : r.average) out += cell(fixed(v, dec));
+  for (double v : r.average) out += cell(core::fixed_text(v, dec));
   out += "\n";
   if (!r.skipped.empty()) {
     out += "\nSkipped (not computable):\n";

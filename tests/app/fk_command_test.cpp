@@ -33,15 +33,22 @@ TEST(FkCommand, WritesTheLibraryCsv) {
   EXPECT_EQ(got.rfind("# frame rate: 2 Hz\nframe,joint,x,y,z\n", 0), 0u) << got;  // kTiny's Frame Time is 0.5 s
 }
 
-TEST(FkCommand, RealFileRowCount) {
-  RC_REQUIRE_BINARY();
-  const std::string in = rc::testing::shared_dir() + "/data/bvh/131_01.bvh";
+// `reschunk fk` of the shared BVH file data/bvh/NAME into `text` (a void function for ASSERT_).
+void shared_file_positions(const std::string& name, std::string& text) {
+  const std::string in = rc::testing::shared_dir() + "/data/bvh/" + name;
   RC_REQUIRE_PATH(in);
   TempDir t;
   const std::string out = t.file("pos.csv");
   const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
   ASSERT_EQ(r.status, 0) << r.output;
-  const std::string text = rc::testing::read_all(out);
+  text = rc::testing::read_all(out);
+}
+
+TEST(FkCommand, RealFileRowCount) {
+  RC_REQUIRE_BINARY();
+  std::string text;
+  ASSERT_NO_FATAL_FAILURE(shared_file_positions("131_01.bvh", text));
+  if (IsSkipped()) return;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2 + 994 * 31);  // the rate line, the header, the rows
 }
 
@@ -49,13 +56,9 @@ TEST(FkCommand, RealFileRowCount) {
 // at height 38.57 (position channels replace the OFFSET; adding them gave 76.6).
 TEST(FkCommand, SampleFileHipsHeight) {
   RC_REQUIRE_BINARY();
-  const std::string in = rc::testing::shared_dir() + "/data/bvh/sample.bvh";
-  RC_REQUIRE_PATH(in);
-  TempDir t;
-  const std::string out = t.file("pos.csv");
-  const auto r = rc::testing::run_reschunk(t, {"fk", "--bvh", in, "--out", out});
-  ASSERT_EQ(r.status, 0) << r.output;
-  const std::string text = rc::testing::read_all(out);
+  std::string text;
+  ASSERT_NO_FATAL_FAILURE(shared_file_positions("sample.bvh", text));
+  if (IsSkipped()) return;
   const size_t row = text.find("\n0,Hips,");
   ASSERT_NE(row, std::string::npos);
   double x = 0, y = 0, z = 0;

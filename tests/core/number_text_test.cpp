@@ -1,4 +1,4 @@
-// core::shortest_text: the shortest decimal that reads back as exactly the same value.
+// core::shortest_text: the shortest decimal that reads back as exactly the same value; fixed_text.
 #include "core/number_text.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +16,13 @@ TEST(NumberText, ShortestFormsOfFamiliarValues) {
   EXPECT_EQ(shortest_text(1e-10f), "1e-10");
   EXPECT_EQ(shortest_text(0.30000000000000004), "0.30000000000000004");  // not 0.3: a different double
   EXPECT_EQ(shortest_text(-2.0), "-2");
+}
+
+TEST(NumberText, FixedDecimalsRoundToNearest) {
+  EXPECT_EQ(fixed_text(12.345, 1), "12.3");
+  EXPECT_EQ(fixed_text(0.125, 2), "0.12");   // 0.125 is exact: ties to even
+  EXPECT_EQ(fixed_text(-0.04, 1), "-0.0");
+  EXPECT_EQ(fixed_text(1e300, 0).size(), 301u);  // every digit, none cut
 }
 
 TEST(NumberText, EveryValueReadsBackExactly) {

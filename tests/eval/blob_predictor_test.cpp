@@ -52,7 +52,7 @@ ModelFiles write_model_files(const std::string& bundle_path, const TempDir& dir,
   m.blob = dir.file(stem + ".rcb");
   std::ofstream(m.blob, std::ios::binary).write(reinterpret_cast<const char*>(bm.blob.data()), std::streamsize(bm.blob.size()));
   m.x = b.f32("x");
-  m.expected = infer::testing::from_btk(b.f32("eval.pred"));
+  m.expected = core::transpose_last_two(b.f32("eval.pred"));  // [B, T, K] -> [B, K, T]
   m.err = b.has_f32("err.eval.pred") ? double(b.f32_scalar("err.eval.pred")) : 0.0;
   return m;
 }

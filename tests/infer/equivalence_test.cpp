@@ -50,7 +50,7 @@ void expect_core_matches(const std::string& path, deploy::BatchNormStorage bn) {
   std::vector<float> y(size_t(batch) * info.nodes * info.t_out, -1.0f);
   ASSERT_EQ(rc_predict(blob.data(), blob.bytes, arena.data(), arena.bytes, x.data(), batch, y.data()), RC_OK);
 
-  const core::Tensor expected = testing::from_btk(b.f32("eval.pred"));
+  const core::Tensor expected = core::transpose_last_two(b.f32("eval.pred"));  // [B, T, K] -> [B, K, T]
   const double err = b.has_f32("err.eval.pred") ? double(b.f32_scalar("err.eval.pred")) : 0.0;
   EXPECT_TRUE(testing::within_oracle_rule(y.data(), expected, err)) << path << ": core vs the bundle's eval.pred";
 

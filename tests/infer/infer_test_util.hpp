@@ -61,16 +61,6 @@ inline std::vector<float> core_predict(const std::vector<unsigned char>& bytes, 
   return y;
 }
 
-// [B, T, K] (the reference's eval layout) -> [B, K, T].
-inline core::Tensor from_btk(const core::Tensor& t) {
-  const int64_t B = t.dim(0), T = t.dim(1), K = t.dim(2);
-  core::Tensor out({B, K, T});
-  for (int64_t b = 0; b < B; ++b)
-    for (int64_t k = 0; k < K; ++k)
-      for (int64_t s = 0; s < T; ++s) out[(b * K + k) * T + s] = t[(b * T + s) * K + k];
-  return out;
-}
-
 // The oracle's rule (compare_bundle.py): max|a - e| <= factor * err + rtol * max|e|.
 inline ::testing::AssertionResult within_oracle_rule(const float* actual, const core::Tensor& expected, double err,
                                                      double factor = 20.0, double rtol = 1e-6) {
