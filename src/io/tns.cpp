@@ -83,31 +83,24 @@ class Cursor {
     return {b, p_};
   }
 
-  // Number parsers. `what` describes the expected token for the error message; it is a
-  // callable so the hot value loop builds no strings unless something is wrong.
-  template <typename What>
-  int64_t integer(const What& what) {
+  // One token as a T (std::from_chars: a leading '+' is allowed, nothing after the number).
+  template <typename T, typename What>
+  T number(const What& what, const char* out_of_range) {
     auto [b, e] = token_lazy(what);
     const char* s = (b < e && *b == '+') ? b + 1 : b;
-    int64_t v = 0;
+    T v{};
     const auto r = std::from_chars(s, e, v);
-    if (r.ec == std::errc::result_out_of_range) error(describe(what) + " out of the int64 range: " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
+    if (r.ec == std::errc::result_out_of_range) error(describe(what) + out_of_range + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
     return v;
   }
 
+  // Number parsers. `what` describes the expected token for the error message; it is a
+  // callable so the hot value loop builds no strings unless something is wrong.
   template <typename What>
-  float real(const What& what) {
-    auto [b, e] = token_lazy(what);
-    const char* s = (b < e && *b == '+') ? b + 1 : b;
-    float v = 0.0f;
-    const auto r = std::from_chars(s, e, v);
-    if (r.ec == std::errc::result_out_of_range) {
-      error(describe(what) + " is outside the float32 range: " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
-    }
-    if (r.ec != std::errc() || r.ptr != e || s == e) error("expected " + describe(what) + ", found " + core::quote_untrusted(std::string_view(b, size_t(e - b))));
-    return v;
-  }
+  int64_t integer(const What& what) { return number<int64_t>(what, " out of the int64 range: "); }
+  template <typename What>
+  float real(const What& what) { return number<float>(what, " is outside the float32 range: "); }
 
   // Upper bound on the tokens left: each needs a character and a separator.
   int64_t max_tokens_left() const { return (end_ - p_ + 1) / 2; }

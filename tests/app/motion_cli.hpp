@@ -53,4 +53,13 @@ inline CliResult run_reschunk(const TempDir& dir, const std::vector<std::string>
   return r;
 }
 
+// `reschunk ARGS` refused the way bad input must be: exit status 2 and `fragment` in its message.
+inline ::testing::AssertionResult refused_with(const TempDir& dir, const std::vector<std::string>& args,
+                                               const std::string& fragment) {
+  const CliResult r = run_reschunk(dir, args);
+  if (r.status == 2 && r.output.find(fragment) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "status " << r.status << " (expected 2), message expected to hold '" << fragment
+                                       << "': " << r.output;
+}
+
 }  // namespace rc::testing

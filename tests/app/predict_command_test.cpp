@@ -104,9 +104,7 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   EXPECT_NE(r.output.find("deterministic path"), std::string::npos) << r.output;
 
   const std::string cmu = dir.write("cmu.txt", expmap_clip(60, 117));
-  r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", cmu});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("is not the H3.6M skeleton"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"predict", "--checkpoint", ckpt, "--input", cmu}, "is not the H3.6M skeleton"));
   // BVH out: the observed second (the 25 frames the model read) and the predicted second.
   r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", clip, "--out", dir.file("pred.bvh")});
   ASSERT_EQ(r.status, 0) << r.output;
@@ -168,15 +166,12 @@ TEST(PredictCommand, PredictsTheSecondAfterTheClip) {
   EXPECT_NE(page.find("{\"fps\":25.0,\"zero\":24,\"frames\":50,"), std::string::npos);
   EXPECT_NE(page.find("<figcaption>observed, then its last frame (no ground truth after the clip)</figcaption>"), std::string::npos);
   EXPECT_NE(page.find("<figcaption>prediction</figcaption>"), std::string::npos);
-  r = run_reschunk(dir, {"render", "--bvh", other, "--model", ckpt, "--out", dir.file("bad.svg")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("neither the H3.6M (32 joints) nor the CMU"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"render", "--bvh", other, "--model", ckpt, "--out", dir.file("bad.svg")},
+                           "neither the H3.6M (32 joints) nor the CMU"));
   EXPECT_FALSE(std::filesystem::exists(dir.file("bad.svg")));
 
   const std::string shrt = dir.write("short.txt", expmap_clip(40, 99));
-  r = run_reschunk(dir, {"predict", "--checkpoint", ckpt, "--input", shrt});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("needs at least 49 frames"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"predict", "--checkpoint", ckpt, "--input", shrt}, "needs at least 49 frames"));
 }
 
 // The one extension rule (core/file_extension.hpp) in export, inspect and predict: a capitalised
@@ -254,24 +249,18 @@ TEST(PredictCommand, BlobRunsTheInferenceCoreAndHoldOutScoresTheLastSecond) {
   EXPECT_NE(read_all(dir.file("head.svg")).find("last observed frame (no ground truth after the clip)"), std::string::npos);
 
   // Too short to hold a second out; neither format; a CMU blob for an H3.6M clip.
-  r = run_reschunk(dir, {"predict", "--checkpoint", blob, "--input", head, "--hold-out"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("head.txt: 70 frames at 50 Hz; --hold-out keeps the last 50 frames as ground truth"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"predict", "--checkpoint", blob, "--input", head, "--hold-out"},
+                           "head.txt: 70 frames at 50 Hz; --hold-out keeps the last 50 frames as ground truth"));
   const std::string junk = dir.write("junk.rcb", "RCBL");
-  r = run_reschunk(dir, {"predict", "--checkpoint", junk, "--input", clip});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("junk.rcb: neither a checkpoint"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"predict", "--checkpoint", junk, "--input", clip}, "junk.rcb: neither a checkpoint"));
   std::string bytes = read_all(blob);
   bytes[bytes.size() - 20] = static_cast<char>(bytes[bytes.size() - 20] ^ 1);
   const std::string corrupt = dir.write("corrupt.rcb", bytes);
-  r = run_reschunk(dir, {"predict", "--checkpoint", corrupt, "--input", clip});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("corrupt.rcb: the weights blob fails validation"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"predict", "--checkpoint", corrupt, "--input", clip},
+                           "corrupt.rcb: the weights blob fails validation"));
   const std::string shipped = source_dir() + "/docs/models/cmu.rcb";
   if (std::filesystem::exists(shipped)) {
-    r = run_reschunk(dir, {"predict", "--checkpoint", shipped, "--input", clip});
-    EXPECT_EQ(r.status, 2);
-    EXPECT_NE(r.output.find("is not the CMU skeleton"), std::string::npos) << r.output;
+    EXPECT_TRUE(refused_with(dir, {"predict", "--checkpoint", shipped, "--input", clip}, "is not the CMU skeleton"));
   }
 }
 
