@@ -91,15 +91,21 @@ TEST(EvaluatorRealData, ZeroVelocityMatchesIndependentNumpyTranscription) {
                    121.48680717394102}, 1e-6, "mpjpe eating");
 }
 
-TEST(EvaluatorRealData, CmuEulerBasketballMatchesNumpyTranscription) {
-  RC_REQUIRE_PATH(cmu_dir());
+// Zero velocity scored on one action of the data folder's dataset.
+EvalResult zero_velocity_on(motion::DatasetId dataset, Protocol protocol, Metric metric, const std::string& action) {
   ZeroVelocity zv;
   EvalConfig c;
-  c.dataset = motion::DatasetId::cmu;
-  c.metric = Metric::euler;
-  c.data_dir = cmu_dir();
-  c.actions = {"basketball"};
-  const EvalResult r = evaluate(c, zv);
+  c.dataset = dataset;
+  c.protocol = protocol;
+  c.metric = metric;
+  c.data_dir = dataset == motion::DatasetId::cmu ? cmu_dir() : h36m_dir();
+  c.actions = {action};
+  return evaluate(c, zv);
+}
+
+TEST(EvaluatorRealData, CmuEulerBasketballMatchesNumpyTranscription) {
+  RC_REQUIRE_PATH(cmu_dir());
+  const EvalResult r = zero_velocity_on(motion::DatasetId::cmu, Protocol::srnn8, Metric::euler, "basketball");
   ASSERT_EQ(r.actions.size(), 1u);
   expect_rel_near(r.values[0],
                   {0.48823551302504115, 0.8209868028333915, 1.4040737217225083, 1.6402010490516323, 2.0480458813368267,
@@ -108,13 +114,7 @@ TEST(EvaluatorRealData, CmuEulerBasketballMatchesNumpyTranscription) {
 
 TEST(EvaluatorRealData, RefAaAllWindowsWalkingMatchesNumpyTranscription) {
   RC_REQUIRE_PATH(h36m_dir());
-  ZeroVelocity zv;
-  EvalConfig c;
-  c.protocol = Protocol::all_windows;
-  c.metric = Metric::ref_aa;
-  c.data_dir = h36m_dir();
-  c.actions = {"walking"};
-  const EvalResult r = evaluate(c, zv);
+  const EvalResult r = zero_velocity_on(motion::DatasetId::h36m, Protocol::all_windows, Metric::ref_aa, "walking");
   ASSERT_EQ(r.windows, (std::vector<int64_t>{5225}));
   expect_rel_near(r.values[0],
                   {0.02288726087152779, 0.04259680590316348, 0.07516710256177304, 0.11892893042903727,

@@ -560,15 +560,20 @@ TEST(Bvh, PositionsCsv) {
 
 std::string bvh_dir() { return rc::testing::shared_dir() + "/data/bvh"; }
 
+// A file's hierarchy and motion header as MANIFEST.txt lists them.
+void expect_header(const BvhFile& f, size_t joints, size_t end_sites, int64_t channels, int64_t frames, double frame_time) {
+  EXPECT_EQ(f.joints.size(), joints);
+  EXPECT_EQ(f.end_sites.size(), end_sites);
+  EXPECT_EQ(f.channels_per_frame, channels);
+  EXPECT_EQ(f.frames, frames);
+  EXPECT_DOUBLE_EQ(f.frame_time, frame_time);
+}
+
 TEST(BvhReal, Cmu131Files) {
   const std::string p1 = bvh_dir() + "/131_01.bvh";
   RC_REQUIRE_PATH(p1);
   const BvhFile a = read_bvh(p1);
-  EXPECT_EQ(a.joints.size(), 31u);
-  EXPECT_EQ(a.end_sites.size(), 7u);
-  EXPECT_EQ(a.channels_per_frame, 96);
-  EXPECT_EQ(a.frames, 994);  // MANIFEST.txt
-  EXPECT_DOUBLE_EQ(a.frame_time, 0.0083333);
+  expect_header(a, 31, 7, 96, 994, 0.0083333);
   EXPECT_EQ(a.joints[0].name, "Hips");
   EXPECT_EQ(a.joints[0].channels,
             (std::vector<BvhChannel>{BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition, BvhChannel::Zrotation,
@@ -600,11 +605,7 @@ TEST(BvhReal, SampleFileSixChannelsEverywhere) {
   const std::string p = bvh_dir() + "/sample.bvh";
   RC_REQUIRE_PATH(p);
   const BvhFile s = read_bvh(p);
-  EXPECT_EQ(s.joints.size(), 19u);
-  EXPECT_EQ(s.end_sites.size(), 5u);
-  EXPECT_EQ(s.channels_per_frame, 114);
-  EXPECT_EQ(s.frames, 743);
-  EXPECT_DOUBLE_EQ(s.frame_time, 0.0333333);
+  expect_header(s, 19, 5, 114, 743, 0.0333333);
   EXPECT_EQ(s.joints[0].offset, (Vec3{-13.0721, 38.0325, 6.90851}));
   for (const BvhJoint& j : s.joints) EXPECT_EQ(j.channels.size(), 6u) << j.name;
   EXPECT_EQ(s.find("LHipJoint"), -1);
