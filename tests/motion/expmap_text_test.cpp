@@ -34,21 +34,28 @@ std::vector<std::string> lines_of(const std::string& path) {
   return out;
 }
 
+// The file read as `s` has the frame count MANIFEST.txt lists, `values` numbers per frame, and
+// its frames `checked` hold the numbers of their lines, parsed independently.
+void expect_as_its_lines(const ExpmapSequence& s, const std::string& path, int64_t values, int64_t frames,
+                         std::initializer_list<int64_t> checked) {
+  EXPECT_EQ(s.values_per_frame, values);
+  const std::vector<std::string> lines = lines_of(path);
+  ASSERT_EQ(s.frames, frames);
+  ASSERT_EQ(static_cast<int64_t>(lines.size()), frames);
+  for (int64_t f : checked) {
+    const std::vector<double> want = parse_line_independently(lines[static_cast<size_t>(f)]);
+    ASSERT_EQ(static_cast<int64_t>(want.size()), s.values_per_frame);
+    for (int64_t k = 0; k < s.values_per_frame; ++k) EXPECT_EQ(s.frame(f)[k], want[static_cast<size_t>(k)]) << f << "," << k;
+  }
+}
+
 TEST(ExpmapText, RealH36mFile) {
   const std::string path = rc::testing::data_dir() + "/h36m/S5/walking_1.txt";
   RC_REQUIRE_PATH(path);
   const ExpmapSequence s = read_expmap_text(path, 99);
-  EXPECT_EQ(s.frames, 3000);  // MANIFEST.txt
-  EXPECT_EQ(s.values_per_frame, 99);
+  expect_as_its_lines(s, path, 99, 3000, {0, 1, 1234, 2999});
   ASSERT_EQ(s.data.size(), 3000u * 99u);
   EXPECT_EQ(s.source, path);
-  const std::vector<std::string> lines = lines_of(path);
-  ASSERT_EQ(lines.size(), 3000u);
-  for (int64_t f : {int64_t{0}, int64_t{1}, int64_t{1234}, int64_t{2999}}) {
-    const std::vector<double> want = parse_line_independently(lines[static_cast<size_t>(f)]);
-    ASSERT_EQ(want.size(), 99u);
-    for (int k = 0; k < 99; ++k) EXPECT_EQ(s.frame(f)[k], want[static_cast<size_t>(k)]) << f << "," << k;
-  }
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(s.frame(0)[k], 0.0, 1e-7);  // docs/protocols.md §1.7: row 0 root = 0
   // 0 = take the first line's count.
   EXPECT_EQ(read_expmap_text(path, 0).values_per_frame, 99);
@@ -58,12 +65,7 @@ TEST(ExpmapText, RealH36mFile) {
 TEST(ExpmapText, RealCmuFile) {
   const std::string path = rc::testing::data_dir() + "/cmu/test/walking/walking_1.txt";
   RC_REQUIRE_PATH(path);
-  const ExpmapSequence s = read_expmap_text(path, 117);
-  EXPECT_EQ(s.frames, 359);  // MANIFEST.txt
-  EXPECT_EQ(s.values_per_frame, 117);
-  const std::vector<std::string> lines = lines_of(path);
-  const std::vector<double> want = parse_line_independently(lines[200]);
-  for (int k = 0; k < 117; ++k) EXPECT_EQ(s.frame(200)[k], want[static_cast<size_t>(k)]);
+  expect_as_its_lines(read_expmap_text(path, 117), path, 117, 359, {200});
 }
 
 TEST(ExpmapText, SmallFileExponentsAndCrlf) {
