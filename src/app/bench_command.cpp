@@ -17,9 +17,9 @@
 #include "app/flags.hpp"
 #include "core/error.hpp"
 #include "core/quote.hpp"
-#include "nn/exec.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::app {
 namespace {

@@ -3,7 +3,7 @@
 // Every kernel in src/kernels takes an `const Exec&` first. A default-constructed Exec runs every
 // loop serially on the caller and has no scratch (what the embedded core uses, with its own
 // scratch hook over the caller's arena). The training stack passes an Exec bound to its thread
-// pool (nn/exec.hpp). Kernels cut loops so that each output element is computed whole by one
+// pool (nn/pool_exec.hpp). Kernels cut loops so that each output element is computed whole by one
 // range, in one fixed order: results never depend on how `run` splits [0, n) or on the thread
 // count. Plain function pointers, no std::function: the layer needs no C++ runtime support.
 #pragma once
@@ -24,7 +24,7 @@ struct Exec {
   // Runs body(ctx, i, i + 1) once for every i in [0, n), handing the indices out one at a time to
   // whichever thread is free (GEMM tiles: a thread slowed down by other work takes fewer).
   // nullptr: GEMM runs its tiles serially on the caller. The work-sharing counter lives with the
-  // thread pool (nn/exec.cpp), so the kernel layer compiles no atomics.
+  // thread pool (nn/pool_exec.cpp), so the kernel layer compiles no atomics.
   void (*run_each)(void* self, int64_t n, RangeBody body, void* ctx) = nullptr;
   // Scratch owned by the calling thread: at least `floats` floats, 64-byte aligned, valid until
   // the same thread asks again. Needed by gemm (gemm_scratch_floats(m, n, k)); nullptr = none.

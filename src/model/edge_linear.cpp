@@ -9,7 +9,7 @@
 #include "kernels/activations.hpp"
 #include "kernels/linear.hpp"
 #include "kernels/message_passing.hpp"
-#include "nn/exec.hpp"
+#include "nn/pool_exec.hpp"
 #include "nn/scratch.hpp"
 
 namespace rc::model {

@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "kernels/dropout_mask.hpp"
 #include "kernels/edge_sampling.hpp"
-#include "nn/exec.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::model {
 

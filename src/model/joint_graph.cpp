@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "nn/exec.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::model {
 

@@ -11,7 +11,7 @@
 #include "core/thread_pool.hpp"
 #include "infer/forward.hpp"
 #include "infer/plan.hpp"
-#include "nn/exec.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::model {
 namespace {

@@ -10,8 +10,8 @@
 #include <utility>
 
 #include "kernels/batch_norm.hpp"
-#include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/pool_exec.hpp"
 #include "nn/scratch.hpp"
 
 namespace rc::nn {

@@ -9,7 +9,7 @@
 #include "core/error.hpp"
 #include "kernels/activations.hpp"
 #include "kernels/dropout_mask.hpp"
-#include "nn/exec.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::nn {
 ad::Var add(const ad::Var& a, const ad::Var& b) {

@@ -11,8 +11,8 @@
 #include "kernels/gc_layer.hpp"
 #include "kernels/graph_conv.hpp"
 #include "nn/elementwise.hpp"
-#include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/pool_exec.hpp"
 #include "nn/scratch.hpp"
 
 namespace rc::nn {

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "kernels/graph_conv.hpp"
-#include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/pool_exec.hpp"
 #include "nn/scratch.hpp"
 
 namespace rc::nn {

@@ -6,8 +6,8 @@
 #include "kernels/activations.hpp"
 #include "kernels/linear.hpp"
 #include "nn/elementwise.hpp"
-#include "nn/exec.hpp"
 #include "nn/op_util.hpp"
+#include "nn/pool_exec.hpp"
 #include "nn/scratch.hpp"
 
 namespace rc::nn {

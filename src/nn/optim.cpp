@@ -8,7 +8,7 @@
 
 #include "core/error.hpp"
 #include "kernels/adam.hpp"
-#include "nn/exec.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::nn {
 

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "kernels/gemm.hpp"
-#include "kernels/gemm_micro.hpp"
-#include "nn/exec.hpp"
 #include "core/rng.hpp"
 #include "core/thread_pool.hpp"
+#include "kernels/gemm.hpp"
+#include "kernels/gemm_micro.hpp"
+#include "nn/pool_exec.hpp"
 
 namespace rc::core {
 namespace {

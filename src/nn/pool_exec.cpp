@@ -1,5 +1,5 @@
-// The pool-backed kernel Exec and the checked GEMM (see exec.hpp).
-#include "nn/exec.hpp"
+// The pool-backed kernel Exec and the checked GEMM (see pool_exec.hpp).
+#include "nn/pool_exec.hpp"
 
 #include <atomic>
 #include <string>
