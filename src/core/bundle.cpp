@@ -127,9 +127,15 @@ const Tensor& state_f32(const Bundle& b, const std::string& name, const Shape& w
   if (t.shape() != want)
     fail(b.source + ": state entry " + quote_untrusted(name, 80) + " has shape " + shape_str(t.shape()) + ", " + user + " needs " +
          shape_str(want));
-  for (int64_t i = 0; i < t.numel(); ++i)
-    if (!std::isfinite(t[i])) fail(b.source + ": state entry " + quote_untrusted(name, 80) + " holds a non-finite value");
+  require_finite_state(b.source, name, t);
   return t;
+}
+
+void require_finite_state(const std::string& source, const std::string& name, const Tensor& t) {
+  for (int64_t i = 0; i < t.numel(); ++i)
+    if (!std::isfinite(t[i]))
+      fail(source + ": state entry " + quote_untrusted(name, 80) + " holds " + (std::isnan(t[i]) ? "NaN" : t[i] > 0 ? "+inf" : "-inf") +
+           " at element " + std::to_string(i) + " (of " + shape_str(t.shape()) + "); a model's weights and buffers must be finite");
 }
 
 }  // namespace rc::core

@@ -73,8 +73,13 @@ class Bundle {
 // these, so a bad state dict is refused in one wording wherever it is used. `user` names what
 // needs the entry ("the model", "the blob"). rc::Error "<source>: state entry 'name' is missing
 // (needed for <user>)"; state_f32 also requires a float32 tensor of shape `want` ("... has shape
-// [a], <user> needs [b]") holding only finite values ("... holds a non-finite value").
+// [a], <user> needs [b]") holding only finite values (require_finite_state).
 void require_state_entry(const Bundle& b, const std::string& name, const std::string& user);
 const Tensor& state_f32(const Bundle& b, const std::string& name, const Shape& want, const std::string& user);
+// A crafted or damaged file can hold NaN or infinite weights behind a valid checksum; a model
+// built from them predicts NaN for every input. rc::Error naming the first bad element:
+// "<source>: state entry 'name' holds NaN at element 3 (of [504]); a model's weights and buffers
+// must be finite".
+void require_finite_state(const std::string& source, const std::string& name, const Tensor& t);
 
 }  // namespace rc::core

@@ -1,7 +1,6 @@
 // Model part of checkpoints: config text + reference-named state dict (see checkpoint.hpp).
 #include "run/checkpoint.hpp"
 
-#include <cmath>
 #include <set>
 
 #include "core/error.hpp"
@@ -36,20 +35,6 @@ core::Bundle model_to_bundle(const model::ResChunk& model) {
   return b;
 }
 
-namespace {
-
-// A crafted or damaged checkpoint can hold NaN or infinite weights behind a valid CRC; the model
-// built from them would predict NaN for every input. Refused here, naming the file, the entry
-// and the first bad element, before anything is computed with them.
-void require_finite(const std::string& source, const std::string& name, const core::Tensor& t) {
-  for (int64_t i = 0; i < t.numel(); ++i)
-    if (!std::isfinite(t[i]))
-      rc::fail(source + ": state entry " + core::quote_untrusted(name, 80) + " holds " + (std::isnan(t[i]) ? "NaN" : t[i] > 0 ? "+inf" : "-inf") +
-               " at element " + std::to_string(i) + " (of " + core::shape_str(t.shape()) + "); a model's weights and buffers must be finite");
-}
-
-}  // namespace
-
 void load_model_state(const core::Bundle& file, model::ResChunk& model) {
   const auto names = model.state_names();
   const std::set<std::string> expected(names.begin(), names.end());
@@ -63,7 +48,8 @@ void load_model_state(const core::Bundle& file, model::ResChunk& model) {
                model.config().summary() + ")");
     const core::EntryType t = file.type(entry);
     if (t == core::EntryType::F32) {
-      require_finite(file.source, name, file.f32(entry));
+      // Refused here, before the model's own load_state check, so the message has no prefix.
+      core::require_finite_state(file.source, name, file.f32(entry));
       state.set(name, file.f32(entry));
     } else if (t == core::EntryType::I64) state.set(name, file.i64(entry));
     else rc::fail(file.source + ": checkpoint entry " + core::quote_untrusted(entry, 80) + " is " + core::entry_type_name(t) + ", expected f32 or i64");

@@ -57,7 +57,11 @@ TEST(Bundle, StateEntriesAreCheckedInOneWording) {
             "state.tns: state entry 'v' is missing (needed for the blob)");
   EXPECT_EQ(error_of([&] { state_f32(b, "w", Shape{3, 2}, "the model"); }),
             "state.tns: state entry 'w' has shape [2, 3], the model needs [3, 2]");
-  EXPECT_EQ(error_of([&] { state_f32(b, "bad", Shape{2}, "the model"); }), "state.tns: state entry 'bad' holds a non-finite value");
+  EXPECT_EQ(error_of([&] { state_f32(b, "bad", Shape{2}, "the model"); }),
+            "state.tns: state entry 'bad' holds NaN at element 1 (of [2]); a model's weights and buffers must be finite");
+  b.set("big", Tensor(Shape{1, 2}, std::vector<float>{-std::numeric_limits<float>::infinity(), 0.0f}));
+  EXPECT_NE(error_of([&] { state_f32(b, "big", Shape{1, 2}, "the blob"); }).find("'big' holds -inf at element 0 (of [1, 2])"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { state_f32(b, "steps", Shape{}, "the model"); }).find("entry 'steps' is i64, expected f32"),
             std::string::npos);
   EXPECT_EQ(error_of([&] { require_state_entry(b, "steps", "the model"); }), "");

@@ -81,7 +81,7 @@ TEST(BlobWriter, RefusesMissingMisshapenAndNonFiniteEntries) {
     core::Tensor t = st.f32("start_gcn.gcn.att");
     t[4] = std::numeric_limits<float>::quiet_NaN();
     st.set("start_gcn.gcn.att", t);
-    EXPECT_NE(error_of(s.cfg, st).find("'start_gcn.gcn.att' holds a non-finite value"), std::string::npos);
+    EXPECT_NE(error_of(s.cfg, st).find("'start_gcn.gcn.att' holds NaN at element 4 (of ["), std::string::npos);
   }
 }
 
