@@ -63,21 +63,8 @@ struct Problem {
   }
 
   GemmArgs args(std::vector<float>& c) const {
-    GemmArgs g;
-    g.trans_a = ta;
-    g.trans_b = tb;
-    g.m = m;
-    g.n = n;
-    g.k = k;
-    g.alpha = alpha;
-    g.a = a.data();
-    g.lda = lda;
-    g.b = b.data();
-    g.ldb = ldb;
-    g.beta = beta;
-    g.c = c.data();
-    g.ldc = ldc;
-    return g;
+    return {.trans_a = ta, .trans_b = tb, .m = m, .n = n, .k = k, .alpha = alpha, .a = a.data(), .lda = lda,
+            .b = b.data(), .ldb = ldb, .beta = beta, .c = c.data(), .ldc = ldc};
   }
   float a_at(int64_t i, int64_t p) const { return ta ? a[static_cast<size_t>(p * lda + i)] : a[static_cast<size_t>(i * lda + p)]; }
   float b_at(int64_t p, int64_t j) const { return tb ? b[static_cast<size_t>(j * ldb + p)] : b[static_cast<size_t>(p * ldb + j)]; }
@@ -119,16 +106,8 @@ void run_against_naive(const Problem& pr) {
 TEST(Gemm, NaiveMatchesHandComputedProduct) {
   // [[1,2],[3,4]] x [[5,6],[7,8]] = [[19,22],[43,50]]; then alpha=2, beta=0.5 on C=1.
   std::vector<float> a = {1, 2, 3, 4}, b = {5, 6, 7, 8}, c = {1, 1, 1, 1};
-  GemmArgs g;
-  g.m = g.n = g.k = 2;
-  g.a = a.data();
-  g.lda = 2;
-  g.b = b.data();
-  g.ldb = 2;
-  g.c = c.data();
-  g.ldc = 2;
-  g.alpha = 2.0f;
-  g.beta = 0.5f;
+  GemmArgs g{.m = 2, .n = 2, .k = 2, .alpha = 2.0f, .a = a.data(), .lda = 2, .b = b.data(), .ldb = 2, .beta = 0.5f, .c = c.data(),
+             .ldc = 2};
   gemm_naive(g);
   EXPECT_EQ(c, (std::vector<float>{38.5f, 44.5f, 86.5f, 100.5f}));
   c = {1, 1, 1, 1};
@@ -249,16 +228,7 @@ TEST(Gemm, BatchedMatchesPerItemNaiveAndIsThreadInvariant) {
     for (auto& v : a) v = rng.uniform() - 0.5f;
     for (auto& v : b) v = rng.uniform() - 0.5f;
     for (auto& v : c0) v = rng.uniform() - 0.5f;
-    GemmArgs g;
-    g.m = m;
-    g.n = n;
-    g.k = k;
-    g.a = a.data();
-    g.lda = k;
-    g.b = b.data();
-    g.ldb = n;
-    g.ldc = n;
-    g.beta = 0.5f;
+    GemmArgs g{.m = m, .n = n, .k = k, .a = a.data(), .lda = k, .b = b.data(), .ldb = n, .beta = 0.5f, .ldc = n};
     std::vector<float> ref;
     for (const int t : {1, 2, 3, 7}) {
       set_num_threads(t);
@@ -391,16 +361,7 @@ TEST(Gemm, WideProductEqualsBatchedProductPerColumnBlock) {
 
 TEST(Gemm, RejectsBadArguments) {
   std::vector<float> a(6), b(6), c(4);
-  GemmArgs g;
-  g.m = 2;
-  g.n = 2;
-  g.k = 3;
-  g.a = a.data();
-  g.lda = 3;
-  g.b = b.data();
-  g.ldb = 2;
-  g.c = c.data();
-  g.ldc = 2;
+  GemmArgs g{.m = 2, .n = 2, .k = 3, .a = a.data(), .lda = 3, .b = b.data(), .ldb = 2, .c = c.data(), .ldc = 2};
   gemm(g);   // valid
   GemmArgs bad = g;
   bad.lda = 2;
