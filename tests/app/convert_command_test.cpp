@@ -38,9 +38,7 @@ TEST(ConvertCommand, ExpmapTextToCsvAndBackIsLossless) {
   r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("x.dat"), "--to", "csv"});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(read_csv_motion(t.file("x.dat")).columns.size(), 99u);
-  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("y.txt"), "--to", "json"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("expmap or csv"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", in, "--out", t.file("y.txt"), "--to", "json"}, "expmap or csv"));
   EXPECT_FALSE(std::filesystem::exists(t.file("y.txt")));
 }
 
@@ -81,17 +79,13 @@ TEST(ConvertCommand, OutputFormatFollowsTheExtension) {
   }
   // Unsupported combinations: an extension that names another format than --to, an unknown
   // extension without --to, a CSV of unknown joint names (no bones) to BVH. No file is left.
-  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("x.bvh"), "--to", "expmap"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--to expmap but --out"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", in, "--out", t.file("x.bvh"), "--to", "expmap"},
+                                        "--to expmap but --out"));
   EXPECT_FALSE(std::filesystem::exists(t.file("x.bvh")));
-  r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("x.motion")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("cannot tell the output format"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", in, "--out", t.file("x.motion")},
+                                        "cannot tell the output format"));
   const std::string csv = t.write("u.csv", "root_x,root_y,root_z,a_rx,a_ry,a_rz,b_rx,b_ry,b_rz\n1,2,3,0,0,0,0,0,0\n");
-  r = rc::testing::run_reschunk(t, {"convert", "--in", csv, "--out", t.file("u.bvh")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("2 roots"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", csv, "--out", t.file("u.bvh")}, "2 roots"));
   EXPECT_FALSE(std::filesystem::exists(t.file("u.bvh")));
   // A CSV clip of the H3.6M skeleton becomes the same BVH as its expmap text.
   r = rc::testing::run_reschunk(t, {"convert", "--in", in, "--out", t.file("clip.csv")});
@@ -167,9 +161,7 @@ TEST(InspectCommand, SummarisesEachFormat) {
   // sample.bvh's position channels repeat the OFFSETs except the root's: only Hips moves.
   EXPECT_NE(r.output.find("joints whose position channels vary: Hips\n"), std::string::npos) << r.output;
   const std::string bad = t.write("b.txt", "1,2\n1,x\n");
-  r = rc::testing::run_reschunk(t, {"inspect", bad});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(bad + ":2"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"inspect", bad}, bad + ":2"));
   r = rc::testing::run_reschunk(t, {"inspect", t.file("c.xyz")});
   EXPECT_EQ(r.status, 2);
 }
@@ -218,9 +210,8 @@ TEST(InspectCommand, PredictedTextStatesItsRate) {
   EXPECT_NE(r.output.find("frame rate: 25 Hz (stated in the file), duration 1 s"), std::string::npos) << r.output;
   r = rc::testing::run_reschunk(t, {"convert", "--in", out, "--out", t.file("p.bvh")});
   EXPECT_NE(r.output.find("at 25 Hz"), std::string::npos) << r.output;
-  r = rc::testing::run_reschunk(t, {"convert", "--in", out, "--fps", "50", "--out", t.file("q.bvh")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--fps 50 but the file states 25 Hz"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", out, "--fps", "50", "--out", t.file("q.bvh")},
+                                        "--fps 50 but the file states 25 Hz"));
 }
 
 // CSV written by predict and convert states its rate in a first '# frame rate' line, and inspect,
@@ -250,9 +241,8 @@ TEST(InspectCommand, WrittenCsvStatesItsRate) {
   r = rc::testing::run_reschunk(t, {"convert", "--in", conv, "--out", t.file("c.bvh")});
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find(" at 25 Hz"), std::string::npos) << r.output;
-  r = rc::testing::run_reschunk(t, {"convert", "--in", conv, "--fps", "50", "--out", t.file("d.bvh")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--fps 50 but the file states 25 Hz"), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", conv, "--fps", "50", "--out", t.file("d.bvh")},
+                                        "--fps 50 but the file states 25 Hz"));
 
   // Without the line: the file reads as before, at the assumed 50 Hz.
   const std::string written = rc::testing::read_all(conv);
@@ -270,16 +260,10 @@ TEST(InspectCommand, WrittenCsvStatesItsRate) {
   // A malformed rate line: every reader refuses it, naming file and line, and writes nothing.
   const std::string bad = t.write("bad.csv", "# written by hand\n# frame rate: 25\n" + body);
   const std::string want = bad + ":2: header '# frame rate: 25', expected '# frame rate: R Hz' with R a finite number > 0";
-  r = rc::testing::run_reschunk(t, {"inspect", bad});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
-  r = rc::testing::run_reschunk(t, {"convert", "--in", bad, "--out", t.file("b.bvh")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"inspect", bad}, want));
+  EXPECT_TRUE(rc::testing::refused_with(t, {"convert", "--in", bad, "--out", t.file("b.bvh")}, want));
   EXPECT_FALSE(std::filesystem::exists(t.file("b.bvh")));
-  r = rc::testing::run_reschunk(t, {"predict", "--checkpoint", model, "--input", bad, "--out", t.file("b.csv")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(want), std::string::npos) << r.output;
+  EXPECT_TRUE(rc::testing::refused_with(t, {"predict", "--checkpoint", model, "--input", bad, "--out", t.file("b.csv")}, want));
   EXPECT_FALSE(std::filesystem::exists(t.file("b.csv")));
 }
 

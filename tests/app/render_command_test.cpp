@@ -35,13 +35,10 @@ TEST(RenderCommand, BvhClipOfAnySkeletonAndFigureFormats) {
   EXPECT_NE(svg.find("-480 ms"), std::string::npos);
   EXPECT_NE(svg.find("sample.bvh: the last frames of the clip (743 frames at"), std::string::npos);
   // Refusals leave no file.
-  r = run_reschunk(t, {"render", "--bvh", in, "--out", t.file("bad.svg"), "--every-ms", "50"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("multiple of 40"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(t, {"render", "--bvh", in, "--out", t.file("bad.svg"), "--every-ms", "50"}, "multiple of 40"));
   const std::string broken = t.write("broken.bvh", "HIERARCHY\nROOT A\n{\n OFFSET 0 0\n}\n");
-  r = run_reschunk(t, {"render", "--bvh", broken, "--out", t.file("bad.svg")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(broken + ":5:1: expected a finite number (OFFSET component), found '}'"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(t, {"render", "--bvh", broken, "--out", t.file("bad.svg")},
+                           broken + ":5:1: expected a finite number (OFFSET component), found '}'"));
   EXPECT_FALSE(std::filesystem::exists(t.file("bad.svg")));
   // The animated page plays every frame of the clip at its rate.
   r = run_reschunk(t, {"render", "--bvh", in, "--out", t.file("s.html")});

@@ -27,9 +27,7 @@ TEST(TrainCommand, TrainsResumesAndRefuses) {
     EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
   EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 3);
 
-  r = run_reschunk(dir, {"train", "--config", cfg, "--out", run, "--batch", "8", "--max-steps", "3"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("pass --resume"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"train", "--config", cfg, "--out", run, "--batch", "8", "--max-steps", "3"}, "pass --resume"));
 
   r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "5", "--threads", "2"});
   ASSERT_EQ(r.status, 0) << r.output;
@@ -39,9 +37,7 @@ TEST(TrainCommand, TrainsResumesAndRefuses) {
   for (const auto& row : train::read_log(run + "/log.csv")) train_rows += row.kind == "train";
   EXPECT_EQ(train_rows, 5);
 
-  r = run_reschunk(dir, {"train", "--out", run, "--resume", "--seed", "9"});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("another configuration"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"train", "--out", run, "--resume", "--seed", "9"}, "another configuration"));
 
   // The learning rate may change on resume: one stage of a step schedule.
   r = run_reschunk(dir, {"train", "--out", run, "--resume", "--max-steps", "6", "--lr", "1e-4"});
@@ -50,9 +46,8 @@ TEST(TrainCommand, TrainsResumesAndRefuses) {
   EXPECT_EQ(io::read_checkpoint_file(run + "/last.ckpt").i64_scalar("progress/step"), 6);
 
   const std::string bad = dir.write("bad.cfg", "dataset = synthetic\nhidden = wide\n");
-  r = run_reschunk(dir, {"train", "--config", bad, "--out", dir.file("run2")});
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("bad.cfg:2: key 'hidden': expected an integer"), std::string::npos) << r.output;
+  EXPECT_TRUE(refused_with(dir, {"train", "--config", bad, "--out", dir.file("run2")},
+                           "bad.cfg:2: key 'hidden': expected an integer"));
 }
 
 }  // namespace
