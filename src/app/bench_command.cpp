@@ -75,7 +75,6 @@ int bench_gemm(const Args& args) {
   if (!flags.parse(args)) return 0;
   const int64_t reps = flags.integer("reps");
   if (reps < 1 || reps > 100000) fail("--reps must be in [1, 100000], got " + std::to_string(reps));
-  apply_thread_flag(flags);
   const int many = core::num_threads();
 
   std::vector<int> thread_counts = {1};

@@ -69,7 +69,6 @@ int bench_train(const Args& args) {
   Flags f("bench train");
   declare_common(f, "5");
   if (!f.parse(args)) return 0;
-  apply_thread_flag(f);
   keep_freed_memory();
   const int64_t B = f.has("batch") ? f.integer("batch", 2, model::kMaxBatch) : 128;
   const int64_t reps = f.integer("reps", 1, 100000), warmup = f.integer("warmup", 0, 100000);
@@ -108,7 +107,6 @@ int bench_infer(const Args& args) {
   f.add("batchnorm", "core engine: fold (the blob stores BatchNorm as scale and shift, export's default) or keep "
                      "(running statistics, version-1 blob)", "fold");
   if (!f.parse(args)) return 0;
-  apply_thread_flag(f);
   keep_freed_memory();
   const int64_t B = f.has("batch") ? f.integer("batch", 1, model::kMaxBatch) : 1;
   const int64_t reps = f.integer("reps", 1, 100000), warmup = f.integer("warmup", 0, 100000);

@@ -24,7 +24,6 @@ int cmd_crosscheck(const Args& args) {
   add_thread_flag(f);
   f.add_bool("composite", "run the GC layers as separate ops instead of the fused kernel");
   if (!f.parse(args)) return 0;
-  apply_thread_flag(f);
   const nn::LayerPath path = f.flag("composite") ? nn::LayerPath::Composite : nn::LayerPath::Fused;
   const core::Bundle expected = io::read_tns(f.str("bundle"));
   core::Bundle results = crosscheck::compute_bundle_results(expected, path);

@@ -69,7 +69,6 @@ int cmd_demo(const Args& args) {
   flags.add("seed", "seed (default 1)");
   add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
-  apply_thread_flag(flags);
   run::RunConfig cfg = demo_config();
   if (flags.has("config")) run::apply_config_file(flags.str("config"), cfg);
   if (flags.has("steps")) cfg.train.max_steps = flags.integer("steps");

@@ -49,7 +49,6 @@ int cmd_eval(const Args& args) {
   flags.add_output("json", "write the results as JSON to this file", "");
   add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
-  apply_thread_flag(flags);
 
   const auto t0 = std::chrono::steady_clock::now();
   const motion::DatasetId dataset = motion::parse_dataset(flags.str("dataset"), "--dataset");

@@ -84,6 +84,23 @@ void Flags::add_positional(const std::string& name, const std::string& help, boo
   positional_help_[name] = help;
 }
 
+namespace {
+
+// --threads (see add_thread_flag).
+void apply_thread_flag(const Flags& flags) {
+  if (flags.has("threads")) {
+    const int64_t n = flags.integer("threads");
+    if (n < 1 || n > core::kMaxThreads) {
+      fail("--threads must be between 1 and " + std::to_string(core::kMaxThreads) + ", got " + std::to_string(n));
+    }
+    core::set_num_threads(static_cast<int>(n));
+  } else {
+    core::set_num_threads(default_thread_count());
+  }
+}
+
+}  // namespace
+
 bool Flags::parse(const std::vector<std::string>& args) {
   size_t next_positional = 0;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -141,6 +158,7 @@ bool Flags::parse(const std::vector<std::string>& args) {
       fail("--" + name + " " + e.what());
     }
   }
+  if (specs_.count("threads")) apply_thread_flag(*this);
   return true;
 }
 
@@ -214,16 +232,5 @@ void add_thread_flag(Flags& flags, const std::string& what) {
   flags.add("threads", what + " (default: RESCHUNK_THREADS or all cores); computed values do not depend on it");
 }
 
-void apply_thread_flag(const Flags& flags) {
-  if (flags.has("threads")) {
-    const int64_t n = flags.integer("threads");
-    if (n < 1 || n > core::kMaxThreads) {
-      fail("--threads must be between 1 and " + std::to_string(core::kMaxThreads) + ", got " + std::to_string(n));
-    }
-    core::set_num_threads(static_cast<int>(n));
-  } else {
-    core::set_num_threads(default_thread_count());
-  }
-}
 
 }  // namespace rc::app

@@ -66,9 +66,9 @@ class Flags {
 // RESCHUNK_THREADS if set (rc::Error on a bad value), else the hardware thread count.
 int default_thread_count();
 // Declares --threads, the same text in every command; `what` names the threads ("worker threads").
+// Flags::parse() of a command that declared it then sets the library's thread count
+// (core::set_num_threads) from --threads if given, else default_thread_count(), after every other
+// flag check and before the command works.
 void add_thread_flag(Flags& flags, const std::string& what = "worker threads");
-// Sets the library's thread count (core::set_num_threads) from --threads if given, else
-// default_thread_count(). Every command that computes calls it once before working.
-void apply_thread_flag(const Flags& flags);
 
 }  // namespace rc::app

@@ -101,7 +101,6 @@ int cmd_predict(const Args& args) {
   flags.add_bool("deterministic", "checkpoint: skip the encoder / Gumbel noise / grouping (same pred_1, faster); a blob always runs "
                                   "the trunk only");
   if (!flags.parse(args)) return 0;
-  apply_thread_flag(flags);
   const std::string ckpt_path = flags.str("checkpoint"), in_path = flags.str("input");
   const std::string out_path = flags.str("out"), figure_path = flags.str("figure");
   const MotionFormat out_format = out_path.empty() ? MotionFormat::csv : motion_output_format(out_path, "", false);

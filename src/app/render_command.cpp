@@ -121,7 +121,6 @@ int cmd_render(const Args& args) {
   flags.add_output("out", "output file: .svg (still figure) or .html (animated page playing every frame)");
   add_thread_flag(flags);
   if (!flags.parse(args)) return 0;
-  apply_thread_flag(flags);
   const std::string out = flags.str("out");
   const FigureFormat format = figure_format(out, "--out");
   if (flags.has("bvh")) {

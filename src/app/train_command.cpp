@@ -85,7 +85,6 @@ int cmd_train(const Args& args) {
   add_thread_flag(flags);
   flags.add_bool("resume", "continue RUN_DIR/last.ckpt (same configuration; run-length flags may change)");
   if (!flags.parse(args)) return 0;
-  apply_thread_flag(flags);
   const std::string run_dir = flags.str("out");
   const bool resume = flags.flag("resume");
   // Before anything is read or built: the run folder must be a folder (or not exist yet).
