@@ -42,20 +42,32 @@ def fail(msg):
     sys.exit("rcblob: " + msg)
 
 
-def tensor_name(n, layer, role, folded=False):
+def stack_blocks(count, n, roles):
+    """GC blocks per stack S from the tensor count R (2S (n + 1) + 1) + 3, or None."""
+    if count < 3 or (count - 3) % roles:
+        return None
+    hidden_layers = (count - 3) // roles
+    if hidden_layers < 1 or (hidden_layers - 1) % (2 * (n + 1)):
+        return None
+    s = (hidden_layers - 1) // (2 * (n + 1))
+    return s if 1 <= s <= 256 else None
+
+
+def tensor_name(n, s, layer, role, folded=False):
     gc = ["weight", "att", "bias"]
     bn = ["scale", "shift"] if folded else ["weight", "bias", "running_mean", "running_var"]
     is_bn = role >= 3
+    per_stack = 2 * s
     if layer == 0:
         mod = "start_gcn.bn1d." if is_bn else "start_gcn.gcn."
-    elif layer == 6 * n + 7:
-        mod = "end_gcn_1.3.gcn."
-    elif layer >= 1 + 6 * n:
-        i = layer - 1 - 6 * n
+    elif layer == per_stack * (n + 1) + 1:
+        mod = "end_gcn_1.%d.gcn." % s
+    elif layer >= 1 + per_stack * n:
+        i = layer - 1 - per_stack * n
         mod = "end_gcn_1.%d.%s%d." % (i // 2, "bn" if is_bn else "gc", i % 2 + 1)
     else:
-        i = (layer - 1) % 6
-        mod = "gc_block_%d.%d.%s%d." % ((layer - 1) // 6 + 1, i // 2, "bn" if is_bn else "gc", i % 2 + 1)
+        i = (layer - 1) % per_stack
+        mod = "gc_block_%d.%d.%s%d." % ((layer - 1) // per_stack + 1, i // 2, "bn" if is_bn else "gc", i % 2 + 1)
     return mod + (bn[role - 3] if is_bn else gc[role])
 
 
@@ -83,11 +95,12 @@ def read_blob(data):
     if n < 1 or n > t_out:
         fail("inconsistent header: %d chunks for t_out %d" % (n, t_out))
     lengths = list(struct.unpack_from("<%dI" % n, data, 80))
-    if nodes != 3 * joints or sum(lengths) != t_out or count != roles * (6 * n + 7) + 3:
-        fail("inconsistent header (nodes, chunk lengths or tensor count %d; expected %d)"
-             % (count, roles * (6 * n + 7) + 3))
+    s = stack_blocks(count, n, roles)
+    if nodes != 3 * joints or sum(lengths) != t_out or s is None:
+        fail("inconsistent header (nodes, chunk lengths or tensor count %d: not %d (2S (n + 1) + 1) + 3"
+             " for n = %d and S GC blocks per stack in 1..256)" % (count, roles, n))
     cfg = dict(version=version, joints=joints, nodes=nodes, t_in=t_in, t_out=t_out, hidden=hidden,
-               n_chunks=n, pono=bool(flags & 1), chunk_level=bool(flags & 2),
+               n_chunks=n, stack_blocks=s, pono=bool(flags & 1), chunk_level=bool(flags & 2),
                batchnorm_folded=folded, bn_eps=bn_eps, pono_eps=pono_eps, chunk_lengths=lengths)
     tensors = []
     for i in range(count):
@@ -96,7 +109,7 @@ def read_blob(data):
             fail("bad directory entry %d" % i)
         vals = struct.unpack_from("<%df" % (d0 * d1), data, off)
         shape = [d0, d1] if role in (0, 1) else [d0]
-        tensors.append((tensor_name(n, layer, role, folded), shape, vals))
+        tensors.append((tensor_name(n, s, layer, role, folded), shape, vals))
     return cfg, tensors
 
 
@@ -107,7 +120,7 @@ def fold_blob(data, cfg, tensors):
     if cfg["batchnorm_folded"]:
         fail("the blob is already folded")
     n = cfg["n_chunks"]
-    layers = 6 * n + 8
+    layers = 2 * cfg["stack_blocks"] * (n + 1) + 2
     eps = cfg["bn_eps"]
     f32 = lambda v: struct.unpack("<f", struct.pack("<f", v))[0]
     out_tensors = []   # (layer, role, d0, d1, values)

@@ -118,6 +118,7 @@ bool config_of(const BlobView& v, rc::model::Config* cfg) {
   c.encoder_hidden = c.encoder_mlp_hidden = 1;
   c.encoder_mlp_num_layers = 2;
   c.n_groups = 1;
+  c.stack_blocks = int(v.stack_blocks);
   c.use_pono = (v.flags & kFlagPono) != 0;
   if (v.flags & kFlagChunkLevel) c.residual_mode = rc::model::ResidualMode::ChunkLevel;
   constexpr double kFloatMax = std::numeric_limits<float>::max();
@@ -138,7 +139,7 @@ bool config_of(const BlobView& v, rc::model::Config* cfg) {
 rc::core::Bundle state_of(const BlobView& v) {
   rc::core::Bundle state;
   state.source = "fuzz.rcb";
-  const uint32_t layers = layer_count(v.n_chunks);
+  const uint32_t layers = layer_count(v.layout());
   for (uint32_t layer = 0; layer < layers; ++layer)
     for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const uint32_t d0 = v.tensor_dim(layer, role, 0), d1 = v.tensor_dim(layer, role, 1);
@@ -146,7 +147,7 @@ rc::core::Bundle state_of(const BlobView& v) {
       rc::core::Tensor t(matrix ? rc::core::Shape{d0, d1} : rc::core::Shape{d0});
       const unsigned char* src = v.base + v.tensor_offset(layer, role);
       for (int64_t i = 0; i < t.numel(); ++i) t[i] = std::bit_cast<float>(load_u32(src + 4 * i));
-      state.set(rc::deploy::blob_tensor_name(v.n_chunks, layer, role), std::move(t));
+      state.set(rc::deploy::blob_tensor_name(v.layout(), layer, role), std::move(t));
     }
   return state;
 }
@@ -166,17 +167,17 @@ void check_round_trip(const BlobView& v, const rc_info& info, int batch, const s
   if (parse_blob(w.data(), w.bytes, &u) != RC_OK) rc::fuzz::finding("make_blob wrote a blob the reader refuses");
   // The writer writes an unfolded blob as version 1 (a version-2 blob may be unfolded too).
   if (u.version != kBlobVersionUnfolded || u.joints != v.joints || u.t_in != v.t_in || u.t_out != v.t_out || u.hidden != v.hidden ||
-      u.n_chunks != v.n_chunks || u.flags != v.flags || std::bit_cast<uint64_t>(u.bn_eps) != std::bit_cast<uint64_t>(v.bn_eps) ||
+      u.n_chunks != v.n_chunks || u.stack_blocks != v.stack_blocks || u.flags != v.flags || std::bit_cast<uint64_t>(u.bn_eps) != std::bit_cast<uint64_t>(v.bn_eps) ||
       std::bit_cast<uint64_t>(u.pono_eps) != std::bit_cast<uint64_t>(v.pono_eps))
     rc::fuzz::finding("blob round trip changed the configuration");
   for (uint32_t k = 0; k < v.n_chunks; ++k)
     if (u.chunk_length(k) != v.chunk_length(k)) rc::fuzz::finding("blob round trip changed the chunk lengths");
-  const uint32_t layers = layer_count(v.n_chunks);
+  const uint32_t layers = layer_count(v.layout());
   for (uint32_t layer = 0; layer < layers; ++layer)
     for (uint32_t role = 0; role < v.roles(layer); ++role) {
       const size_t bytes = size_t(4) * v.tensor_dim(layer, role, 0) * v.tensor_dim(layer, role, 1);
       if (std::memcmp(v.base + v.tensor_offset(layer, role), u.base + u.tensor_offset(layer, role), bytes) != 0)
-        rc::fuzz::finding("blob round trip changed the tensor " + rc::deploy::blob_tensor_name(v.n_chunks, layer, role));
+        rc::fuzz::finding("blob round trip changed the tensor " + rc::deploy::blob_tensor_name(v.layout(), layer, role));
     }
   if (!y.empty() && !same_bits(predict_checked(w.data(), w.bytes, info, batch), y))
     rc::fuzz::finding("the rewritten blob predicts other bits");

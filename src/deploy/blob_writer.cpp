@@ -24,11 +24,11 @@ namespace {
 
 constexpr uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
 
-// The layer table's shape of (layer, role) for a configuration with n chunks.
+// The layer table's shape of (layer, role) for a configuration.
 struct Layout {
   TrunkDims dims;
   bool folded;
-  uint32_t roles(uint32_t layer) const { return layer_roles(dims.n_chunks, layer, folded); }
+  uint32_t roles(uint32_t layer) const { return layer_roles(dims.layout, layer, folded); }
   Shape2 shape(uint32_t layer, uint32_t role) const { return tensor_shape(dims, layer, role); }
 };
 
@@ -40,9 +40,9 @@ std::string fmt_bytes(uint64_t b) {
 
 }  // namespace
 
-std::string blob_tensor_name(uint32_t n, uint32_t layer, uint32_t role, bool folded) {
+std::string blob_tensor_name(const TrunkLayout& t, uint32_t layer, uint32_t role, bool folded) {
   char name[96];  // the longest name, "gc_block_4096.2.bn2.running_mean", is 32 characters
-  const size_t length = tensor_name(n, layer, role, folded, name, sizeof name);
+  const size_t length = tensor_name(t, layer, role, folded, name, sizeof name);
   return std::string(name, length);
 }
 
@@ -56,13 +56,13 @@ const core::Tensor& state_entry(const core::Bundle& state, const std::string& na
 // Eval-mode BatchNorm of one layer folded into y = z * scale + shift:
 //   scale = weight / sqrt(running_var + eps),  shift = bias - running_mean * scale,
 // each in double from the float32 state (eps the double the model computes with), rounded once.
-void fold_batchnorm(const core::Bundle& state, uint32_t n, uint32_t layer, uint32_t channels, double eps,
+void fold_batchnorm(const core::Bundle& state, const TrunkLayout& layout, uint32_t layer, uint32_t channels, double eps,
                     std::vector<float>* scale, std::vector<float>* shift) {
   const core::Shape want{int64_t(channels)};
-  const core::Tensor& w = state_entry(state, blob_tensor_name(n, layer, kBnWeight), want);
-  const core::Tensor& b = state_entry(state, blob_tensor_name(n, layer, kBnBias), want);
-  const core::Tensor& m = state_entry(state, blob_tensor_name(n, layer, kBnMean), want);
-  const std::string var_name = blob_tensor_name(n, layer, kBnVar);
+  const core::Tensor& w = state_entry(state, blob_tensor_name(layout, layer, kBnWeight), want);
+  const core::Tensor& b = state_entry(state, blob_tensor_name(layout, layer, kBnBias), want);
+  const core::Tensor& m = state_entry(state, blob_tensor_name(layout, layer, kBnMean), want);
+  const std::string var_name = blob_tensor_name(layout, layer, kBnVar);
   const core::Tensor& v = state_entry(state, var_name, want);
   scale->resize(channels);
   shift->resize(channels);
@@ -87,18 +87,19 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   const std::vector<int> lengths = cfg.chunk_lengths();
   const uint32_t n = uint32_t(lengths.size());
   const bool folded = bn == BatchNormStorage::fold;
-  const Layout lay{{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), n}, folded};
+  const TrunkLayout layout{n, uint32_t(cfg.stack_blocks)};
+  const Layout lay{{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), layout}, folded};
   const bool chunk_level = cfg.effective_residual_mode() == model::ResidualMode::ChunkLevel;
   if (uint32_t(cfg.num_joints) > kMaxJoints || lay.dims.t_in > kMaxFrames || lay.dims.t_out > kMaxFrames || lay.dims.hidden > kMaxHidden)
     rc::fail("blob: the configuration exceeds the inference core's limits (joints <= 1024, frames <= 4096, hidden <= 8192)");
-  const uint32_t count = tensor_count(n, folded);
+  const uint32_t count = tensor_count(layout, folded);
 
   const uint64_t dir = align16(kHeaderBytes + 4ull * n);
   const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * count);
   // Offsets: tensors in canonical order, each 16-byte aligned.
   std::vector<uint64_t> offsets;
   uint64_t at = data;
-  for (uint32_t layer = 0; layer < layer_count(n); ++layer)
+  for (uint32_t layer = 0; layer < layer_count(layout); ++layer)
     for (uint32_t role = 0; role < lay.roles(layer); ++role) {
       const Shape2 shape = lay.shape(layer, role);
       offsets.push_back(at);
@@ -132,7 +133,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
 
   size_t idx = 0;
   std::vector<float> scale, shift;
-  for (uint32_t layer = 0; layer < layer_count(n); ++layer)
+  for (uint32_t layer = 0; layer < layer_count(layout); ++layer)
     for (uint32_t role = 0; role < lay.roles(layer); ++role, ++idx) {
       const uint32_t d0 = lay.shape(layer, role).d0, d1 = lay.shape(layer, role).d1;
       unsigned char* e = p + dir + kDirEntryBytes * idx;
@@ -143,7 +144,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
       store_u64(e + 16, offsets[idx]);
       unsigned char* dst = p + offsets[idx];
       if (folded && role >= kBnScale) {
-        if (role == kBnScale) fold_batchnorm(state, n, layer, d0, bn_eps, &scale, &shift);
+        if (role == kBnScale) fold_batchnorm(state, layout, layer, d0, bn_eps, &scale, &shift);
         const std::vector<float>& src = role == kBnScale ? scale : shift;
         for (uint32_t i = 0; i < d0; ++i) store_u32(dst + 4 * i, std::bit_cast<uint32_t>(src[i]));
         continue;
@@ -151,7 +152,7 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
       // GraphConv weight and att are matrices even when a side is 1 (hidden = 1, t_out = 1):
       // the model's [in, 1] weight is what a state dict holds.
       const bool matrix = role == kWeight || role == kAtt;
-      const core::Tensor& t = state_entry(state, blob_tensor_name(n, layer, role),
+      const core::Tensor& t = state_entry(state, blob_tensor_name(layout, layer, role),
                                           matrix ? core::Shape{d0, d1} : core::Shape{d0});
       for (int64_t i = 0; i < t.numel(); ++i) store_u32(dst + 4 * i, std::bit_cast<uint32_t>(t[i]));
     }
@@ -212,8 +213,10 @@ std::string describe_blob(const std::vector<unsigned char>& bytes, const std::st
   char line[256];
   std::string s = "file: " + source + "\nformat: ResChunk weights blob, version " + std::to_string(v.version) + "\n";
   std::snprintf(line, sizeof line,
-                "config: joints %u, nodes %u, t_in %u, t_out %u, hidden %u, chunks %u, gate %s, residual %s\n", v.joints,
-                v.nodes, v.t_in, v.t_out, v.hidden, v.n_chunks, (v.flags & kFlagPono) ? "pono" : "sum (no PONO)",
+                "config: joints %u, nodes %u, t_in %u, t_out %u, hidden %u, chunks %u, GC blocks per stack %u, gate %s, "
+                "residual %s\n",
+                v.joints, v.nodes, v.t_in, v.t_out, v.hidden, v.n_chunks, v.stack_blocks,
+                (v.flags & kFlagPono) ? "pono" : "sum (no PONO)",
                 (v.flags & kFlagChunkLevel) ? "chunk-level" : "frame-cumulative");
   s += line;
   s += v.folded() ? "batchnorm: folded (eval BatchNorm as y = z * scale + shift; scale = weight / sqrt(running_var + eps), "
@@ -227,11 +230,11 @@ std::string describe_blob(const std::vector<unsigned char>& bytes, const std::st
   std::snprintf(line, sizeof line, "\nbn_eps %.17g, pono_eps %.17g\n", v.bn_eps, v.pono_eps);
   s += line;
   uint64_t floats = 0;
-  const uint32_t layers = layer_count(v.n_chunks);
+  const uint32_t layers = layer_count(v.layout());
   for (uint32_t layer = 0; layer < layers; ++layer)
     for (uint32_t role = 0; role < v.roles(layer); ++role)
       floats += uint64_t(v.tensor_dim(layer, role, 0)) * v.tensor_dim(layer, role, 1);
-  std::snprintf(line, sizeof line, "tensors: %u in %u layers, %llu float32 values\n", tensor_count(v.n_chunks, v.folded()), layers,
+  std::snprintf(line, sizeof line, "tensors: %u in %u layers, %llu float32 values\n", tensor_count(v.layout(), v.folded()), layers,
                 static_cast<unsigned long long>(floats));
   s += line;
   s += "blob: " + fmt_bytes(v.total_bytes) + "\n";
@@ -248,7 +251,7 @@ std::string describe_blob(const std::vector<unsigned char>& bytes, const std::st
       else std::snprintf(shape, sizeof shape, "[%u]", d0);
       std::snprintf(line, sizeof line, "  %5u %4u  %-13s %8llu  %s\n", layer, role, shape,
                     static_cast<unsigned long long>(v.tensor_offset(layer, role)),
-                    blob_tensor_name(v.n_chunks, layer, role, v.folded()).c_str());
+                    blob_tensor_name(v.layout(), layer, role, v.folded()).c_str());
       s += line;
     }
   return s;

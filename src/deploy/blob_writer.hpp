@@ -10,14 +10,15 @@
 #include <vector>
 
 #include "core/bundle.hpp"
+#include "infer/blob_format.hpp"
 #include "model/config.hpp"
 
 namespace rc::deploy {
 
-// Reference (state-dict) name of blob tensor (layer, role) for a model with n chunks. In a
+// Reference (state-dict) name of blob tensor (layer, role) for a trunk of this layout. In a
 // folded blob roles 3 and 4 are derived tensors, named after their BatchNorm module:
 // "gc_block_1.0.bn1.scale", "gc_block_1.0.bn1.shift" (not state-dict names).
-std::string blob_tensor_name(uint32_t n_chunks, uint32_t layer, uint32_t role, bool folded = false);
+std::string blob_tensor_name(const infer::TrunkLayout& layout, uint32_t layer, uint32_t role, bool folded = false);
 
 // How the blob stores each eval-mode BatchNorm (docs/blob_format.md):
 //   keep: weight, bias, running_mean, running_var (version 1; the core's prediction equals the

@@ -45,13 +45,21 @@ inline constexpr uint32_t kMaxJoints = 1024, kMaxFrames = 4096, kMaxHidden = 819
 
 // ---- The layer table: every tensor of pred_1's trunk, in canonical (blob directory) order ----
 // The trunk (paper Sec. 3.2) is a stem layer, one stack of GC blocks per chunk, the shared
-// decoder's stack and its output GraphConv. A stack has kStackBlocks GC blocks (z = L2(L1(h)) + h),
-// a block kBlockLayers GC layers (GraphConv + BatchNorm + tanh); the output layer has no BatchNorm.
-// The writer, the reader, the core's forward and ResChunk's state visit all walk the trunk through
-// these functions, so the wiring is written down here once.
-inline constexpr uint32_t kStackBlocks = 3;  // gc_block_c.0..2, end_gcn_1.0..2
-inline constexpr uint32_t kBlockLayers = 2;  // .gc1/.bn1, .gc2/.bn2
-inline constexpr uint32_t kStackLayers = kStackBlocks * kBlockLayers;
+// decoder's stack and its output GraphConv. A stack has `stack_blocks` GC blocks
+// (z = L2(L1(h)) + h; the model's Config::stack_blocks), a block kBlockLayers GC layers
+// (GraphConv + BatchNorm + tanh); the output layer has no BatchNorm. The writer, the reader, the
+// core's forward and ResChunk's state visit all walk the trunk through these functions, so the
+// wiring is written down here once. A blob does not store stack_blocks: its tensor count implies
+// it (stack_blocks_of).
+inline constexpr uint32_t kBlockLayers = 2;  // .gc1/.bn1, .gc2/.bn2 (nn::GCBlock)
+inline constexpr uint32_t kMaxStackBlocks = 256;
+
+// How many stacks the trunk has and how deep each is.
+struct TrunkLayout {
+  uint32_t n_chunks = 0;      // gc_block_1..n, one stack each, and the decoder's stack
+  uint32_t stack_blocks = 0;  // GC blocks per stack
+  constexpr uint32_t stack_layers() const { return stack_blocks * kBlockLayers; }
+};
 
 // Where a layer sits in the trunk.
 enum class Place : uint32_t { kStem, kChunk, kDecoder, kOut };
@@ -61,22 +69,24 @@ struct LayerPlace {
 };
 
 // Layers in canonical order: start_gcn; gc_block_{c+1}.b.gc{l+1} for each chunk c; the decoder's
-// end_gcn_1.b.gc{l+1}; end_gcn_1.{kStackBlocks}.gcn last.
+// end_gcn_1.b.gc{l+1}; end_gcn_1.{stack_blocks}.gcn last.
 constexpr uint32_t stem_layer() { return 0; }
-constexpr uint32_t chunk_layer(uint32_t c, uint32_t b, uint32_t l) { return 1 + kStackLayers * c + kBlockLayers * b + l; }
-constexpr uint32_t decoder_layer(uint32_t n_chunks, uint32_t b, uint32_t l) { return chunk_layer(n_chunks, b, l); }
-constexpr uint32_t out_layer(uint32_t n_chunks) { return chunk_layer(n_chunks + 1, 0, 0); }
-constexpr uint32_t layer_count(uint32_t n_chunks) { return out_layer(n_chunks) + 1; }
-constexpr LayerPlace layer_place(uint32_t n_chunks, uint32_t layer) {
+constexpr uint32_t chunk_layer(const TrunkLayout& t, uint32_t c, uint32_t b, uint32_t l) {
+  return 1 + t.stack_layers() * c + kBlockLayers * b + l;
+}
+constexpr uint32_t decoder_layer(const TrunkLayout& t, uint32_t b, uint32_t l) { return chunk_layer(t, t.n_chunks, b, l); }
+constexpr uint32_t out_layer(const TrunkLayout& t) { return chunk_layer(t, t.n_chunks + 1, 0, 0); }
+constexpr uint32_t layer_count(const TrunkLayout& t) { return out_layer(t) + 1; }
+constexpr LayerPlace layer_place(const TrunkLayout& t, uint32_t layer) {
   LayerPlace p;
   if (layer == stem_layer()) return p;
-  if (layer == out_layer(n_chunks)) {
+  if (layer == out_layer(t)) {
     p.place = Place::kOut;
     return p;
   }
-  const uint32_t stack = (layer - 1) / kStackLayers, i = (layer - 1) % kStackLayers;
-  p.place = stack < n_chunks ? Place::kChunk : Place::kDecoder;
-  p.chunk = stack < n_chunks ? stack : 0;
+  const uint32_t stack = (layer - 1) / t.stack_layers(), i = (layer - 1) % t.stack_layers();
+  p.place = stack < t.n_chunks ? Place::kChunk : Place::kDecoder;
+  p.chunk = stack < t.n_chunks ? stack : 0;
   p.block = i / kBlockLayers;
   p.layer = i % kBlockLayers;
   return p;
@@ -90,11 +100,21 @@ inline constexpr uint32_t kRoles = 7;
 inline constexpr uint32_t kFoldedRoles = 5;
 inline constexpr uint32_t kOutRoles = 3;
 constexpr uint32_t layer_roles(bool folded) { return folded ? kFoldedRoles : kRoles; }
-constexpr uint32_t layer_roles(uint32_t n_chunks, uint32_t layer, bool folded) {
-  return layer == out_layer(n_chunks) ? kOutRoles : layer_roles(folded);
+constexpr uint32_t layer_roles(const TrunkLayout& t, uint32_t layer, bool folded) {
+  return layer == out_layer(t) ? kOutRoles : layer_roles(folded);
 }
-constexpr uint32_t tensor_count(uint32_t n_chunks, bool folded = false) {
-  return layer_roles(folded) * (layer_count(n_chunks) - 1) + kOutRoles;
+constexpr uint32_t tensor_count(const TrunkLayout& t, bool folded = false) {
+  return layer_roles(folded) * (layer_count(t) - 1) + kOutRoles;
+}
+// The stack_blocks a blob's tensor count implies for n_chunks stacks (tensor_count inverted), or
+// 0 if it implies none in 1..kMaxStackBlocks. 64-bit arithmetic: any stored count is safe.
+constexpr uint32_t stack_blocks_of(uint32_t n_tensors, uint32_t n_chunks, bool folded) {
+  const uint64_t roles = layer_roles(folded), count = n_tensors, per_block = uint64_t(kBlockLayers) * (n_chunks + 1ull);
+  if (count < kOutRoles || (count - kOutRoles) % roles != 0) return 0;
+  const uint64_t hidden_layers = (count - kOutRoles) / roles;  // every layer but the output one
+  if (hidden_layers < 1 || (hidden_layers - 1) % per_block != 0) return 0;
+  const uint64_t blocks = (hidden_layers - 1) / per_block;
+  return blocks >= 1 && blocks <= kMaxStackBlocks ? uint32_t(blocks) : 0;
 }
 // Directory index of (layer, role): every layer but the last has 7 entries (5 when folded).
 constexpr uint32_t tensor_index(uint32_t layer, uint32_t role, bool folded = false) {
@@ -103,7 +123,8 @@ constexpr uint32_t tensor_index(uint32_t layer, uint32_t role, bool folded = fal
 
 // The sizes a tensor's shape depends on.
 struct TrunkDims {
-  uint32_t nodes = 0, t_in = 0, t_out = 0, hidden = 0, n_chunks = 0;
+  uint32_t nodes = 0, t_in = 0, t_out = 0, hidden = 0;
+  TrunkLayout layout;
 };
 struct Shape2 {
   uint32_t d0 = 0, d1 = 1;  // d1 = 1 for vectors
@@ -112,7 +133,7 @@ struct Shape2 {
 // (or its scale and shift) over the K*out (node, feature) columns. in = t_in for the stem, out =
 // t_out for the output layer, hidden otherwise.
 constexpr Shape2 tensor_shape(const TrunkDims& d, uint32_t layer, uint32_t role) {
-  const uint32_t in = layer == stem_layer() ? d.t_in : d.hidden, out = layer == out_layer(d.n_chunks) ? d.t_out : d.hidden;
+  const uint32_t in = layer == stem_layer() ? d.t_in : d.hidden, out = layer == out_layer(d.layout) ? d.t_out : d.hidden;
   switch (role) {
     case kWeight: return {in, out};
     case kAtt: return {d.nodes, d.nodes};
@@ -132,7 +153,7 @@ inline constexpr const char* kFoldedRole[kFoldedRoles - kOutRoles] = {"scale", "
 // The state-dict name of tensor (layer, role), e.g. "gc_block_3.1.bn2.running_var" (folded roles
 // 3, 4: "...bn2.scale", "...bn2.shift", named after their BatchNorm), into out[0..cap) with a
 // NUL; returns its length, or 0 if it does not fit.
-inline size_t tensor_name(uint32_t n_chunks, uint32_t layer, uint32_t role, bool folded, char* out, size_t cap) {
+inline size_t tensor_name(const TrunkLayout& t, uint32_t layer, uint32_t role, bool folded, char* out, size_t cap) {
   size_t at = 0;
   bool fits = true;
   auto put = [&](const char* s) {
@@ -150,10 +171,10 @@ inline size_t tensor_name(uint32_t n_chunks, uint32_t layer, uint32_t role, bool
     while (k) one[0] = digits[--k], put(one);
   };
   const bool bn = role >= kBnWeight;
-  const LayerPlace p = layer_place(n_chunks, layer);
+  const LayerPlace p = layer_place(t, layer);
   switch (p.place) {
     case Place::kStem: put(kStemModule), put(bn ? ".bn1d." : ".gcn."); break;
-    case Place::kOut: put(kDecoderModule), put("."), put_number(kStackBlocks), put(".gcn."); break;
+    case Place::kOut: put(kDecoderModule), put("."), put_number(t.stack_blocks), put(".gcn."); break;
     case Place::kChunk:
     case Place::kDecoder:
       if (p.place == Place::kChunk) put(kChunkModule), put_number(p.chunk + 1);

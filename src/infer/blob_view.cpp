@@ -20,7 +20,7 @@ bool finite_positive(double d) { return std::isfinite(d) && d > 0.0; }
 
 bool BlobView::folded() const { return (flags & kFlagBnFolded) != 0; }
 
-uint32_t BlobView::roles(uint32_t layer) const { return layer_roles(n_chunks, layer, folded()); }
+uint32_t BlobView::roles(uint32_t layer) const { return layer_roles(layout(), layer, folded()); }
 
 uint32_t BlobView::chunk_length(uint32_t c) const { return load_u32(base + kHeaderBytes + 4 * c); }
 
@@ -88,14 +88,15 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
   if ((v.flags & ~kKnownFlagsV2) != 0) return malformed("flags (offset 48): bits above 2 are set");
   if (!finite_positive(v.bn_eps) || !finite_positive(v.pono_eps))
     return malformed("bn_eps or pono_eps (offsets 56, 64) not finite and positive");
-  if (load_u32(p + hdr::n_tensors) != tensor_count(v.n_chunks, v.folded()))
-    return malformed(v.folded() ? "tensor count (offset 52) is not the layer table's for a folded blob (5 per layer, 3 for the last)"
-                                : "tensor count (offset 52) is not the layer table's (7 per layer, 3 for the last)");
+  v.stack_blocks = stack_blocks_of(load_u32(p + hdr::n_tensors), v.n_chunks, v.folded());
+  if (v.stack_blocks == 0)
+    return malformed(v.folded() ? "tensor count (offset 52) is not the layer table's for a folded blob (5 per layer, 3 for the last) with 1..256 GC blocks per stack"
+                                : "tensor count (offset 52) is not the layer table's (7 per layer, 3 for the last) with 1..256 GC blocks per stack");
 
   // Chunk lengths: >= 1 each, summing to t_out; chunk-level residuals read L frames back.
   const uint64_t dir = align16(kHeaderBytes + 4ull * v.n_chunks);
   if (load_u32(p + hdr::dir_offset) != dir) return malformed("directory offset (offset 72) is not align16(80 + 4n)");
-  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(v.n_chunks, v.folded()));
+  const uint64_t data = align16(dir + uint64_t(kDirEntryBytes) * tensor_count(v.layout(), v.folded()));
   if (load_u32(p + hdr::data_offset) != data || data > total - kTrailerBytes)
     return malformed("data offset (offset 76) is not the directory's aligned end, or past the checksum");
   uint32_t sum = 0;
@@ -112,7 +113,7 @@ int parse_blob(const void* blob, size_t blob_bytes, BlobView* view, const char**
   // value (2^64 - 16 included), and off + bytes is formed only once off <= end and bytes <= end - off.
   const uint64_t end = total - kTrailerBytes;
   uint64_t next = data;
-  const uint32_t layers = layer_count(v.n_chunks);
+  const uint32_t layers = layer_count(v.layout());
   const TrunkDims dims = v.dims();
   for (uint32_t layer = 0; layer < layers; ++layer) {
     for (uint32_t role = 0; role < v.roles(layer); ++role) {

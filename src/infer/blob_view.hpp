@@ -13,6 +13,7 @@ namespace rc::infer {
 struct BlobView {
   uint32_t version = 0;  // 1 or 2
   uint32_t joints = 0, nodes = 0, t_in = 0, t_out = 0, hidden = 0, n_chunks = 0, flags = 0;
+  uint32_t stack_blocks = 0;  // GC blocks per stack, implied by the tensor count
   double bn_eps = 0.0, pono_eps = 0.0;  // the values the model computes with
   const unsigned char* base = nullptr;  // the blob
   uint64_t total_bytes = 0;             // as recorded (<= blob_bytes)
@@ -27,7 +28,8 @@ struct BlobView {
   // Byte offset (from the blob start) and element count of tensor (layer, role).
   uint64_t tensor_offset(uint32_t layer, uint32_t role) const;
   uint32_t tensor_dim(uint32_t layer, uint32_t role, int which) const;
-  TrunkDims dims() const { return TrunkDims{nodes, t_in, t_out, hidden, n_chunks}; }
+  TrunkLayout layout() const { return TrunkLayout{n_chunks, stack_blocks}; }
+  TrunkDims dims() const { return TrunkDims{nodes, t_in, t_out, hidden, layout()}; }
 };
 
 // 0 = valid (view filled), else an RC_ERR_* code. Checks pointer, alignment, sizes, magic,

@@ -55,13 +55,13 @@ struct Net {
   // The GC blocks of stack `c` (chunk c's gc_block, or the decoder's for c = n):
   // out = stack(in), each block z = z + L_last(...L_1(z)); `in` is kept.
   void stack(uint32_t c, const float* in, float* out, float* t1, float* t2) const {
-    const uint32_t n = t.dims.n_chunks;
+    const TrunkLayout& lay = t.dims.layout;
     const float* zb = in;
-    for (uint32_t b = 0; b < kStackBlocks; ++b) {
+    for (uint32_t b = 0; b < lay.stack_blocks; ++b) {
       const float* h = zb;
       for (uint32_t l = 0; l < kBlockLayers; ++l) {
         float* o = l % 2 == 0 ? t1 : t2;
-        layer(c < n ? chunk_layer(c, b, l) : decoder_layer(n, b, l), h, F, o);
+        layer(c < lay.n_chunks ? chunk_layer(lay, c, b, l) : decoder_layer(lay, b, l), h, F, o);
         h = o;
       }
       kernels::add_forward(ex, h, zb, out, B * K * F);  // the block's identity skip
@@ -74,7 +74,7 @@ struct Net {
 void predict_pass(const kernels::Exec& ex, const Trunk& t, const Plan& plan, float* arena, const float* x,
                   int64_t batch, float* y) {
   const int64_t B = batch, K = t.dims.nodes, F = t.dims.hidden, T = t.dims.t_out, Tin = t.dims.t_in;
-  const uint32_t n = t.dims.n_chunks;
+  const uint32_t n = t.dims.layout.n_chunks;
   const Net net{ex, t, B, K, F, arena + plan.prod, arena + plan.xhat};
   float* h = arena + plan.h;
   float* z = arena + plan.z;
@@ -86,7 +86,7 @@ void predict_pass(const kernels::Exec& ex, const Trunk& t, const Plan& plan, flo
   int* owner = reinterpret_cast<int*>(arena + plan.owner);
 
   net.layer(stem_layer(), x, Tin, h);  // start_gcn
-  const uint32_t lo = out_layer(n);
+  const uint32_t lo = out_layer(t.dims.layout);
   for (uint32_t c = 0; c < n; ++c) {
     net.stack(c, h, z, t1, t2);  // gc_block_{c+1}
     if (t.pono) {                // Eq. 2: P(block(h), h)

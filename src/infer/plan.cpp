@@ -15,7 +15,7 @@ bool make_plan(const BlobView& v, int batch, Plan* plan, const PlanTarget& targe
 bool make_plan(const TrunkDims& v, uint64_t weight_bytes, int batch, Plan* plan, const PlanTarget& target) {
   if (batch < 1) return false;
   const int sub_batch = batch < kSubBatch ? batch : kSubBatch;
-  const uint64_t B = uint64_t(sub_batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.n_chunks;
+  const uint64_t B = uint64_t(sub_batch), K = v.nodes, F = v.hidden, T = v.t_out, n = v.layout.n_chunks;
   const uint64_t wide = F > T ? F : T;
   constexpr uint64_t per_line = kRegionAlign / sizeof(float);
   auto lines = [](uint64_t floats) { return (floats + per_line - 1) / per_line * per_line; };

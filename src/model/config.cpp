@@ -55,6 +55,8 @@ void Config::validate(int64_t batch, bool training) const {
   if (num_edge_types < 2) bad("num_edge_types must be >= 2");
   if (n_chunks < 1 || n_chunks > t_out)
     bad("n_chunks must be in [1, t_out = " + std::to_string(t_out) + "], got " + std::to_string(n_chunks));
+  if (stack_blocks < 1 || stack_blocks > kMaxStackBlocks)
+    bad("stack_blocks must be in [1, " + std::to_string(kMaxStackBlocks) + "], got " + std::to_string(stack_blocks));
   if (n_groups < 1 || n_groups > num_joints)
     bad("n_groups must be in [1, num_joints], got " + std::to_string(n_groups));
   if (!std::isfinite(distance_threshold) || distance_threshold < 0) bad("distance_threshold must be finite and >= 0");
@@ -84,6 +86,7 @@ std::string Config::summary() const {
   s << ", groups " << (grouping == GroupingMode::NClusters ? std::to_string(n_groups) : "threshold " + std::to_string(distance_threshold))
     << ", residual " << (residual_mode == ResidualMode::FrameCumulative ? "frame" : "chunk")
     << ", inference noise " << (inference_noise == InferenceNoise::Gumbel ? "gumbel" : "none");
+  if (stack_blocks != Config{}.stack_blocks) s << ", " << stack_blocks << " GC blocks per stack";
   if (single_scale) s << ", 1L";
   if (!fixed_labels.empty()) s << ", fixed groups";
   if (one_chunk_global_residual) s << ", 1ch";
@@ -110,6 +113,7 @@ Config config_from_bundle(const core::Bundle& d) {
   c.num_edge_types = i("config.num_edge_types");
   c.n_chunks = i("config.n_chunks");
   c.n_groups = i("config.n_groups");
+  if (d.has_i64("config.stack_blocks")) c.stack_blocks = i("config.stack_blocks");  // absent: the authors' 3
   c.gumbel_tau = f("config.gumbel_tau");
   c.gumbel_eps = f("config.gumbel_eps");
   c.no_edge_prior = f("config.no_edge_prior");

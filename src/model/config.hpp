@@ -33,6 +33,7 @@ struct Config {
   int num_joints = 21, t_in = 25, t_out = 25;
   int hidden = 256, encoder_hidden = 256, encoder_mlp_hidden = 256, encoder_mlp_num_layers = 3;
   int num_edge_types = 2, n_chunks = 6, n_groups = 2;
+  int stack_blocks = 3;  // GC blocks per stack: each gc_block_c, the coarse one and end_gcn_1 (authors' code)
   double distance_threshold = 0.0;  // used when grouping == DistanceThreshold
   float gumbel_tau = 0.5f, no_edge_prior = 0.9f, encoder_dropout = 0.3f, gcn_dropout = 0.3f;
   float nll_variance = 5e-5f, kl_eps = 1e-16f, gumbel_eps = 1e-10f, pono_eps = 1e-5f;

@@ -31,7 +31,7 @@ struct ResChunk::Impl {
   std::unique_ptr<RelationEncoder> encoder;  // absent for 1L and Fixed
   nn::GCIn start_gcn;                        // GCIn: GraphConv T -> F, flatBN, tanh
   std::vector<nn::GCStack> gc_blocks;        // gc_block_1..n (chunks), gc_block_{n+1} (coarse)
-  nn::GCStack end_stack;                     // end_gcn_1.0..2  (shared decoder, Sec. 3.2 "E_i")
+  nn::GCStack end_stack;                     // end_gcn_1.0..  (shared decoder, Sec. 3.2 "E_i")
   nn::GraphConv end_out;                     // end_gcn_1.3.gcn F -> T
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
   nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
@@ -49,7 +49,7 @@ struct ResChunk::Impl {
     if (has_coarse() && cfg.fixed_labels.empty()) encoder = std::make_unique<RelationEncoder>(cfg);
     start_gcn = nn::GCIn(cfg.t_in, F, K, cfg.bn_eps, mom);
     const int stacks = chunks() + (has_coarse() ? 1 : 0);
-    const int blocks = int(infer::kStackBlocks);
+    const int blocks = cfg.stack_blocks;
     for (int s = 0; s < stacks; ++s) gc_blocks.emplace_back(F, K, cfg.bn_eps, mom, blocks);
     end_stack = nn::GCStack(F, K, cfg.bn_eps, mom, blocks);
     end_out = nn::GraphConv(F, T, K);
@@ -74,7 +74,7 @@ struct ResChunk::Impl {
     end_stack.visit(v, std::string(infer::kDecoderModule) + ".");
     std::string out = infer::kDecoderModule;  // appends only (GCC 12 -Wrestrict false positive on "x" + string)
     out += '.';
-    out += std::to_string(infer::kStackBlocks);
+    out += std::to_string(cfg.stack_blocks);
     out += ".gcn.";
     end_out.visit(v, out);
     if (end2) end2->visit(v, "end_gcn_2.gcn.");
@@ -84,14 +84,15 @@ struct ResChunk::Impl {
   TrunkWeights trunk_weights() const {
     TrunkWeights t;
     const uint32_t n = uint32_t(chunks());
-    t.dims = infer::TrunkDims{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), n};
+    const infer::TrunkLayout layout{n, uint32_t(cfg.stack_blocks)};
+    t.dims = infer::TrunkDims{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), layout};
     t.pono = cfg.use_pono;
     t.chunk_level = cfg.effective_residual_mode() == ResidualMode::ChunkLevel;
     t.bn_eps = nn::decimal_of(cfg.bn_eps), t.pono_eps = nn::decimal_of(cfg.pono_eps);
     t.chunk_lengths.assign(lengths.begin(), lengths.end());
-    t.tensors.assign(infer::tensor_count(n), nullptr);
-    for (uint32_t l = 0; l < infer::layer_count(n); ++l) {
-      const infer::LayerPlace p = infer::layer_place(n, l);
+    t.tensors.assign(infer::tensor_count(layout), nullptr);
+    for (uint32_t l = 0; l < infer::layer_count(layout); ++l) {
+      const infer::LayerPlace p = infer::layer_place(layout, l);
       const nn::GraphConv* gc = &end_out;
       const nn::BatchNorm1d* bn = nullptr;
       if (p.place == infer::Place::kStem) {
@@ -118,7 +119,7 @@ struct ResChunk::Impl {
     return cfg.use_pono ? nn::pono_gate(a, b, cfg.pono_eps) : nn::add(a, b);
   }
 
-  // The shared decoder end_gcn_1 = 3 GC blocks + GraphConv F -> T.
+  // The shared decoder end_gcn_1 = stack_blocks GC blocks + GraphConv F -> T.
   ad::Var decode(const ad::Var& h, bool training, core::Rng& rng) {
     return end_out.forward(end_stack.forward(h, training, cfg.gcn_dropout, rng, path));
   }

@@ -1,12 +1,14 @@
 // Memory estimate and limit of a model configuration (see resources.hpp). The counts follow
 // model/reschunk.cpp: GraphConv(a, b) over K nodes holds W (a, b), the K x K adjacency and a
-// bias; each gc_layer's flat BatchNorm holds 4 K b floats; a GC stack is 3 blocks of 2 layers.
+// bias; each gc_layer's flat BatchNorm holds 4 K b floats; a GC stack is stack_blocks blocks of
+// infer::kBlockLayers layers.
 #include "model/resources.hpp"
 
 #include <atomic>
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "infer/blob_format.hpp"
 #include "model/config.hpp"
 
 namespace rc::model {
@@ -41,10 +43,11 @@ MemoryEstimate estimate_memory(const Config& c, int64_t batch, bool training) {
   const bool encoder = coarse && c.fixed_labels.empty();
   const double chunks = static_cast<double>(c.one_chunk_global_residual ? 1 : c.n_chunks);
   const double stacks = chunks + (coarse ? 1 : 0);
+  const double stack_layers = double(c.stack_blocks) * infer::kBlockLayers;  // GC layers of one stack
 
   auto gconv = [&](double a, double b) { return a * b + K * K + b; };
   const double bn_f = 4.0 * K * F;
-  const double stack = 3.0 * (2.0 * gconv(F, F) + 2.0 * bn_f);
+  const double stack = double(c.stack_blocks) * (infer::kBlockLayers * gconv(F, F) + infer::kBlockLayers * bn_f);
   double params = gconv(Ti, F) + bn_f + stacks * stack + stack + gconv(F, To) + (coarse ? gconv(F, To) : 0.0);
   if (encoder) {
     params += nj * E;                                        // edge2node_mat
@@ -57,12 +60,12 @@ MemoryEstimate estimate_memory(const Config& c, int64_t batch, bool training) {
   e.model_bytes = 4.0 * params * (training ? 4.0 : 1.0);  // + gradient, exp_avg, exp_avg_sq
 
   // Per sample: a trained gc_layer keeps ~4 [K, F] tensors (input, pre-activation, mask,
-  // output) and backward adds about one more (its gradient); the trunk runs 1 + 6 per chunk
-  // block + 6 per decoder pass (one per chunk) + 6 coarse layers, plus the PONO gates.
+  // output) and backward adds about one more (its gradient); the trunk runs 1 + one stack per
+  // chunk block + one per decoder pass (one per chunk) + the coarse stack, plus the PONO gates.
   // Checked: paper configuration, batch 128, training: estimate 4.5 GiB, peak resident
   // size of `reschunk bench train --batch 128` 5.0 GiB. The encoder keeps ~17 [E, H] and 2 (L - 1) [E, M]
   // tensors on the edges. Inference keeps only a few live tensors at a time.
-  const double layers = 1.0 + 12.0 * chunks + (coarse ? 6.0 : 0.0);
+  const double layers = 1.0 + 2.0 * stack_layers * chunks + (coarse ? stack_layers : 0.0);
   double per_sample = 0;
   if (training) {
     per_sample = 5.0 * K * F * layers + 4.0 * K * F * stacks + 8.0 * K * To * chunks;

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <string>
 
+#include "infer/blob_format.hpp"
+
 namespace rc::model {
 
 struct Config;
@@ -20,6 +22,7 @@ inline constexpr int kMaxFrames = 1000;       // t_in, t_out (40 s at 25 Hz)
 inline constexpr int kMaxWidth = 16384;       // hidden, encoder_hidden, encoder_mlp_hidden
 inline constexpr int kMaxMlpLayers = 64;      // encoder_mlp_num_layers
 inline constexpr int kMaxEdgeTypes = 64;      // num_edge_types
+inline constexpr int kMaxStackBlocks = int(infer::kMaxStackBlocks);  // stack_blocks, as a blob holds
 inline constexpr int64_t kMaxBatch = 1 << 16; // samples per batch
 
 struct MemoryEstimate {

@@ -45,9 +45,9 @@ struct GCBlock {
 ad::Var gc_block_fused(const ad::Var& h, GCBlock& blk, bool training, float p_drop, core::Rng& rng);
 
 struct GCStack {
-  std::vector<GCBlock> blocks;  // 3
+  std::vector<GCBlock> blocks;  // `count` of them (model::Config::stack_blocks)
   GCStack() = default;
-  GCStack(int width, int nodes, float bn_eps, double bn_momentum, int count = 3);
+  GCStack(int width, int nodes, float bn_eps, double bn_momentum, int count);
   void init(core::Rng& rng);
   ad::Var forward(const ad::Var& h, bool training, float p_drop, core::Rng& rng, LayerPath path);
   void visit(StateVisitor& v, const std::string& prefix);  // prefix + "0." ...

@@ -110,6 +110,7 @@ const std::vector<Field<model::Config>>& model_fields() {
       integer("encoder_mlp_num_layers", &M::encoder_mlp_num_layers, 1, model::kMaxMlpLayers),
       integer("num_edge_types", &M::num_edge_types, 2, model::kMaxEdgeTypes),
       integer("n_chunks", &M::n_chunks, 1, model::kMaxFrames),
+      integer("stack_blocks", &M::stack_blocks, 1, model::kMaxStackBlocks),
       integer("n_groups", &M::n_groups, 1, model::kMaxJoints),
       real("distance_threshold", &M::distance_threshold, 0, 1e30),
       real("gumbel_tau", &M::gumbel_tau, 1e-6, 1e6),

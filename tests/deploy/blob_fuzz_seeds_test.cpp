@@ -46,7 +46,7 @@ model::Config tiny(int joints, int frames, int hidden, int chunks, bool pono, bo
 
 // Every tensor the blob needs, with the model's shapes; values k/32 in [-1/4, 1/4], variances > 0.
 core::Bundle state_for(const model::Config& cfg) {
-  const uint32_t n = uint32_t(cfg.chunk_lengths().size());
+  const infer::TrunkLayout n{uint32_t(cfg.chunk_lengths().size()), uint32_t(cfg.stack_blocks)};
   const int64_t K = cfg.nodes(), F = cfg.hidden;
   core::Bundle state;
   state.source = "seed";

@@ -40,7 +40,7 @@ TEST(BlobWriter, NamesEveryTrunkTensorOfTheStateDictOnce) {
   const std::vector<std::string> names = s.m.state_names();
   const std::set<std::string> all(names.begin(), names.end());
   std::set<std::string> used;
-  const uint32_t n = 3;
+  const infer::TrunkLayout n{3, uint32_t(s.cfg.stack_blocks)};
   for (uint32_t layer = 0; layer < infer::layer_count(n); ++layer)
     for (uint32_t role = 0; role < (layer == infer::out_layer(n) ? infer::kOutRoles : infer::kRoles); ++role) {
       const std::string name = blob_tensor_name(n, layer, role);
@@ -48,7 +48,7 @@ TEST(BlobWriter, NamesEveryTrunkTensorOfTheStateDictOnce) {
       EXPECT_TRUE(used.insert(name).second) << name << " used twice";
     }
   EXPECT_EQ(used.size(), size_t(infer::tensor_count(n)));
-  EXPECT_EQ(blob_tensor_name(n, infer::chunk_layer(2, 1, 1), infer::kBnVar), "gc_block_3.1.bn2.running_var");
+  EXPECT_EQ(blob_tensor_name(n, infer::chunk_layer(n, 2, 1, 1), infer::kBnVar), "gc_block_3.1.bn2.running_var");
   EXPECT_EQ(blob_tensor_name(n, infer::decoder_layer(n, 2, 0), infer::kAtt), "end_gcn_1.2.gc1.att");
   // Nothing of the encoder or the coarse branch.
   for (const std::string& u : used) {
@@ -194,7 +194,7 @@ TEST(BlobCli, ExportBlobCArrayAndInspect) {
             std::string::npos);
   const auto in = run({"inspect", dir.file("m.rcb")});
   ASSERT_EQ(in.status, 0) << in.output;
-  for (const char* want : {"version 2", "config: joints 3, nodes 9, t_in 8, t_out 8, hidden 6, chunks 3",
+  for (const char* want : {"version 2", "config: joints 3, nodes 9, t_in 8, t_out 8, hidden 6, chunks 3, GC blocks per stack 3",
                            "batchnorm: folded", "chunk lengths: 4 2 2", "checksum: ", "(ok)", "arena at batch 1: ",
                            "gc_block_1.0.bn1.scale", "end_gcn_1.3.gcn.bias"})
     EXPECT_NE(in.output.find(want), std::string::npos) << want << "\n" << in.output;

@@ -18,8 +18,10 @@
 
 #include "core/rng.hpp"
 #include "io/tns.hpp"
+#include "infer/blob_view.hpp"
 #include "infer/reschunk_infer.h"
 #include "infer_test_util.hpp"
+#include "model/model_test_util.hpp"
 #include "support/paths.hpp"
 
 namespace rc::infer {
@@ -107,6 +109,30 @@ TEST(CoreGoldenBundles, MatchEvalPredAndTheFullModel) { expect_golden_bundles_ma
 
 TEST(CoreGoldenBundles, FoldedBlobsMatchEvalPredAndTheFullModel) {
   expect_golden_bundles_match(deploy::BatchNormStorage::fold);
+}
+
+// The stack depth is the configuration's (Config::stack_blocks): a model with 1, 2 or 5 GC blocks
+// per stack exports a blob the core reads with that depth (from its tensor count) and predicts
+// the model's own pred_1 bit for bit (BatchNorm kept), as ResChunk::predict does.
+TEST(CoreEquivalence, StackDepthOfTheConfigurationReachesTheCore) {
+  for (int blocks : {1, 2, 5}) {
+    model::Config cfg = model::testutil::small_config();
+    cfg.stack_blocks = blocks;
+    model::ResChunk m(cfg, 11);
+    core::Bundle state;
+    state.source = "model";
+    m.save_state(state);
+    const std::vector<unsigned char> bytes = deploy::make_blob(cfg, state);
+    Aligned blob(bytes);
+    BlobView v;
+    ASSERT_EQ(parse_blob(blob.data(), blob.bytes, &v), RC_OK);
+    EXPECT_EQ(v.stack_blocks, uint32_t(blocks));
+    const core::Tensor x = model::testutil::smooth_motion(3, cfg.nodes(), cfg.t_in, 60 + uint64_t(blocks));
+    const std::vector<float> y = testing::core_predict(bytes, x.data(), 3);
+    core::Rng rng(1);
+    EXPECT_EQ(y, m.predict(x).values()) << blocks << " blocks per stack";
+    EXPECT_EQ(m.predict(x).values(), m.predict_reference(x, rng).values()) << blocks << " blocks per stack";
+  }
 }
 
 }  // namespace

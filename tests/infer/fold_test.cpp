@@ -55,7 +55,7 @@ TEST(FoldedBlob, WriterFoldsInDoubleAndRoundsOnce) {
   ASSERT_EQ(parse_blob(a.data(), a.bytes, &v), RC_OK);
   EXPECT_EQ(v.version, 2u);
   EXPECT_TRUE(v.folded());
-  const uint32_t n = v.n_chunks;
+  const TrunkLayout n = v.layout();
   const double eps = nn::decimal_of(g.cfg.bn_eps);
   int checked = 0;
   for (uint32_t layer = 0; layer + 1 < layer_count(n); ++layer) {
@@ -100,8 +100,8 @@ TEST(FoldedBlob, StoresTwoTensorsPerBatchNormInsteadOfFour) {
   // Two [K F] tensors fewer per normalised layer (each padded to 16 bytes), and 2 directory
   // entries fewer per layer (the directory starts at align16(80 + 4 x 3 chunks) = 96).
   auto align16 = [](uint64_t b) { return (b + 15) / 16 * 16; };
-  const uint64_t K = uint64_t(g.cfg.nodes()), F = uint64_t(g.cfg.hidden), layers = layer_count(3) - 1;
-  const uint64_t dir_saved = align16(96 + 24 * tensor_count(3)) - align16(96 + 24 * tensor_count(3, true));
+  const uint64_t K = uint64_t(g.cfg.nodes()), F = uint64_t(g.cfg.hidden), layers = layer_count(vk.layout()) - 1;
+  const uint64_t dir_saved = align16(96 + 24 * tensor_count(vk.layout())) - align16(96 + 24 * tensor_count(vk.layout(), true));
   EXPECT_EQ(uint64_t(kept.size() - folded.size()), layers * 2 * align16(4 * K * F) + dir_saved);
 }
 
@@ -155,6 +155,7 @@ struct Resealed {
 
 TEST(FoldedBlob, MalformedVersion2HeadersAreRefusedNamingTheField) {
   Golden g;
+  const TrunkLayout golden{uint32_t(g.cfg.n_chunks), uint32_t(g.cfg.stack_blocks)};
   const std::vector<unsigned char> folded = deploy::make_blob(g.cfg, g.state, BatchNormStorage::fold);
   const std::vector<unsigned char> kept = deploy::make_blob(g.cfg, g.state, BatchNormStorage::keep);
   const uint32_t flags = load_u32(folded.data() + hdr::flags);
@@ -172,7 +173,7 @@ TEST(FoldedBlob, MalformedVersion2HeadersAreRefusedNamingTheField) {
       {&folded, hdr::version, 0, RC_ERR_VERSION, "neither 1 nor 2"},
       {&folded, hdr::flags, flags | 8u, RC_ERR_MALFORMED, "bits above 2 are set"},
       {&folded, hdr::flags, flags & ~kFlagBnFolded, RC_ERR_MALFORMED, "tensor count (offset 52) is not the layer table's (7 per layer"},
-      {&folded, hdr::n_tensors, tensor_count(3), RC_ERR_MALFORMED, "for a folded blob (5 per layer"},
+      {&folded, hdr::n_tensors, tensor_count(golden), RC_ERR_MALFORMED, "for a folded blob (5 per layer"},
       {&kept, hdr::flags, load_u32(kept.data() + hdr::flags) | kFlagBnFolded, RC_ERR_MALFORMED, "a version-1 blob may set bits 0-1 only"},
       {&folded, hdr::data_offset, load_u32(folded.data() + hdr::data_offset) + 16, RC_ERR_MALFORMED, "data offset (offset 76)"},
   };
@@ -189,7 +190,7 @@ TEST(FoldedBlob, MalformedVersion2HeadersAreRefusedNamingTheField) {
     Resealed r(kept);
     r.set_u32(hdr::version, 2).set_u32(hdr::flags, load_u32(kept.data() + hdr::flags) | kFlagBnFolded);
     EXPECT_EQ(r.code(), RC_ERR_MALFORMED);
-    r.set_u32(hdr::n_tensors, tensor_count(3, true));
+    r.set_u32(hdr::n_tensors, tensor_count(golden, true));
     std::string detail;
     EXPECT_EQ(r.code(&detail), RC_ERR_MALFORMED);
     EXPECT_FALSE(detail.empty());

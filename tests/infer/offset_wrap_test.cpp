@@ -47,7 +47,7 @@ uint64_t tensor_bytes(const std::vector<unsigned char>& blob, size_t entry) {
 std::vector<std::vector<unsigned char>> wrapped_blobs() {
   std::vector<std::vector<unsigned char>> out;
   const std::vector<unsigned char> plain = with_offset(0, 0);  // only for the sizes
-  const size_t last = tensor_count(load_u32(plain.data() + hdr::n_chunks)) - 1;
+  const size_t last = load_u32(plain.data() + hdr::n_tensors) - 1;
   for (size_t entry : {size_t(0), last}) {
     const uint64_t bytes = tensor_bytes(plain, entry);
     for (uint64_t off : {(0 - bytes) & ~uint64_t(15), (0 - bytes - 96) & ~uint64_t(15), ~uint64_t(15)})

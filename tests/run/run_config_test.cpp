@@ -16,6 +16,7 @@ namespace {
 TEST(RunConfig, AuthorsDefaults) {
   const RunConfig c = default_run_config("cmu");
   EXPECT_EQ(c.model.num_joints, 24);
+  EXPECT_EQ(c.model.stack_blocks, 3);  // gc_block_c.0..2 and end_gcn_1.0..2 in the authors' code
   EXPECT_EQ(c.train.batch, 128);
   EXPECT_DOUBLE_EQ(c.train.lr, 2e-4);
   EXPECT_DOUBLE_EQ(c.train.beta1, 0.9);
@@ -34,6 +35,7 @@ TEST(RunConfig, RoundTripThroughText) {
   RunConfig c = default_run_config("h36m");
   c.model.hidden = 17;
   c.model.n_chunks = 4;
+  c.model.stack_blocks = 5;
   c.model.gumbel_tau = 0.3f;
   c.model.use_pono = false;
   c.model.fixed_labels.assign(21, 1);
@@ -46,6 +48,7 @@ TEST(RunConfig, RoundTripThroughText) {
   const RunConfig d = parse_run_config(text, "ckpt:config");
   EXPECT_EQ(format_run_config(d), text);
   EXPECT_EQ(d.model.hidden, 17);
+  EXPECT_EQ(d.model.stack_blocks, 5);
   EXPECT_EQ(d.model.fixed_labels, c.model.fixed_labels);
   EXPECT_EQ(d.model.gumbel_tau, 0.3f);
   EXPECT_EQ(d.train.lr, 1.0 / 3.0);
@@ -85,6 +88,7 @@ TEST(RunConfig, ErrorsNameFileAndLine) {
   EXPECT_EQ(error_of("hidden = 8\nwidth = 3\n"), "bad.cfg:2: unknown key 'width'");
   EXPECT_EQ(error_of("\nbatch = 1\n"), "bad.cfg:2: key 'batch': expected an integer in [2, 65536], found '1'");
   EXPECT_EQ(error_of("use_pono = maybe\n"), "bad.cfg:1: key 'use_pono': expected true or false, found 'maybe'");
+  EXPECT_EQ(error_of("stack_blocks = 0\n"), "bad.cfg:1: key 'stack_blocks': expected an integer in [1, 256], found '0'");
   EXPECT_EQ(error_of("fixed_labels = 0,1\n"), "bad.cfg:1: fixed_labels has 2 labels, num_joints is 21");
   EXPECT_NE(error_of("num_joints = 5\nfixed_labels = limbs_torso\n").find("bad.cfg:2: fixed_labels = limbs_torso is defined for"),
             std::string::npos);
