@@ -34,7 +34,7 @@ core::Tensor CheckpointPredictor::predict(const core::Tensor& observed, int64_t 
              core::shape_str(observed.shape()));
   if (n_future < 1 || n_future > c.t_out)
     rc::fail(source_ + ": the model predicts " + std::to_string(c.t_out) + " frames, " + std::to_string(n_future) + " were asked for");
-  // [B, K, t_out]: the planned trunk-only path, or the full reference forward drawing the noise
+  // [B, K, t_out]: the core's trunk-only path, or the full reference forward drawing the noise
   const core::Tensor pred =
       path_ == NoisePath::Deterministic ? model_->predict(observed) : model_->predict_reference(observed, rng_);
   return first_frames(pred, n_future);

@@ -2,7 +2,7 @@
 // [B, K, t_in] -> pred_1 [B, K, n_future] in eval mode (BatchNorm running statistics, no dropout).
 // Inference noise: by default the reference computation (fresh Gumbel noise from Rng(seed), hard
 // sample, grouping and coarse branch computed and discarded, ResChunk::predict_reference);
-// "deterministic" runs ResChunk::predict, the planned trunk-only path, which never computes the
+// "deterministic" runs ResChunk::predict, the core's trunk-only path, which never computes the
 // encoder, the noise, the grouping or the coarse branch. pred_1 does not depend on any of them
 // (docs/model.md "Eval mode"), so both give the same prediction; name() says which path ran.
 // Predictions longer than the model's t_out are refused, not extrapolated.
