@@ -88,10 +88,7 @@ int predict_validated(const BlobView& v, void* arena, size_t arena_bytes, const 
   for (size_t i = 0; i < x_count; ++i)
     if (!std::isfinite(x[i])) return RC_ERR_INPUT;
 
-  // 64-byte aligned start inside the 16-byte aligned arena (the plan includes the slack).
-  unsigned char* raw = static_cast<unsigned char*>(arena);
-  raw += (rc::infer::kRegionAlign - reinterpret_cast<uintptr_t>(raw) % rc::infer::kRegionAlign) % rc::infer::kRegionAlign;
-  float* a = reinterpret_cast<float*>(raw);
+  float* a = rc::infer::arena_start(arena);  // 64-byte aligned inside the 16-byte aligned arena
   const unsigned char* weights = v.base + v.data_offset;
   if constexpr (std::endian::native != std::endian::little) {
     // Big-endian host: a native-order copy of every tensor word (floats are 4-byte words).

@@ -82,8 +82,8 @@ void predict_pass(const kernels::Exec& ex, const Trunk& t, const Plan& plan, flo
   float* t2 = arena + plan.t2;
   double* stats = reinterpret_cast<double*>(arena + plan.stats);
   const float** outs = reinterpret_cast<const float**>(arena + plan.outs);
-  int* lengths = reinterpret_cast<int*>(arena + plan.lengths);
-  int* owner = reinterpret_cast<int*>(arena + plan.owner);
+  const int* lengths = reinterpret_cast<const int*>(arena + plan.lengths);
+  const int* owner = reinterpret_cast<const int*>(arena + plan.owner);
 
   net.layer(stem_layer(), x, Tin, h);  // start_gcn
   const uint32_t lo = out_layer(t.dims.layout);
@@ -105,11 +105,6 @@ void predict_pass(const kernels::Exec& ex, const Trunk& t, const Plan& plan, flo
     outs[c] = o;
   }
   // Eq. 3: frames from the chunks' decoder outputs
-  int64_t f = 0;
-  for (uint32_t c = 0; c < n; ++c) {
-    lengths[c] = int(t.chunk_length(t.source, c));
-    for (int i = 0; i < lengths[c]; ++i) owner[f++] = int(c);
-  }
   const kernels::ResidualMode mode =
       t.chunk_level ? kernels::ResidualMode::ChunkLevel : kernels::ResidualMode::FrameCumulative;
   kernels::residual_chunks_forward(x, B * K, Tin, T, outs, owner, lengths, mode, y);
@@ -140,6 +135,14 @@ kernels::Exec arena_exec(ArenaScratch* scratch) {
 
 void predict_pred1(const kernels::Exec& ex, const Trunk& t, const Plan& plan, float* arena, const float* x,
                    int64_t batch, float* y) {
+  // Eq. 3's chunk of each predicted frame, the same for every pass
+  int* lengths = reinterpret_cast<int*>(arena + plan.lengths);
+  int* owner = reinterpret_cast<int*>(arena + plan.owner);
+  int64_t f = 0;
+  for (uint32_t c = 0; c < t.dims.layout.n_chunks; ++c) {
+    lengths[c] = int(t.chunk_length(t.source, c));
+    for (int i = 0; i < lengths[c]; ++i) owner[f++] = int(c);
+  }
   const int64_t in_floats = int64_t(t.dims.nodes) * t.dims.t_in, out_floats = int64_t(t.dims.nodes) * t.dims.t_out;
   // Passes of plan.sub_batch samples (plan.hpp: the same numbers as one pass, in cache)
   for (int64_t s = 0; s < batch; s += plan.sub_batch) {

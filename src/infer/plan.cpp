@@ -45,12 +45,12 @@ bool make_plan(const TrunkDims& v, uint64_t weight_bytes, int batch, Plan* plan,
   p.owner = take(T);
   // Packing scratch for the largest product: the GraphConvs t_in -> F (start_gcn), F -> F (GC
   // blocks) and F -> T (the decoder's output), at most B samples each.
-  const int64_t b = sub_batch, k = v.nodes, f = v.hidden;
-  const bool any = target.any_gemm_block;
-  const size_t gemm_in = kernels::graph_conv_forward_gemm_floats(b, k, v.t_in, f, any);
-  const size_t gemm_mid = kernels::graph_conv_forward_gemm_floats(b, k, f, f, any);
-  const size_t gemm_out = kernels::graph_conv_forward_gemm_floats(b, k, f, v.t_out, any);
   if (target.gemm_in_arena) {
+    const int64_t b = sub_batch, k = v.nodes, f = v.hidden;
+    const bool any = target.any_gemm_block;
+    const size_t gemm_in = kernels::graph_conv_forward_gemm_floats(b, k, v.t_in, f, any);
+    const size_t gemm_mid = kernels::graph_conv_forward_gemm_floats(b, k, f, f, any);
+    const size_t gemm_out = kernels::graph_conv_forward_gemm_floats(b, k, f, v.t_out, any);
     p.gemm_floats = gemm_in > gemm_mid ? gemm_in : gemm_mid;
     if (gemm_out > p.gemm_floats) p.gemm_floats = gemm_out;
     p.gemm = take(p.gemm_floats);

@@ -24,6 +24,13 @@ inline constexpr size_t kRegionAlign = 64;  // each region starts on a cache lin
 // 8.9 ms in one pass of 128 (`reschunk bench infer --engine core --batch N --threads 1`).
 inline constexpr int kSubBatch = 8;
 
+// The 64-byte aligned start of an arena (the plan's offsets count from it; plan.bytes includes
+// the slack from a 16-byte aligned arena).
+inline float* arena_start(void* arena) {
+  unsigned char* raw = static_cast<unsigned char*>(arena);
+  return reinterpret_cast<float*>(raw + (kRegionAlign - reinterpret_cast<uintptr_t>(raw) % kRegionAlign) % kRegionAlign);
+}
+
 struct Plan {
   int sub_batch = 0;  // samples per pass: min(batch, kSubBatch); the regions below hold that many
   // Float offsets of the regions from the 64-byte aligned start of the arena.

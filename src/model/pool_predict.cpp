@@ -59,8 +59,7 @@ core::Tensor predict_on_pool(const TrunkWeights& weights, const core::Tensor& x,
   const int64_t region = (int64_t(plan.bytes / sizeof(float)) + kLine - 1) / kLine * kLine;
   const size_t need = size_t(lanes * region + kLine);  // + the slack to a 64-byte aligned start
   if (workspace.size() < need) workspace.assign(need, 0.0f);
-  const uintptr_t addr = reinterpret_cast<uintptr_t>(workspace.data());
-  float* base = workspace.data() + (infer::kRegionAlign - addr % infer::kRegionAlign) % infer::kRegionAlign / sizeof(float);
+  float* base = infer::arena_start(workspace.data());
 
   const infer::Trunk trunk = trunk_of(weights);
   core::Tensor pred({B, K, T});
