@@ -87,8 +87,8 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   const std::vector<int> lengths = cfg.chunk_lengths();
   const uint32_t n = uint32_t(lengths.size());
   const bool folded = bn == BatchNormStorage::fold;
-  const TrunkLayout layout{n, uint32_t(cfg.stack_blocks)};
-  const Layout lay{{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), layout}, folded};
+  const Layout lay{cfg.trunk_dims(), folded};
+  const TrunkLayout& layout = lay.dims.layout;
   const bool chunk_level = cfg.effective_residual_mode() == model::ResidualMode::ChunkLevel;
   if (uint32_t(cfg.num_joints) > kMaxJoints || lay.dims.t_in > kMaxFrames || lay.dims.t_out > kMaxFrames || lay.dims.hidden > kMaxHidden)
     rc::fail("blob: the configuration exceeds the inference core's limits (joints <= 1024, frames <= 4096, hidden <= 8192)");

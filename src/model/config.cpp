@@ -31,6 +31,11 @@ ResidualMode Config::effective_residual_mode() const {
   return one_chunk_global_residual ? ResidualMode::ChunkLevel : residual_mode;
 }
 
+infer::TrunkDims Config::trunk_dims() const {
+  const infer::TrunkLayout layout{uint32_t(chunk_lengths().size()), uint32_t(stack_blocks)};
+  return infer::TrunkDims{uint32_t(nodes()), uint32_t(t_in), uint32_t(t_out), uint32_t(hidden), layout};
+}
+
 void Config::validate(int64_t batch, bool training) const {
   auto bad = [](const std::string& what) { rc::fail("model config: " + what); };
   auto at_most = [&](const char* key, int64_t v, int64_t max) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "infer/blob_format.hpp"
 #include "kernels/residual_chunks.hpp"
 
 namespace rc::model {
@@ -53,6 +54,7 @@ struct Config {
   std::vector<int> chunk_lengths() const; // [T - (n-1) floor(T/n), floor(T/n), ...]
   int coarse_tap() const;                 // max(1, n_chunks - 1), 1-based
   ResidualMode effective_residual_mode() const;  // Eq. 3 as computed: ChunkLevel for "1ch", else residual_mode
+  infer::TrunkDims trunk_dims() const;    // the pred_1 trunk's sizes, as the layer table takes them
   // rc::fail with a clear message on nonsense, on a dimension above its limit (resources.hpp)
   // or when the estimated memory of the model and `batch` samples exceeds the memory limit.
   void validate(int64_t batch = 1, bool training = false) const;

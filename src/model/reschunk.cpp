@@ -32,7 +32,7 @@ struct ResChunk::Impl {
   nn::GCIn start_gcn;                        // GCIn: GraphConv T -> F, flatBN, tanh
   std::vector<nn::GCStack> gc_blocks;        // gc_block_1..n (chunks), gc_block_{n+1} (coarse)
   nn::GCStack end_stack;                     // end_gcn_1.0..  (shared decoder, Sec. 3.2 "E_i")
-  nn::GraphConv end_out;                     // end_gcn_1.3.gcn F -> T
+  nn::GraphConv end_out;                     // end_gcn_1.{stack_blocks}.gcn F -> T
   std::unique_ptr<nn::GraphConv> end2;       // end_gcn_2.gcn F -> T (coarse decoder)
   nn::LayerPath path = nn::LayerPath::Fused;  // how the GC layers run (same numbers either way)
   std::vector<float> predict_workspace;      // predict()'s arena, grown to the largest batch
@@ -83,9 +83,8 @@ struct ResChunk::Impl {
   // The trunk's tensors in the layer table's order (infer/blob_format.hpp), for predict().
   TrunkWeights trunk_weights() const {
     TrunkWeights t;
-    const uint32_t n = uint32_t(chunks());
-    const infer::TrunkLayout layout{n, uint32_t(cfg.stack_blocks)};
-    t.dims = infer::TrunkDims{uint32_t(cfg.nodes()), uint32_t(cfg.t_in), uint32_t(cfg.t_out), uint32_t(cfg.hidden), layout};
+    t.dims = cfg.trunk_dims();
+    const infer::TrunkLayout& layout = t.dims.layout;
     t.pono = cfg.use_pono;
     t.chunk_level = cfg.effective_residual_mode() == ResidualMode::ChunkLevel;
     t.bn_eps = nn::decimal_of(cfg.bn_eps), t.pono_eps = nn::decimal_of(cfg.pono_eps);
