@@ -16,7 +16,6 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 
 #include "app/clip_forecast.hpp"
 #include "app/forecast_figure.hpp"
@@ -25,16 +24,13 @@
 #include "app/motion_output.hpp"
 #include "core/error.hpp"
 #include "core/file_extension.hpp"
-#include "core/input_file.hpp"
 #include "core/number_text.hpp"
 #include "core/quote.hpp"
 #include "motion/bvh_writer.hpp"
 #include "motion/clip.hpp"
 #include "motion/dataset.hpp"
-#include "run/checkpoint.hpp"
 #include "eval/predictor_factory.hpp"
 #include "io/atomic_file.hpp"
-#include "train/synthetic_motion.hpp"
 
 namespace rc::app {
 
