@@ -50,11 +50,22 @@ struct Fd {
   }
 };
 
+// A read-only descriptor that a FIFO without a writer cannot block, or -1 (errno set).
+int open_nonblocking(const std::string& path) { return ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY); }
+
+// ::read, retried when a signal interrupts it before any byte arrives.
+ssize_t read_retrying(int fd, char* into, size_t n) {
+  for (;;) {
+    const ssize_t got = ::read(fd, into, n);
+    if (got >= 0 || errno != EINTR) return got;
+  }
+}
+
 // Opens without blocking and checks the type on the descriptor itself; the descriptor is left in
 // blocking mode for the reads.
 void open_regular(const std::string& path, const std::string& what, Fd* f, struct stat* st) {
   if (path.empty()) fail("empty file name, expected " + what);
-  f->fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  f->fd = open_nonblocking(path);
   if (f->fd < 0) {
     const int err = errno;
     // A socket cannot be opened at all (ENXIO): name what it is rather than the errno.
@@ -96,14 +107,8 @@ std::string read_input_file(const std::string& path, const std::string& what, ui
     const size_t old = text.size();
     const size_t want = static_cast<size_t>(std::min<uint64_t>(kPiece, max_bytes + 1 - old));
     text.resize(old + want);
-    const ssize_t got = ::read(f.fd, text.data() + old, want);
-    if (got < 0) {
-      if (errno == EINTR) {
-        text.resize(old);
-        continue;
-      }
-      fail(shown_path(path) + ": read error in " + what + " (" + std::strerror(errno) + ")");
-    }
+    const ssize_t got = read_retrying(f.fd, text.data() + old, want);
+    if (got < 0) fail(shown_path(path) + ": read error in " + what + " (" + std::strerror(errno) + ")");
     text.resize(old + static_cast<size_t>(got));
     if (text.size() > max_bytes) fail(shown_path(path) + ": larger than the limit of " + limit + " for " + what);
     if (got == 0) break;
@@ -113,14 +118,13 @@ std::string read_input_file(const std::string& path, const std::string& what, ui
 
 std::string read_input_head(const std::string& path, size_t n) {
   Fd f;
-  f.fd = path.empty() ? -1 : ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  f.fd = path.empty() ? -1 : open_nonblocking(path);
   struct stat st {};
   if (f.fd < 0 || ::fstat(f.fd, &st) != 0 || !S_ISREG(st.st_mode)) return {};
   std::string head(n, '\0');
   size_t have = 0;
   while (have < n) {
-    const ssize_t got = ::read(f.fd, head.data() + have, n - have);
-    if (got < 0 && errno == EINTR) continue;
+    const ssize_t got = read_retrying(f.fd, head.data() + have, n - have);
     if (got <= 0) break;
     have += static_cast<size_t>(got);
   }
