@@ -68,7 +68,7 @@ Target resolve(const std::string& path) {
                      : S_ISSOCK(st.st_mode) ? "a socket" : S_ISBLK(st.st_mode) ? "a block device" : "not a regular file";
     rc::fail(says(path) + "is " + std::string(what) + (at == path ? "" : " (through symbolic links)") + "; " + kAllowed);
   }
-  rc::fail(says(path) + "a loop of symbolic links (more than 40 followed)");
+  rc::fail(says(path) + "a loop of symbolic links (more than " + std::to_string(kMaxLinks) + " followed)");
 }
 
 // 64 bits from a random seed drawn once per process plus a counter: unique within this process
@@ -106,11 +106,15 @@ bool write_all(int fd, std::string_view bytes) {
   return true;
 }
 
+// The folder that holds `file` ("." for a bare name).
+fs::path folder_of(const std::string& file) {
+  const fs::path dir = fs::path(file).parent_path();
+  return dir.empty() ? fs::path(".") : dir;
+}
+
 // fsync of the folder holding `file`, so that a rename into it survives a power loss.
 void sync_folder_of(const std::string& file) {
-  fs::path dir = fs::path(file).parent_path();
-  if (dir.empty()) dir = fs::path(".");
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(folder_of(file).c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return;  // a folder we may not open (e.g. write-only): the rename itself succeeded
   ::fsync(fd);          // EINVAL on file systems without folder sync: nothing more to do there
   ::close(fd);
@@ -174,11 +178,9 @@ int remove_stale_temporaries(const std::string& path) {
   const Target t = resolve(path);
   if (t.sink != Sink::File) return 0;
   const std::string prefix = fs::path(temporary_prefix(t.path)).filename().string();
-  fs::path dir = fs::path(t.path).parent_path();
-  if (dir.empty()) dir = ".";
   int removed = 0;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+  for (const auto& entry : fs::directory_iterator(folder_of(t.path), ec)) {
     const std::string name = entry.path().filename().string();
     if (name.size() != prefix.size() + 16 || name.compare(0, prefix.size(), prefix) != 0) continue;
     if (name.find_first_not_of("0123456789abcdef", prefix.size()) != std::string::npos) continue;
