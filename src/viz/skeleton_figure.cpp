@@ -47,7 +47,8 @@ FigureLayout layout_figure(const std::vector<FigureColumn>& columns, const Figur
   FigureLayout L;
   const size_t rows = figure_rows(columns);
   const std::string row_names[2] = {o.truth_label, o.prediction_label};
-  const std::vector<LegendEntry> legend = figure_legend(columns, o);
+  L.legend_entries = figure_legend(columns, o);
+  const std::vector<LegendEntry>& legend = L.legend_entries;
   std::vector<double> legend_w;
   double width = 2 * kMargin + static_cast<double>(columns.size()) * o.cell_width;
   width = std::max(width, 2 * kMargin + text_width(o.title, kTitleFont, true));
@@ -143,7 +144,7 @@ std::string render_sequences(const motion::Skeleton& skeleton, const std::vector
       svg += "</g>\n";
     }
   }
-  const std::vector<LegendEntry> legend = figure_legend(columns, o);
+  const std::vector<LegendEntry>& legend = L.legend_entries;
   for (size_t i = 0; i < legend.size(); ++i) {
     const Box& b = L.legend[i];
     const std::string sy = px(b.y + b.h / 2);

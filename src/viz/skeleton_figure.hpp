@@ -56,6 +56,7 @@ struct FigureLayout {
   std::vector<Box> row_labels;         // one per row, on its own line above the row
   std::vector<std::vector<Box>> cells; // [row][column]: the square a skeleton is drawn in
   std::vector<Box> legend;             // one per entry: swatch and text, wrapped to the width
+  std::vector<LegendEntry> legend_entries;  // what legend[i] shows (figure_legend)
   double text_baseline(const Box& b) const;  // where a text box's baseline lies
 };
 
