@@ -53,7 +53,7 @@ BlobPredictor::BlobPredictor(const std::string& path) : source_(path) {
   check_arena(1);  // refuse at load a blob whose single-window arena is already above the limit
 }
 
-void BlobPredictor::check_arena(int batch) const {
+size_t BlobPredictor::check_arena(int batch) const {
   const size_t arena_bytes = rc_arena_bytes(blob(), blob_bytes_, batch);
   if (arena_bytes == 0) fail(source_ + ": the inference core cannot size an arena for a batch of " + std::to_string(batch));
   // The blob, the arena and the output are held at once; the limit is model/resources.hpp's
@@ -66,6 +66,7 @@ void BlobPredictor::check_arena(int batch) const {
          std::to_string(batch) + " (arena " + model::format_bytes(static_cast<double>(arena_bytes)) + ", blob " +
          model::format_bytes(static_cast<double>(blob_bytes_)) + "), more than the memory limit of " +
          model::format_bytes(static_cast<double>(limit)) + " (--memory-limit GIB raises it)");
+  return arena_bytes;
 }
 
 const void* BlobPredictor::blob() const {
@@ -92,8 +93,7 @@ core::Tensor BlobPredictor::predict(const core::Tensor& observed, int64_t n_futu
   const int64_t B = observed.dim(0);
   if (B < 1 || B > std::numeric_limits<int>::max()) fail(source_ + ": batch of " + std::to_string(B) + " windows");
   const int batch = static_cast<int>(B);
-  check_arena(batch);
-  const size_t arena_bytes = rc_arena_bytes(blob(), blob_bytes_, batch);
+  const size_t arena_bytes = check_arena(batch);
   void* arena = aligned_bytes(arena_words_, arena_bytes);
   core::Tensor y({B, K, F});
   const int code = rc_predict(blob(), blob_bytes_, arena, arena_bytes, observed.data(), batch, y.data());

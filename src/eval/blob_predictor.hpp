@@ -36,8 +36,9 @@ class BlobPredictor : public Predictor {
 
  private:
   const void* blob() const;
-  // rc::Error when the blob, the arena for `batch` windows and the output exceed model::memory_limit().
-  void check_arena(int batch) const;
+  // The arena bytes for `batch` windows; rc::Error when the blob, that arena and the output
+  // exceed model::memory_limit().
+  size_t check_arena(int batch) const;
   std::string source_;
   rc_info info_{};
   uint32_t version_ = 0;
