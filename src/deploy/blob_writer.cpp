@@ -135,7 +135,8 @@ std::vector<unsigned char> make_blob(const model::Config& cfg, const core::Bundl
   std::vector<float> scale, shift;
   for (uint32_t layer = 0; layer < layer_count(layout); ++layer)
     for (uint32_t role = 0; role < lay.roles(layer); ++role, ++idx) {
-      const uint32_t d0 = lay.shape(layer, role).d0, d1 = lay.shape(layer, role).d1;
+      const Shape2 shape = lay.shape(layer, role);
+      const uint32_t d0 = shape.d0, d1 = shape.d1;
       unsigned char* e = p + dir + kDirEntryBytes * idx;
       store_u32(e, layer);
       store_u32(e + 4, role);
