@@ -198,19 +198,24 @@ std::string blob_c_array(const std::vector<unsigned char>& blob, const std::stri
   return s;
 }
 
-std::string describe_blob(const std::vector<unsigned char>& bytes, const std::string& source) {
-  // The core needs a 16-byte aligned blob; a vector's data may not be, so copy (std::copy:
-  // an empty file's vector has no data pointer, which memcpy must not be given).
+CheckedBlob check_blob(const std::vector<unsigned char>& bytes, const std::string& where) {
+  // std::copy: an empty file's vector has no data pointer, which memcpy must not be given.
   // malloc aligns to 8 bytes only on 32-bit targets, hence the offset to the next 16.
-  std::vector<uint64_t> words(bytes.size() / 8 + 3);
-  unsigned char* start = reinterpret_cast<unsigned char*>(words.data());
+  CheckedBlob b;
+  b.words.resize(bytes.size() / 8 + 3);
+  unsigned char* start = reinterpret_cast<unsigned char*>(b.words.data());
   start += (16 - reinterpret_cast<uintptr_t>(start) % 16) % 16;
   std::copy(bytes.begin(), bytes.end(), start);
-  const void* blob = start;
-  BlobView v;
   const char* detail = nullptr;
-  const int code = parse_blob(blob, bytes.size(), &v, &detail);
-  if (code != RC_OK) rc::fail(source + ": " + rc_error_string(code) + (detail ? std::string(": ") + detail : std::string()));
+  const int code = parse_blob(start, bytes.size(), &b.view, &detail);
+  if (code != RC_OK) rc::fail(where + ": " + rc_error_string(code) + (detail ? std::string(": ") + detail : std::string()));
+  return b;  // moving `words` keeps its buffer, so the view stays valid
+}
+
+std::string describe_blob(const std::vector<unsigned char>& bytes, const std::string& source) {
+  const CheckedBlob checked = check_blob(bytes, source);
+  const BlobView& v = checked.view;
+  const void* blob = v.base;
   char line[256];
   std::string s = "file: " + source + "\nformat: ResChunk weights blob, version " + std::to_string(v.version) + "\n";
   std::snprintf(line, sizeof line,

@@ -11,6 +11,7 @@
 
 #include "core/bundle.hpp"
 #include "infer/blob_format.hpp"
+#include "infer/blob_view.hpp"
 #include "model/config.hpp"
 
 namespace rc::deploy {
@@ -40,6 +41,15 @@ std::string blob_c_array(const std::vector<unsigned char>& blob, const std::stri
 // rc::Error unless `symbol` can name a C array: a C identifier (letters, digits, '_', not starting
 // with a digit), no C23 keyword or size_t, not reserved to the implementation (_X, __x).
 void check_c_identifier(const std::string& symbol);
+
+// A blob the inference core accepts, in a 16-byte aligned copy of its bytes (RC_BLOB_ALIGN; a
+// vector's data may not be) that `view` points into. rc::Error "WHERE: <the core's error>: <field>"
+// if the core refuses the bytes.
+struct CheckedBlob {
+  std::vector<uint64_t> words;
+  infer::BlobView view;
+};
+CheckedBlob check_blob(const std::vector<unsigned char>& bytes, const std::string& where);
 
 // Multi-line summary: configuration, chunk lengths, sizes, checksum, footprint (arena bytes
 // at batch 1 and 128), per-tensor table. rc::Error naming `source` if the blob is invalid.

@@ -12,16 +12,9 @@
 
 namespace rc::deploy {
 
-size_t arena_bytes_any_target(const std::vector<unsigned char>& blob, int batch, bool big_endian) {
-  // parse_blob needs the blob 16-byte aligned: a copy in 8-byte words, started on 16.
-  std::vector<uint64_t> words(blob.size() / 8 + 3);
-  unsigned char* start = reinterpret_cast<unsigned char*>(words.data());
-  start += (16 - reinterpret_cast<uintptr_t>(start) % 16) % 16;
-  std::copy(blob.begin(), blob.end(), start);
-  infer::BlobView v;
-  const char* detail = nullptr;
-  const int code = infer::parse_blob(start, blob.size(), &v, &detail);
-  if (code != RC_OK) rc::fail(std::string("c-array: ") + rc_error_string(code) + (detail ? std::string(": ") + detail : ""));
+namespace {
+
+size_t arena_bytes_any_target(const infer::BlobView& v, int batch, bool big_endian) {
   infer::PlanTarget any;
   any.any_gemm_block = true;
   any.pointer_bytes = 8;
@@ -31,19 +24,24 @@ size_t arena_bytes_any_target(const std::vector<unsigned char>& blob, int batch,
   return plan.bytes;
 }
 
-namespace {
 // ((B) <= 1 ? a1 : (B) == 2 ? a2 : ... : a8): the arena stops growing at kSubBatch samples.
-std::string arena_table(const std::vector<unsigned char>& blob, bool big_endian) {
+std::string arena_table(const infer::BlobView& v, bool big_endian) {
   std::string s;
   for (int b = 1; b < infer::kSubBatch; ++b)
     s += std::string(b == 1 ? "(B) <= 1" : "(B) == " + std::to_string(b)) + " ? " +
-         std::to_string(arena_bytes_any_target(blob, b, big_endian)) + "u : ";
-  return "(" + s + std::to_string(arena_bytes_any_target(blob, infer::kSubBatch, big_endian)) + "u)";
+         std::to_string(arena_bytes_any_target(v, b, big_endian)) + "u : ";
+  return "(" + s + std::to_string(arena_bytes_any_target(v, infer::kSubBatch, big_endian)) + "u)";
 }
+
 }  // namespace
+
+size_t arena_bytes_any_target(const std::vector<unsigned char>& blob, int batch, bool big_endian) {
+  return arena_bytes_any_target(check_blob(blob, "c-array").view, batch, big_endian);
+}
 
 std::string blob_c_header(const std::vector<unsigned char>& blob, const std::string& symbol) {
   check_c_identifier(symbol);
+  const CheckedBlob checked = check_blob(blob, "c-array");
   std::string up = symbol;
   for (char& c : up) c = (c >= 'a' && c <= 'z') ? char(c - 'a' + 'A') : c;
   const std::string n = std::to_string(blob.size());
@@ -58,8 +56,8 @@ std::string blob_c_header(const std::vector<unsigned char>& blob, const std::str
        "   any GEMM register block, 8-byte pointers; big-endian targets add a native copy of the\n"
        "   weights. The arena stops growing at 8 samples (the core predicts 8 at a time). */\n";
   s += "#if defined(__BYTE_ORDER__) && defined(__ORDER_BIG_ENDIAN__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__\n";
-  s += "#define " + up + "_ARENA_BYTES_FOR(B) " + arena_table(blob, true) + "\n#else\n";
-  s += "#define " + up + "_ARENA_BYTES_FOR(B) " + arena_table(blob, false) + "\n#endif\n";
+  s += "#define " + up + "_ARENA_BYTES_FOR(B) " + arena_table(checked.view, true) + "\n#else\n";
+  s += "#define " + up + "_ARENA_BYTES_FOR(B) " + arena_table(checked.view, false) + "\n#endif\n";
   s += "#define " + up + "_ARENA_BYTES " + up + "_ARENA_BYTES_FOR(1)\n\n#endif\n";
   return s;
 }
