@@ -72,7 +72,11 @@ int main(int argc, char** argv) {
   if (argc < 5) die("usage: ppm_diff A.ppm B.ppm MIN_PIXELS X,Y,W,H [X,Y,W,H ...]");
   const Image a = read_ppm(argv[1]), b = read_ppm(argv[2]);
   if (a.w != b.w || a.h != b.h) die("the images differ in size");
-  const long min_pixels = std::atol(argv[3]);
+  // Strict: atol would read a mistyped count as 0, and every box would pass.
+  char* end = nullptr;
+  const long min_pixels = std::strtol(argv[3], &end, 10);
+  if (end == argv[3] || *end != '\0' || min_pixels < 0)
+    die(std::string("MIN_PIXELS: expected a count >= 0, got '") + argv[3] + "'");
   bool ok = true;
   for (int k = 4; k < argc; ++k) {
     int x = 0, y = 0, w = 0, h = 0;
